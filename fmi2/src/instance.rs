@@ -1,0 +1,604 @@
+//! One FMU instance: the model, its FMI state, its logger, and every operation of the API as a
+//! safe method. The C functions in [`crate::api`] check pointers and convert, then call these.
+
+use std::ffi::CString;
+use std::marker::PhantomData;
+use std::sync::OnceLock;
+
+use model_description::{Causality, Variability};
+use serde::{Deserialize, Serialize};
+
+use crate::ffi::Status;
+use crate::logging::Log;
+use crate::model::{Kind, Model, StepFailure, Variable};
+use crate::state::{Function, State};
+
+/// Per-FMU constants computed once per process: the GUID (a hash of the generated
+/// modelDescription). Immutable after its first use, so it is no shared mutable state.
+pub struct Fmu<M> {
+    guid: OnceLock<Result<String, String>>,
+    _model: PhantomData<fn() -> M>,
+}
+
+impl<M: Model> Fmu<M> {
+    /// For a `static` in the exporting crate.
+    pub const fn new() -> Self {
+        Fmu {
+            guid: OnceLock::new(),
+            _model: PhantomData,
+        }
+    }
+
+    /// The GUID of the modelDescription generated from `M`'s variable table.
+    pub fn guid(&self) -> Result<&str, String> {
+        self.guid
+            .get_or_init(|| {
+                let md = crate::description::model_description::<M>();
+                Ok(md.guid)
+            })
+            .as_deref()
+            .map_err(Clone::clone)
+    }
+}
+
+impl<M: Model> Default for Fmu<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Why a call did not succeed: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    /// fmi2Error for refusals; fmi2Discard or fmi2Error for failed steps.
+    pub status: Status,
+    /// The reason, without the function name (the caller prefixes it).
+    pub message: String,
+}
+
+impl Failure {
+    /// A refused call: fmi2Error, nothing changed.
+    pub fn refused(message: impl Into<String>) -> Self {
+        Failure {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure::refused(message)
+    }
+}
+
+/// Result of an instance operation.
+pub type Outcome<T = ()> = Result<T, Failure>;
+
+/// What an FMU state holds: everything of an instance but its host-side settings (logger,
+/// name), so that restoring a state gives back exactly the simulation it was taken from.
+#[derive(Clone, Serialize, Deserialize)]
+#[serde(bound = "M: Model")]
+pub struct Core<M> {
+    pub(crate) state: State,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) last_successful_time: f64,
+    /// In initialization mode: inputs or parameters changed since the outputs were computed.
+    pub(crate) outputs_stale: bool,
+    pub(crate) model: M,
+}
+
+impl<M: Model> Core<M> {
+    /// A model as fmi2Instantiate and fmi2Reset leave it: every variable at its start value.
+    pub fn fresh() -> Self {
+        let mut model = M::new();
+        for v in M::variables() {
+            match v.kind {
+                Kind::Real {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                Kind::Integer {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                }
+                | Kind::Enumeration {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                Kind::Boolean {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                _ => {}
+            }
+        }
+        Core {
+            state: State::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            last_successful_time: 0.0,
+            outputs_stale: true,
+            model,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The FMI state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The FMU's time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+/// A 64-bit FNV-1a hash, to give each model type its own tag in instance and state memory.
+pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut i = 0;
+    while i < bytes.len() {
+        h ^= bytes[i] as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+        i += 1;
+    }
+    h
+}
+
+/// An instance as handed to the host (`fmi2Component`).
+///
+/// The first field is a tag derived from the model identifier: a pointer that is not a live
+/// instance of this model (a freed one, one of another FMU) is refused in most cases instead of
+/// being used.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    tag: u64,
+    guid: &'static str,
+    pub(crate) log: Log,
+    pub(crate) core: Core<M>,
+}
+
+/// Two times closer than this, relative to their size, are the same communication point.
+pub(crate) fn time_tolerance(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) const TAG: u64 = fnv1a(M::INFO.model_identifier.as_bytes());
+
+    /// A new instance in state Instantiated.
+    pub fn new(guid: &'static str, log: Log) -> Self {
+        Instance {
+            tag: Self::TAG,
+            guid,
+            log,
+            core: Core::fresh(),
+        }
+    }
+
+    /// Whether the tag identifies a live instance of `M`.
+    pub(crate) fn tag_is_valid(&self) -> bool {
+        self.tag == Self::TAG
+    }
+
+    /// Clears the tag before the memory is released.
+    pub(crate) fn invalidate(&mut self) {
+        self.tag = 0;
+    }
+
+    /// The GUID this instance was created for.
+    pub fn guid(&self) -> &'static str {
+        self.guid
+    }
+
+    /// The instance's state and model.
+    pub fn core(&self) -> &Core<M> {
+        &self.core
+    }
+
+    /// The logger.
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// Refuses `function` unless the state machine allows it now.
+    pub fn check_state(&self, function: Function) -> Outcome {
+        if function.allowed_in(self.core.state) {
+            Ok(())
+        } else {
+            Err(Failure::refused(format!(
+                "illegal call sequence in state {}",
+                self.core.state.name()
+            )))
+        }
+    }
+
+    fn variable(&self, vr: u32, wanted: &str) -> Outcome<&'static Variable<M>> {
+        let vars = M::variables();
+        let v = vars.get(vr as usize).ok_or_else(|| {
+            format!(
+                "unknown value reference {vr} (this FMU has value references 0 to {})",
+                vars.len() - 1
+            )
+        })?;
+        let matches = match v.kind {
+            Kind::Real { .. } => wanted == "Real",
+            Kind::Integer { .. } | Kind::Enumeration { .. } => wanted == "Integer",
+            Kind::Boolean { .. } => wanted == "Boolean",
+        };
+        if matches {
+            Ok(v)
+        } else {
+            Err(Failure::refused(format!(
+                "value reference {vr} is {} {}, not {} {wanted} variable",
+                article(v.type_name()),
+                v.type_name(),
+                article(wanted)
+            )))
+        }
+    }
+
+    /// Refuses writing `v` in the current state.
+    fn check_writable(&self, vr: u32, v: &Variable<M>) -> Outcome {
+        let where_ = || format!("{} (value reference {vr})", v.name);
+        match v.causality {
+            Causality::Input => Ok(()),
+            Causality::Parameter => match (v.variability, self.core.state) {
+                (Variability::Fixed, State::Instantiated | State::InitializationMode) => Ok(()),
+                (Variability::Tunable, _) => Ok(()),
+                _ => Err(Failure::refused(format!(
+                    "fixed parameter {} can only be set before fmi2ExitInitializationMode",
+                    where_()
+                ))),
+            },
+            Causality::Output => Err(Failure::refused(format!("cannot set output {}", where_()))),
+            _ => Err(Failure::refused(format!("cannot set {}", where_()))),
+        }
+    }
+
+    /// In initialization mode, computes the outputs from the current parameters and inputs if
+    /// they changed since the last computation.
+    fn refresh_initial_outputs(&mut self) {
+        if self.core.state != State::InitializationMode || !self.core.outputs_stale {
+            return;
+        }
+        self.core.outputs_stale = false;
+        let core = &mut self.core;
+        let result = match validate(&core.model) {
+            Ok(()) => core.model.initialize(core.start_time, &self.log),
+            Err(errors) => Err(join(&errors)),
+        };
+        if let Err(e) = result {
+            self.log.warning(&format!(
+                "initial outputs not computed, they keep their previous values: {e}"
+            ));
+        }
+    }
+
+    /// Writes each value with a setter chosen by `pick`, after checking every one: a refused
+    /// value leaves every variable as it was.
+    fn set_values<T: Copy>(
+        &mut self,
+        vrs: &[u32],
+        values: &[T],
+        wanted: &str,
+        check: impl Fn(&Variable<M>, T) -> Outcome<fn(&mut M, usize, T)>,
+    ) -> Outcome {
+        let mut setters = Vec::with_capacity(vrs.len());
+        let mut tunable = false;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.variable(vr, wanted)?;
+            self.check_writable(vr, v)?;
+            tunable |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
+            setters.push((check(v, value)?, v.index));
+        }
+        let before = (tunable && self.core.state == State::StepComplete).then(|| self.core.model.clone());
+        for ((set, index), &value) in setters.into_iter().zip(values) {
+            set(&mut self.core.model, index, value);
+        }
+        if let Some(before) = before {
+            if let Err(errors) = validate(&self.core.model) {
+                self.core.model = before;
+                return Err(Failure::refused(format!(
+                    "refused, nothing changed: {}",
+                    join(&errors)
+                )));
+            }
+        }
+        if matches!(self.core.state, State::Instantiated | State::InitializationMode) {
+            self.core.outputs_stale = true;
+        }
+        Ok(())
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+        self.set_values(vrs, values, "Real", |v, x| match v.kind {
+            Kind::Real { set: Some(set), .. } if x.is_finite() => Ok(set),
+            Kind::Real { set: Some(_), .. } => Err(Failure::refused(format!(
+                "{} = {x} is not a finite number",
+                v.name
+            ))),
+            _ => Err(Failure::refused(format!("cannot set {}", v.name))),
+        })
+    }
+
+    /// fmi2SetInteger (Integer and Enumeration variables).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Outcome {
+        self.set_values(vrs, values, "Integer", |v, x| match v.kind {
+            Kind::Integer { set: Some(set), .. } => Ok(set),
+            Kind::Enumeration {
+                declared,
+                set: Some(set),
+                ..
+            } => match declared.item(x) {
+                Some(_) => Ok(set),
+                None => Err(Failure::refused(format!(
+                    "{} = {x} is not an item of {} (legal: {})",
+                    v.name,
+                    declared.name,
+                    declared
+                        .items
+                        .iter()
+                        .map(|i| format!("{} = {}", i.1, i.0))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ))),
+            },
+            _ => Err(Failure::refused(format!("cannot set {}", v.name))),
+        })
+    }
+
+    /// fmi2SetBoolean (any non-zero value is true, as in C).
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Outcome {
+        self.set_values(vrs, values, "Boolean", |v, _| match v.kind {
+            Kind::Boolean { set: Some(set), .. } => Ok(set),
+            _ => Err(Failure::refused(format!("cannot set {}", v.name))),
+        })
+    }
+
+    fn get_values<T>(
+        &mut self,
+        vrs: &[u32],
+        out: &mut [T],
+        wanted: &str,
+        get: impl Fn(&Variable<M>, &M) -> T,
+    ) -> Outcome {
+        self.refresh_initial_outputs();
+        for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
+            let v = self.variable(vr, wanted)?;
+            *slot = get(v, &self.core.model);
+        }
+        Ok(())
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        self.get_values(vrs, out, "Real", |v, m| match v.kind {
+            Kind::Real { get, .. } => get(m, v.index),
+            _ => f64::NAN,
+        })
+    }
+
+    /// fmi2GetInteger (Integer and Enumeration variables).
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
+        self.get_values(vrs, out, "Integer", |v, m| match v.kind {
+            Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => get(m, v.index),
+            _ => 0,
+        })
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Outcome {
+        self.get_values(vrs, out, "Boolean", |v, m| match v.kind {
+            Kind::Boolean { get, .. } => get(m, v.index),
+            _ => false,
+        })
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
+        if !start.is_finite() {
+            return Err(Failure::refused(format!(
+                "startTime = {start} is not a finite number"
+            )));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start) {
+                return Err(Failure::refused(format!(
+                    "stopTime = {stop} must be finite and >= startTime = {start}"
+                )));
+            }
+        }
+        if let Some(tol) = tolerance {
+            self.log.event(&format!(
+                "tolerance {tol} ignored: the model integrates with a fixed step (parameter solver.h_max where it has one)"
+            ));
+        }
+        self.core.start_time = start;
+        self.core.time = start;
+        self.core.last_successful_time = start;
+        self.core.stop_time = stop;
+        self.core.outputs_stale = true;
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Outcome {
+        self.core.state = State::InitializationMode;
+        self.core.outputs_stale = true;
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: validates the parameters and computes the initial state.
+    /// Invalid parameters are refused and the instance stays in initialization mode, so the
+    /// host can correct them and call again.
+    pub fn exit_initialization_mode(&mut self) -> Outcome {
+        let core = &mut self.core;
+        validate(&core.model)
+            .map_err(|errors| Failure::refused(format!("invalid parameters: {}", join(&errors))))?;
+        core.model
+            .initialize(core.start_time, &self.log)
+            .map_err(|e| Failure::refused(format!("initialization failed: {e}")))?;
+        core.outputs_stale = false;
+        core.state = State::StepComplete;
+        core.time = core.start_time;
+        core.last_successful_time = core.start_time;
+        self.log.event(&format!("initialized at t = {}", core.start_time));
+        Ok(())
+    }
+
+    /// fmi2DoStep.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        let core = &mut self.core;
+        if !t.is_finite() {
+            return Err(Failure::refused(format!(
+                "currentCommunicationPoint = {t} is not a finite number"
+            )));
+        }
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(Failure::refused(format!(
+                "communicationStepSize = {h} is invalid: must be a finite number > 0"
+            )));
+        }
+        if (t - core.time).abs() > time_tolerance(core.time) {
+            return Err(Failure::refused(format!(
+                "currentCommunicationPoint = {t} does not match the FMU's time {}",
+                core.time
+            )));
+        }
+        if let Some(stop) = core.stop_time {
+            if t + h > stop + time_tolerance(stop) {
+                return Err(Failure::refused(format!(
+                    "a step to t = {} goes past stopTime = {stop}",
+                    t + h
+                )));
+            }
+        }
+        match core.model.do_step(t, h, &self.log) {
+            Ok(()) => {
+                core.time = t + h;
+                core.last_successful_time = core.time;
+                Ok(())
+            }
+            Err(StepFailure::Discard { reached, message }) => {
+                core.state = State::StepFailed;
+                core.time = reached;
+                core.last_successful_time = reached;
+                Err(Failure {
+                    status: Status::Discard,
+                    message,
+                })
+            }
+            Err(StepFailure::Error { message }) => {
+                core.state = State::Error;
+                Err(Failure {
+                    status: Status::Error,
+                    message,
+                })
+            }
+        }
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Outcome {
+        self.core.state = State::Terminated;
+        Ok(())
+    }
+
+    /// fmi2Reset: back to Instantiated with every variable at its start value.
+    pub fn reset(&mut self) -> Outcome {
+        self.core = Core::fresh();
+        Ok(())
+    }
+
+    /// fmi2SetDebugLogging. Unknown category names are refused and nothing changes.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
+        let mut mask = 0u32;
+        for name in categories {
+            let i = crate::logging::CATEGORIES
+                .iter()
+                .position(|c| c.0 == *name)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown log category \"{name}\" (known: {})",
+                        crate::logging::CATEGORIES.map(|c| c.0).join(", ")
+                    )
+                })?;
+            mask |= 1 << i;
+        }
+        self.log.logging_on = on;
+        if categories.is_empty() {
+            self.log.enabled = crate::logging::ALL_CATEGORIES;
+        } else if on {
+            self.log.enabled |= mask;
+        } else {
+            self.log.enabled &= !mask;
+        }
+        Ok(())
+    }
+
+    /// The current core, to save as an FMU state.
+    pub fn save(&self) -> Core<M> {
+        self.core.clone()
+    }
+
+    /// Restores a saved core.
+    pub fn restore(&mut self, core: &Core<M>) {
+        self.core = core.clone();
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime).
+    pub fn last_successful_time(&self) -> f64 {
+        self.core.last_successful_time
+    }
+}
+
+/// The table's range rules, then the model's own checks.
+fn validate<M: Model>(model: &M) -> Result<(), Vec<crate::model::ParameterError>> {
+    let mut checks = crate::model::Checks::default();
+    checks.rules(M::variables(), model);
+    let mut errors = checks.finish().err().unwrap_or_default();
+    if let Err(more) = model.validate() {
+        errors.extend(more);
+    }
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors)
+    }
+}
+
+fn article(word: &str) -> &'static str {
+    if word.starts_with(['A', 'E', 'I', 'O', 'U']) {
+        "an"
+    } else {
+        "a"
+    }
+}
+
+fn join(errors: &[crate::model::ParameterError]) -> String {
+    errors
+        .iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Copies the host's instance name (hosts may free theirs after fmi2Instantiate).
+pub(crate) fn owned_name(name: &std::ffi::CStr) -> CString {
+    name.to_owned()
+}

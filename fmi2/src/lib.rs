@@ -1,0 +1,296 @@
+//! A generic FMI 2.0 Co-Simulation export layer.
+//!
+//! A model implements [`Model`]: a variable table, parameter checks, initialization and one
+//! `do_step`. This crate does the rest once for every model: the 34 C functions
+//! ([`export_fmu!`]), the state machine of FMI 2.0.4 section 4.2.4 ([`state`]), pointer and
+//! value-reference checks, logging through the host's callback, the panic guard, FMU state
+//! save/restore/serialization, and the modelDescription.xml and documentation generated from
+//! the variable table ([`description`]).
+//!
+//! Nothing here is global and mutable: every instance owns its data, so instances are
+//! independent, also across threads.
+
+pub mod api;
+pub mod description;
+pub mod ffi;
+pub mod instance;
+pub mod logging;
+pub mod model;
+pub mod snapshot;
+pub mod state;
+pub mod units;
+pub mod uri;
+
+pub use ffi::Status;
+pub use instance::{Core, Fmu, Instance};
+pub use logging::Log;
+pub use model::{
+    Checks, EnumType, Kind, Model, ModelInfo, ParameterError, Rule, StepFailure, Table, Variable,
+};
+
+/// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Invoke it once, in the
+/// `cdylib` crate of the FMU, and nowhere else: two sets of exports cannot share a binary.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        static FMU: $crate::Fmu<$model> = $crate::Fmu::new();
+
+        mod fmi2_exports {
+            #![allow(non_snake_case, clippy::missing_safety_doc)]
+            use super::FMU;
+            use ::std::ffi::{c_char, c_int};
+            use $crate::api;
+            use $crate::ffi::{
+                Boolean, CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
+            };
+            type M = $model;
+
+            #[no_mangle]
+            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+                api::get_types_platform()
+            }
+            #[no_mangle]
+            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+                api::get_version()
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetDebugLogging(
+                c: Component,
+                on: Boolean,
+                n: usize,
+                cats: *const FmiString,
+            ) -> Status {
+                unsafe { api::set_debug_logging::<M>(c, on, n, cats) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Instantiate(
+                name: FmiString,
+                fmu_type: c_int,
+                guid: FmiString,
+                resources: FmiString,
+                functions: *const CallbackFunctions,
+                visible: Boolean,
+                logging_on: Boolean,
+            ) -> Component {
+                unsafe {
+                    api::instantiate::<M>(
+                        &FMU, name, fmu_type, guid, resources, functions, visible, logging_on,
+                    )
+                }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
+                unsafe { api::free_instance::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetupExperiment(
+                c: Component,
+                tol_defined: Boolean,
+                tol: f64,
+                start: f64,
+                stop_defined: Boolean,
+                stop: f64,
+            ) -> Status {
+                unsafe { api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
+                unsafe { api::enter_initialization_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
+                unsafe { api::exit_initialization_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
+                unsafe { api::terminate::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
+                unsafe { api::reset::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetReal(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *mut f64,
+            ) -> Status {
+                unsafe { api::get_real::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetInteger(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *mut c_int,
+            ) -> Status {
+                unsafe { api::get_integer::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBoolean(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *mut Boolean,
+            ) -> Status {
+                unsafe { api::get_boolean::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetString(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *mut FmiString,
+            ) -> Status {
+                unsafe { api::get_string::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetReal(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *const f64,
+            ) -> Status {
+                unsafe { api::set_real::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetInteger(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *const c_int,
+            ) -> Status {
+                unsafe { api::set_integer::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetBoolean(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *const Boolean,
+            ) -> Status {
+                unsafe { api::set_boolean::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetString(
+                c: Component,
+                vr: *const ValueReference,
+                n: usize,
+                v: *const FmiString,
+            ) -> Status {
+                unsafe { api::set_string::<M>(c, vr, n, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status {
+                unsafe { api::get_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> Status {
+                unsafe { api::set_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status {
+                unsafe { api::free_fmu_state::<M>(c, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+                c: Component,
+                s: FmuState,
+                size: *mut usize,
+            ) -> Status {
+                unsafe { api::serialized_fmu_state_size::<M>(c, s, size) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SerializeFMUstate(
+                c: Component,
+                s: FmuState,
+                bytes: *mut c_char,
+                size: usize,
+            ) -> Status {
+                unsafe { api::serialize_fmu_state::<M>(c, s, bytes, size) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+                c: Component,
+                bytes: *const c_char,
+                size: usize,
+                s: *mut FmuState,
+            ) -> Status {
+                unsafe { api::deserialize_fmu_state::<M>(c, bytes, size, s) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+                c: Component,
+                _unknowns: *const ValueReference,
+                _n_unknowns: usize,
+                _knowns: *const ValueReference,
+                _n_knowns: usize,
+                _dv_known: *const f64,
+                _dv_unknown: *mut f64,
+            ) -> Status {
+                unsafe { api::get_directional_derivative::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+                c: Component,
+                _vr: *const ValueReference,
+                _n: usize,
+                _order: *const c_int,
+                _value: *const f64,
+            ) -> Status {
+                unsafe { api::set_real_input_derivatives::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+                c: Component,
+                _vr: *const ValueReference,
+                _n: usize,
+                _order: *const c_int,
+                _value: *mut f64,
+            ) -> Status {
+                unsafe { api::get_real_output_derivatives::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: Boolean) -> Status {
+                unsafe { api::do_step::<M>(c, t, h, no_prior) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Status {
+                unsafe { api::cancel_step::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStatus(c: Component, kind: c_int, v: *mut Status) -> Status {
+                unsafe { api::get_status::<M>(c, kind, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, v: *mut f64) -> Status {
+                unsafe { api::get_real_status::<M>(c, kind, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetIntegerStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut c_int,
+            ) -> Status {
+                unsafe { api::get_integer_status::<M>(c, kind, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetBooleanStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut Boolean,
+            ) -> Status {
+                unsafe { api::get_boolean_status::<M>(c, kind, v) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetStringStatus(
+                c: Component,
+                kind: c_int,
+                v: *mut FmiString,
+            ) -> Status {
+                unsafe { api::get_string_status::<M>(c, kind, v) }
+            }
+        }
+    };
+}

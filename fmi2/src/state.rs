@@ -1,0 +1,229 @@
+//! The Co-Simulation state machine of FMI 2.0.4, section 4.2.4, as a table: each function has
+//! the set of states in which it may be called, checked in one place before it does anything.
+
+use serde::{Deserialize, Serialize};
+
+/// The states of an instance (the `StepInProgress` state does not occur: steps are synchronous).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    /// After fmi2Instantiate or fmi2Reset.
+    Instantiated,
+    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
+    InitializationMode,
+    /// After initialization or a successful step.
+    StepComplete,
+    /// A step is running asynchronously (never, here).
+    StepInProgress,
+    /// After a step returned fmi2Discard.
+    StepFailed,
+    /// After fmi2CancelStep (never, here).
+    StepCanceled,
+    /// After fmi2Terminate.
+    Terminated,
+    /// After a call returned fmi2Error from a failed computation.
+    Error,
+    /// After a call returned fmi2Fatal: only fmi2FreeInstance is allowed.
+    Fatal,
+}
+
+impl State {
+    /// Every state, in the order of the standard's table.
+    pub const ALL: [State; 9] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::StepInProgress,
+        State::StepFailed,
+        State::StepCanceled,
+        State::Terminated,
+        State::Error,
+        State::Fatal,
+    ];
+
+    /// The state's name as the standard writes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepInProgress => "StepInProgress",
+            State::StepFailed => "StepFailed",
+            State::StepCanceled => "StepCanceled",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
+    }
+
+    const fn bit(self) -> u16 {
+        1 << self as u16
+    }
+}
+
+/// The instance functions of the API (fmi2GetTypesPlatform, fmi2GetVersion and fmi2Instantiate
+/// take no instance and have no state to check).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(missing_docs)]
+pub enum Function {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFmuState,
+    SetFmuState,
+    FreeFmuState,
+    SerializedFmuStateSize,
+    SerializeFmuState,
+    DeSerializeFmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+const fn mask(states: &[State]) -> u16 {
+    let mut m = 0;
+    let mut i = 0;
+    while i < states.len() {
+        m |= states[i].bit();
+        i += 1;
+    }
+    m
+}
+
+use State::*;
+
+const ANY_BUT_FATAL: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+/// Reset and the FMU-state functions: not while a step runs, not after a fatal error.
+const RESETTABLE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+/// Getters: once initialization has begun; in Error for debugging.
+const READABLE: u16 = mask(&[
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
+/// Setters (inputs, parameters as their variability allows).
+const WRITABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+/// Output derivatives: after initialization.
+const OUTPUT_DERIVATIVES: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+/// The fmi2Get*Status family.
+const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+
+impl Function {
+    /// The name of the C function.
+    pub fn name(self) -> &'static str {
+        match self {
+            Function::SetDebugLogging => "fmi2SetDebugLogging",
+            Function::FreeInstance => "fmi2FreeInstance",
+            Function::SetupExperiment => "fmi2SetupExperiment",
+            Function::EnterInitializationMode => "fmi2EnterInitializationMode",
+            Function::ExitInitializationMode => "fmi2ExitInitializationMode",
+            Function::Terminate => "fmi2Terminate",
+            Function::Reset => "fmi2Reset",
+            Function::GetReal => "fmi2GetReal",
+            Function::GetInteger => "fmi2GetInteger",
+            Function::GetBoolean => "fmi2GetBoolean",
+            Function::GetString => "fmi2GetString",
+            Function::SetReal => "fmi2SetReal",
+            Function::SetInteger => "fmi2SetInteger",
+            Function::SetBoolean => "fmi2SetBoolean",
+            Function::SetString => "fmi2SetString",
+            Function::GetFmuState => "fmi2GetFMUstate",
+            Function::SetFmuState => "fmi2SetFMUstate",
+            Function::FreeFmuState => "fmi2FreeFMUstate",
+            Function::SerializedFmuStateSize => "fmi2SerializedFMUstateSize",
+            Function::SerializeFmuState => "fmi2SerializeFMUstate",
+            Function::DeSerializeFmuState => "fmi2DeSerializeFMUstate",
+            Function::GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
+            Function::SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
+            Function::GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
+            Function::DoStep => "fmi2DoStep",
+            Function::CancelStep => "fmi2CancelStep",
+            Function::GetStatus => "fmi2GetStatus",
+            Function::GetRealStatus => "fmi2GetRealStatus",
+            Function::GetIntegerStatus => "fmi2GetIntegerStatus",
+            Function::GetBooleanStatus => "fmi2GetBooleanStatus",
+            Function::GetStringStatus => "fmi2GetStringStatus",
+        }
+    }
+
+    /// The states in which the function may be called.
+    const fn allowed(self) -> u16 {
+        match self {
+            Function::SetDebugLogging => ANY_BUT_FATAL,
+            // Freeing must always be possible, or a host could not release a fatally failed
+            // instance.
+            Function::FreeInstance => u16::MAX,
+            Function::SetupExperiment | Function::EnterInitializationMode => mask(&[Instantiated]),
+            Function::ExitInitializationMode => mask(&[InitializationMode]),
+            Function::Terminate => mask(&[StepComplete, StepFailed]),
+            Function::Reset
+            | Function::GetFmuState
+            | Function::SetFmuState
+            | Function::FreeFmuState
+            | Function::SerializedFmuStateSize
+            | Function::SerializeFmuState
+            | Function::DeSerializeFmuState => RESETTABLE,
+            Function::GetReal
+            | Function::GetInteger
+            | Function::GetBoolean
+            | Function::GetString
+            | Function::GetDirectionalDerivative => READABLE,
+            Function::SetReal
+            | Function::SetInteger
+            | Function::SetBoolean
+            | Function::SetString
+            | Function::SetRealInputDerivatives => WRITABLE,
+            Function::GetRealOutputDerivatives => OUTPUT_DERIVATIVES,
+            Function::DoStep => mask(&[StepComplete]),
+            Function::CancelStep => mask(&[StepInProgress]),
+            Function::GetStatus
+            | Function::GetRealStatus
+            | Function::GetIntegerStatus
+            | Function::GetBooleanStatus
+            | Function::GetStringStatus => STATUS,
+        }
+    }
+
+    /// Whether the function may be called in `state`.
+    pub fn allowed_in(self, state: State) -> bool {
+        self.allowed() & state.bit() != 0
+    }
+}

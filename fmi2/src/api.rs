@@ -101,7 +101,7 @@ unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Outcome<&'a [T]> {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(Failure::refused(format!("{what} is NULL but nvr = {n}")));
+        return Err(Failure::refused(format!("{what} is NULL but its length is {n}")));
     }
     if !p.is_aligned() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(Failure::refused(format!(
@@ -118,7 +118,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Outcome<&'a mut 
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(Failure::refused(format!("{what} is NULL but nvr = {n}")));
+        return Err(Failure::refused(format!("{what} is NULL but its length is {n}")));
     }
     if !p.is_aligned() || n > isize::MAX as usize / std::mem::size_of::<T>().max(1) {
         return Err(Failure::refused(format!(

@@ -27,11 +27,15 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
     let outputs: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Output)
         .collect();
-    let knowns = |with_inputs: bool| -> Vec<u32> {
+    // The knowns an output depends on in initialization mode, in index order.
+    let knowns = |deps: InitialDependencies| -> Vec<u32> {
         (0..vars.len())
-            .filter(|&i| match vars[i].causality {
-                Causality::Parameter => true,
-                Causality::Input => with_inputs,
+            .filter(|&i| match (vars[i].causality, deps) {
+                (Causality::Parameter, _) => true,
+                (Causality::Input, InitialDependencies::ParametersAndInputs) => true,
+                (Causality::Input, InitialDependencies::ParametersAnd(names)) => {
+                    names.contains(&vars[i].name.as_str())
+                }
                 _ => false,
             })
             .map(index)
@@ -55,9 +59,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
                 .iter()
                 .map(|&i| md::Unknown {
                     index: index(i),
-                    dependencies: Some(knowns(
-                        vars[i].initial_dependencies == InitialDependencies::ParametersAndInputs,
-                    )),
+                    dependencies: Some(knowns(vars[i].initial_dependencies)),
                 })
                 .collect(),
         }),

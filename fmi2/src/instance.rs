@@ -87,6 +87,9 @@ pub struct Core<M> {
     pub(crate) last_successful_time: f64,
     /// In initialization mode: inputs or parameters changed since the outputs were computed.
     pub(crate) outputs_stale: bool,
+    /// In initialization mode: the last computation of the initial outputs succeeded, so
+    /// fmi2ExitInitializationMode need not repeat it (nor its log messages).
+    pub(crate) outputs_ready: bool,
     pub(crate) model: M,
 }
 
@@ -126,6 +129,7 @@ impl<M: Model> Core<M> {
             stop_time: None,
             last_successful_time: 0.0,
             outputs_stale: true,
+            outputs_ready: false,
             model,
         }
     }
@@ -231,7 +235,7 @@ impl<M: Model> Instance<M> {
         let v = vars.get(vr as usize).ok_or_else(|| {
             format!(
                 "unknown value reference {vr} (this FMU has value references 0 to {})",
-                vars.len() - 1
+                vars.len().saturating_sub(1)
             )
         })?;
         let matches = match v.kind {
@@ -281,6 +285,7 @@ impl<M: Model> Instance<M> {
             Ok(()) => core.model.initialize(core.start_time, &self.log),
             Err(errors) => Err(join(&errors)),
         };
+        core.outputs_ready = result.is_ok();
         if let Err(e) = result {
             self.log.warning(&format!(
                 "initial outputs not computed, they keep their previous values: {e}"
@@ -377,6 +382,10 @@ impl<M: Model> Instance<M> {
         wanted: &str,
         get: impl Fn(&Variable<M>, &M) -> T,
     ) -> Outcome {
+        // Check every reference before computing anything, so a refused call changes nothing.
+        for &vr in vrs {
+            self.variable(vr, wanted)?;
+        }
         self.refresh_initial_outputs();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             let v = self.variable(vr, wanted)?;
@@ -425,7 +434,7 @@ impl<M: Model> Instance<M> {
         }
         if let Some(tol) = tolerance {
             self.log.event(&format!(
-                "tolerance {tol} ignored: the model integrates with a fixed step (parameter solver.h_max where it has one)"
+                "tolerance {tol} ignored: the model computes with fixed steps, not to a tolerance"
             ));
         }
         self.core.start_time = start;
@@ -450,10 +459,13 @@ impl<M: Model> Instance<M> {
         let core = &mut self.core;
         validate(&core.model)
             .map_err(|errors| Failure::refused(format!("invalid parameters: {}", join(&errors))))?;
-        core.model
-            .initialize(core.start_time, &self.log)
-            .map_err(|e| Failure::refused(format!("initialization failed: {e}")))?;
+        if core.outputs_stale || !core.outputs_ready {
+            core.model
+                .initialize(core.start_time, &self.log)
+                .map_err(|e| Failure::refused(format!("initialization failed: {e}")))?;
+        }
         core.outputs_stale = false;
+        core.outputs_ready = false;
         core.state = State::StepComplete;
         core.time = core.start_time;
         core.last_successful_time = core.start_time;
@@ -540,13 +552,15 @@ impl<M: Model> Instance<M> {
                 })?;
             mask |= 1 << i;
         }
+        // FMI 2.0.4, 2.1.5: loggingOn = false switches debug logging off; loggingOn = true
+        // with categories outputs "only debug messages according to the categories argument".
         self.log.logging_on = on;
-        if categories.is_empty() {
-            self.log.enabled = crate::logging::ALL_CATEGORIES;
-        } else if on {
-            self.log.enabled |= mask;
-        } else {
-            self.log.enabled &= !mask;
+        if on {
+            self.log.enabled = if categories.is_empty() {
+                crate::logging::ALL_CATEGORIES
+            } else {
+                mask
+            };
         }
         Ok(())
     }

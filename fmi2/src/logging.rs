@@ -110,10 +110,11 @@ impl Log {
         &self.instance_name
     }
 
-    /// Whether a message of `category` reaches the host. Errors and fatal errors always do, so a
-    /// refused call is never silent; the rest only with debug logging on and the category enabled.
+    /// Whether a message of `category` reaches the host. Discards, errors and fatal errors always
+    /// do, so a refused call or a failed step is never silent; the rest only with debug logging on
+    /// and the category enabled.
     pub fn is_enabled(&self, category: Category) -> bool {
-        matches!(category, Category::Error | Category::Fatal)
+        matches!(category, Category::Discard | Category::Error | Category::Fatal)
             || (self.logging_on && self.enabled & (1 << category as u32) != 0)
     }
 

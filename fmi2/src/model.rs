@@ -108,6 +108,8 @@ pub enum InitialDependencies {
     Parameters,
     /// On the parameters and on every input.
     ParametersAndInputs,
+    /// On the parameters and on the inputs with these names.
+    ParametersAnd(&'static [&'static str]),
 }
 
 /// One entry of a model's variable table.
@@ -407,7 +409,10 @@ impl<M> Table<M> {
     pub fn tunable(&mut self, count: usize) -> &mut Self {
         let n = self.vars.len();
         for v in &mut self.vars[n.saturating_sub(count)..] {
-            v.variability = Variability::Tunable;
+            // Only parameters have a tunable variability in FMI 2.0.
+            if v.causality == Causality::Parameter {
+                v.variability = Variability::Tunable;
+            }
         }
         self
     }
@@ -436,6 +441,16 @@ impl<M> Table<M> {
         let n = self.vars.len();
         for v in &mut self.vars[n.saturating_sub(count)..] {
             v.initial_dependencies = InitialDependencies::ParametersAndInputs;
+        }
+        self
+    }
+
+    /// Marks the outputs added last (`count` of them) as depending on the named inputs during
+    /// initialization.
+    pub fn depending_on(&mut self, count: usize, inputs: &'static [&'static str]) -> &mut Self {
+        let n = self.vars.len();
+        for v in &mut self.vars[n.saturating_sub(count)..] {
+            v.initial_dependencies = InitialDependencies::ParametersAnd(inputs);
         }
         self
     }

@@ -1,0 +1,192 @@
+//! The state machine of FMI 2.0.4 section 4.2.4 (Co-Simulation), checked call by call: every
+//! instance function in every state an instance can reach.
+
+// Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
+// #[test] functions, not in the helpers of an integration test).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use common::*;
+use fmi2::state::{Function, State};
+use fmi2::Status;
+
+/// The standard's table, one row per function, one column per state in the order
+/// Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled,
+/// Terminated, Error, Fatal. `x`: the call is allowed.
+const TABLE: [(Function, &str); 30] = [
+    (Function::SetDebugLogging, "x x x x x x x x ."),
+    (Function::SetupExperiment, "x . . . . . . . ."),
+    (Function::EnterInitializationMode, "x . . . . . . . ."),
+    (Function::ExitInitializationMode, ". x . . . . . . ."),
+    (Function::Terminate, ". . x . x . . . ."),
+    (Function::Reset, "x x x . x x x x ."),
+    (Function::GetReal, ". x x . x x x x ."),
+    (Function::GetInteger, ". x x . x x x x ."),
+    (Function::GetBoolean, ". x x . x x x x ."),
+    (Function::GetString, ". x x . x x x x ."),
+    (Function::SetReal, "x x x . . . . . ."),
+    (Function::SetInteger, "x x x . . . . . ."),
+    (Function::SetBoolean, "x x x . . . . . ."),
+    (Function::SetString, "x x x . . . . . ."),
+    (Function::GetFmuState, "x x x . x x x x ."),
+    (Function::SetFmuState, "x x x . x x x x ."),
+    (Function::FreeFmuState, "x x x . x x x x ."),
+    (Function::SerializedFmuStateSize, "x x x . x x x x ."),
+    (Function::SerializeFmuState, "x x x . x x x x ."),
+    (Function::DeSerializeFmuState, "x x x . x x x x ."),
+    (Function::GetDirectionalDerivative, ". x x . x x x x ."),
+    (Function::SetRealInputDerivatives, "x x x . . . . . ."),
+    (Function::GetRealOutputDerivatives, ". . x . x x x x ."),
+    (Function::DoStep, ". . x . . . . . ."),
+    (Function::CancelStep, ". . . x . . . . ."),
+    (Function::GetStatus, ". . x x x . x . ."),
+    (Function::GetRealStatus, ". . x x x . x . ."),
+    (Function::GetIntegerStatus, ". . x x x . x . ."),
+    (Function::GetBooleanStatus, ". . x x x . x . ."),
+    (Function::GetStringStatus, ". . x x x . x . ."),
+];
+
+const COLUMNS: [State; 9] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepInProgress,
+    State::StepFailed,
+    State::StepCanceled,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+fn allowed(f: Function, s: State) -> bool {
+    let (_, row) = TABLE.iter().find(|(g, _)| *g == f).expect("function in table");
+    let marks: Vec<char> = row.chars().filter(|c| !c.is_whitespace()).collect();
+    assert_eq!(marks.len(), COLUMNS.len(), "row of {}", f.name());
+    let i = COLUMNS.iter().position(|&c| c == s).expect("state in table");
+    marks[i] == 'x'
+}
+
+#[test]
+fn the_table_has_every_instance_function_once() {
+    for f in INSTANCE_FUNCTIONS {
+        assert_eq!(TABLE.iter().filter(|(g, _)| *g == f).count(), 1, "{}", f.name());
+    }
+}
+
+/// The layer's table agrees with the standard's, also for the two states that no instance of
+/// the layer can reach (no asynchronous steps).
+#[test]
+fn layer_table_matches_the_standard() {
+    for f in INSTANCE_FUNCTIONS {
+        for s in COLUMNS {
+            assert_eq!(
+                f.allowed_in(s),
+                allowed(f, s),
+                "{} in state {}",
+                f.name(),
+                s.name()
+            );
+        }
+    }
+    // fmi2FreeInstance must always work, or a fatally failed instance could not be released.
+    for s in COLUMNS {
+        assert!(
+            Function::FreeInstance.allowed_in(s),
+            "fmi2FreeInstance in {}",
+            s.name()
+        );
+    }
+}
+
+#[test]
+fn every_function_in_every_reachable_state() {
+    let mut cases = 0;
+    let mut refused = 0;
+    for state in REACHABLE {
+        for f in INSTANCE_FUNCTIONS {
+            cases += 1;
+            let inst = Inst::<PointMass>::new();
+            let mut ctx = context(&inst);
+            ctx.time = drive(&inst, state);
+            let before = inst.fingerprint();
+            inst.take();
+
+            let result = call_valid(&inst, f, &mut ctx);
+            let records = inst.take();
+            let what = format!("{} in state {}", f.name(), state.name());
+
+            if allowed(f, state) {
+                assert!(
+                    !records
+                        .iter()
+                        .any(|r| r.message.contains("illegal call sequence")),
+                    "{what}: refused for its call sequence: {records:?}"
+                );
+                if succeeds_when_allowed(f) {
+                    assert_eq!(result.status, Status::Ok, "{what}: {records:?}");
+                    assert_ne!(result.wrote, Some(false), "{what}: output not written");
+                } else {
+                    assert_eq!(result.status, Status::Error, "{what}");
+                    let prefix = format!("{}: ", f.name());
+                    assert!(
+                        records
+                            .iter()
+                            .any(|r| r.status == Status::Error && r.message.starts_with(&prefix)),
+                        "{what}: no reason logged: {records:?}"
+                    );
+                }
+            } else {
+                refused += 1;
+                assert_eq!(result.status, Status::Error, "{what}");
+                let expected = Record {
+                    instance: NAME.into(),
+                    status: Status::Error,
+                    category: "logStatusError".into(),
+                    message: format!("{}: illegal call sequence in state {}", f.name(), state.name()),
+                };
+                assert_eq!(records, vec![expected], "{what}");
+                assert_ne!(result.wrote, Some(true), "{what}: wrote its output");
+                assert_eq!(inst.state(), state, "{what}");
+                assert!(inst.fingerprint() == before, "{what}: the instance changed");
+            }
+            release(&inst, &mut ctx);
+        }
+    }
+    println!(
+        "call sequence: {cases} (function, state) cases, {refused} refused, {} allowed",
+        cases - refused
+    );
+    assert_eq!(cases, INSTANCE_FUNCTIONS.len() * REACHABLE.len());
+}
+
+/// After fmi2Fatal, fmi2FreeInstance still releases the instance (and other instances are
+/// untouched: see the panic tests).
+#[test]
+fn free_instance_works_in_every_reachable_state() {
+    for state in REACHABLE {
+        let inst = Inst::<PointMass>::new();
+        drive(&inst, state);
+        drop(inst);
+    }
+}
+
+/// fmi2Instantiate needs no instance: it works while other instances are in every state.
+#[test]
+fn instantiate_is_independent_of_other_instances_states() {
+    let others: Vec<_> = REACHABLE
+        .iter()
+        .map(|&s| {
+            let inst = Inst::<PointMass>::new();
+            drive(&inst, s);
+            inst
+        })
+        .collect();
+    let fresh = Inst::<PointMass>::new();
+    assert_eq!(fresh.state(), State::Instantiated);
+    fresh.init(0.0, None);
+    assert_eq!(fresh.step(0.0, 0.1), Status::Ok);
+    for (inst, &s) in others.iter().zip(REACHABLE.iter()) {
+        assert_eq!(inst.state(), s);
+    }
+}

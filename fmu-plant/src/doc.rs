@@ -39,7 +39,10 @@ effect at the output time.</p>
 <ul>
 <li>Fixed-step RK4 over the ten states (q, q', a), with steps of at most <code>solver.h_max</code>.
 Every step is divided at the time events (each disturbance sample boundary, the mass step) and lands
-exactly on t + h, so the result does not depend on where the communication points are.</li>
+exactly on t + h, so the result does not depend on where the communication points are: to
+rounding when they lie on the internal grid (for example any multiple of <code>solver.h_max</code>),
+and to about 1e-6 relative otherwise, because the force law switches branch at a_x = 0 (a kink that a
+fixed-step integrator does not locate).</li>
 <li>Inputs are held over a communication step; <code>grasp</code> is sampled at its start.</li>
 <li>Outputs change only in fmi2DoStep: after fmi2DoStep(t, h) they are the values at t + h, and no
 output has direct feedthrough (<code>dependencies=""</code>).</li>

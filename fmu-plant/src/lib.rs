@@ -5,7 +5,10 @@
 //! acceleration (a continuous state), the load mass steps at `load.t_mass`, and seeded Gaussian
 //! disturbance torques are held over `noise.period`. A fixed-step RK4 integrates the ten states
 //! (four angles, four rates, two filtered accelerations) with steps of at most `solver.h_max`,
-//! broken at every time event so that results do not depend on the communication points.
+//! broken at every time event so that results do not depend on the communication points: to
+//! rounding when the communication points lie on the internal grid, and to about 1e-6 relative
+//! otherwise (the force law of Eqs. (13)-(16) has a kink at a_x = 0, which a fixed-step integrator
+//! does not locate, so moving the grid moves the error there).
 
 use std::sync::LazyLock;
 
@@ -247,6 +250,8 @@ fn variables() -> Vec<Variable<Plant>> {
             Some(&N),
             |m, _| m.out.fs_y,
         )
+        // Closing the grasp in initialization mode puts the load at the tips and loads it.
+        .depending_on(8, &["grasp"])
         .real_outputs(
             "w",
             4,
@@ -254,7 +259,7 @@ fn variables() -> Vec<Variable<Plant>> {
             Some(&N_M),
             |m, i| m.out.w[i],
         )
-        .depending_on_inputs(4);
+        .depending_on(4, &["w_ext[1]", "w_ext[2]", "w_ext[3]", "w_ext[4]"]);
     t.real_parameters(
         "m",
         link("Mass"),

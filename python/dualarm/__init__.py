@@ -1,0 +1,1 @@
+"""Co-simulation of the DualArmPlant and DualArmController FMUs through fmpy."""

@@ -1,0 +1,164 @@
+"""Figures in the manner of the paper's Figs. 5-11, from the recorded runs."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+JOINTS = range(1, 5)
+COLORS = {"PID": "tab:blue", "SMC_sign": "tab:orange", "SMC": "tab:green"}
+BASES = ((0.5, 0.0), (-0.5, 0.0))  # the plant defaults: d2 = 1 m
+LENGTHS = (1.0, 1.0)
+
+
+def _tips(theta1, theta2, base):
+    x = base[0] + LENGTHS[0] * np.cos(theta1) + LENGTHS[1] * np.cos(theta1 + theta2)
+    y = base[1] + LENGTHS[0] * np.sin(theta1) + LENGTHS[1] * np.sin(theta1 + theta2)
+    return x, y
+
+
+def _save(fig, folder, name):
+    path = os.path.join(folder, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def fig5_disturbances(r, folder):
+    fig, axes = plt.subplots(5, 1, figsize=(8, 9), sharex=True)
+    for j, ax in zip(JOINTS, axes):
+        ax.plot(r.time, r[f"w[{j}]"], lw=0.4)
+        ax.set_ylabel(f"w{j} [N m]")
+    axes[4].plot(r.time, r["load.m"])
+    axes[4].set_ylabel("m(t) [kg]")
+    axes[4].set_xlabel("t [s]")
+    fig.suptitle("Disturbance torques and load mass (Fig. 5)")
+    return _save(fig, folder, "fig5_disturbances_mass.png")
+
+
+def fig6_motion(r, folder):
+    fig, ax = plt.subplots(figsize=(7, 5))
+    approach = r.time < 2.0
+    for tip, style in (("tip1", "-"), ("tip2", "-")):
+        ax.plot(r[f"{tip}.x"][approach], r[f"{tip}.y"][approach], ":", color="gray")
+        ax.plot(r[f"{tip}.x"][~approach], r[f"{tip}.y"][~approach], style, color="k")
+    ax.plot(r["load_ref.x"], r["load_ref.y"], "--", color="tab:red", label="load reference")
+    ax.plot(r["load.x"][~approach], r["load.y"][~approach], color="tab:green", label="load centre")
+    for t in (0.0, 1.0, 2.0, 3.0, 5.0):
+        k = int(np.searchsorted(r.time, t))
+        k = min(k, len(r.time) - 1)
+        for arm, base in enumerate(BASES):
+            q1, q2 = r[f"theta[{2 * arm + 1}]"][k], r[f"theta[{2 * arm + 2}]"][k]
+            ex, ey = base[0] + LENGTHS[0] * np.cos(q1), base[1] + LENGTHS[0] * np.sin(q1)
+            tx, ty = _tips(q1, q2, base)
+            ax.plot([base[0], ex, tx], [base[1], ey, ty], "o-", color="tab:blue", alpha=0.3 + 0.14 * t, lw=2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.legend(loc="lower center")
+    ax.set_title("Motion of the arms: approach dotted, transport solid (Fig. 6, SMC)")
+    return _save(fig, folder, "fig6_motion.png")
+
+
+def fig7_angles(results, folder):
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
+    for j, ax in zip(JOINTS, axes.flat):
+        ref = results["SMC"]
+        ax.plot(ref.time, np.degrees(ref[f"theta_ref[{j}]"]), "k--", lw=1, label="reference")
+        for name in ("PID", "SMC"):
+            ax.plot(results[name].time, np.degrees(results[name][f"theta[{j}]"]), color=COLORS[name], lw=0.8, label=name)
+        ax.set_ylabel(f"theta{j} [deg]")
+    axes[1, 0].set_xlabel("t [s]")
+    axes[1, 1].set_xlabel("t [s]")
+    axes[0, 0].legend()
+    fig.suptitle("Reference and actual joint angles (Fig. 7)")
+    return _save(fig, folder, "fig7_angles.png")
+
+
+def fig8_joint_errors(results, folder):
+    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    for j, ax in zip(JOINTS, axes):
+        for name in ("PID", "SMC_sign", "SMC"):
+            ax.plot(results[name].time, np.degrees(results[name][f"e[{j}]"]), color=COLORS[name], lw=0.6, label=name)
+        ax.set_ylabel(f"e{j} [deg]")
+    axes[0].legend(ncol=3)
+    axes[3].set_xlabel("t [s]")
+    fig.suptitle("Tracking errors of the joint angles (Fig. 8)")
+    return _save(fig, folder, "fig8_joint_errors.png")
+
+
+def fig9_tip_errors(results, folder):
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for arm, ax in enumerate(axes):
+        for name in ("PID", "SMC_sign", "SMC"):
+            r = results[name]
+            q1r, q2r = r[f"theta_ref[{2 * arm + 1}]"], r[f"theta_ref[{2 * arm + 2}]"]
+            xr, yr = _tips(q1r, q2r, BASES[arm])
+            err = np.hypot(r[f"tip{arm + 1}.x"] - xr, r[f"tip{arm + 1}.y"] - yr)
+            ax.plot(r.time, 1e3 * err, color=COLORS[name], lw=0.6, label=name)
+        ax.set_ylabel(f"|tip {arm + 1} error| [mm]")
+    axes[0].legend(ncol=3)
+    axes[1].set_xlabel("t [s]")
+    fig.suptitle("Tracking errors of the arm tips (Fig. 9)")
+    return _save(fig, folder, "fig9_tip_errors.png")
+
+
+def fig10_forces(results, folder):
+    fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    for force, ax in zip(("F1", "F2"), axes):
+        for name in ("PID", "SMC_sign", "SMC"):
+            ax.plot(results[name].time, results[name][force], color=COLORS[name], lw=0.6, label=name)
+        ax.set_ylabel(f"{force} [N]")
+    axes[0].legend(ncol=3)
+    axes[1].set_xlabel("t [s]")
+    fig.suptitle("Interaction forces (Fig. 10)")
+    return _save(fig, folder, "fig10_forces.png")
+
+
+def fig11_torques(results, folder):
+    fig, axes = plt.subplots(4, 3, figsize=(13, 9), sharex=True, sharey="row")
+    for col, name in enumerate(("PID", "SMC_sign", "SMC")):
+        for j in JOINTS:
+            ax = axes[j - 1, col]
+            ax.plot(results[name].time, results[name][f"u[{j}]"], color=COLORS[name], lw=0.4)
+            if col == 0:
+                ax.set_ylabel(f"u{j} [N m]")
+        axes[0, col].set_title(name)
+        axes[3, col].set_xlabel("t [s]")
+    fig.suptitle("Applied joint torques: SMC_sign chatters, SMC does not (Fig. 11)")
+    return _save(fig, folder, "fig11_torques.png")
+
+
+def fig11_zoom(results, folder):
+    """A close-up of the torques, where chattering is visible sample by sample."""
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for name in ("PID", "SMC_sign", "SMC"):
+        r = results[name]
+        window = (r.time >= 3.0) & (r.time <= 3.05)
+        ax.plot(r.time[window], r["u[1]"][window], color=COLORS[name], lw=0.8, label=name)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("u1 [N m]")
+    ax.legend()
+    ax.set_title("Joint 1 torque, 3.00-3.05 s")
+    return _save(fig, folder, "fig11_torques_zoom.png")
+
+
+def all_figures(results: dict, folder: str) -> list:
+    os.makedirs(folder, exist_ok=True)
+    smc = results["SMC"]
+    return [
+        fig5_disturbances(smc, folder),
+        fig6_motion(smc, folder),
+        fig7_angles(results, folder),
+        fig8_joint_errors(results, folder),
+        fig9_tip_errors(results, folder),
+        fig10_forces(results, folder),
+        fig11_torques(results, folder),
+        fig11_zoom(results, folder),
+    ]

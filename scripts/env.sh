@@ -1,0 +1,33 @@
+# Shared set-up for the project's scripts: sourced, not run.
+# Creates the Python virtual environment in .venv (once) and installs requirements.txt into it.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="${DUALARM_VENV:-$ROOT/.venv}"
+PY="$VENV/bin/python"
+export DUALARM_FMU_DIR="${DUALARM_FMU_DIR:-${CARGO_TARGET_DIR:-$ROOT/target}/fmu}"
+export PYTHONPATH="$ROOT/python${PYTHONPATH:+:$PYTHONPATH}"
+
+step() { printf '\n==> %s\n' "$*"; }
+
+setup_python() {
+    if [ ! -x "$PY" ]; then
+        step "creating the Python environment in $VENV"
+        python3 -m venv "$VENV"
+    fi
+    # Reinstall only when requirements.txt changed since the last install.
+    local stamp="$VENV/.requirements.sha256"
+    local want
+    want="$(sha256sum "$ROOT/requirements.txt" | cut -d' ' -f1)"
+    if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+        step "installing Python packages (requirements.txt)"
+        "$PY" -m pip install --quiet --upgrade pip
+        "$PY" -m pip install --quiet -r "$ROOT/requirements.txt"
+        echo "$want" > "$stamp"
+    fi
+}
+
+build_fmus() {
+    step "building the FMUs (cargo run --release -p packaging)"
+    (cd "$ROOT" && cargo run --release --quiet -p packaging)
+}

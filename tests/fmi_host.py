@@ -1,0 +1,252 @@
+"""Small FMI 2.0 Co-Simulation host helpers on top of fmpy's FMU2Slave.
+
+Kept free of pytest so that they can be used from scripts too.
+"""
+
+from __future__ import annotations
+
+import itertools
+import threading
+from ctypes import byref
+from dataclasses import dataclass
+from typing import Callable, Iterable, Mapping, Sequence, Union
+
+import numpy as np
+from fmpy import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+    fmi2StepFinishedTYPE,
+)
+from fmpy.logging import addLoggerProxy
+from fmpy.model_description import ModelDescription, ModelVariable
+
+# --------------------------------------------------------------------------------------------
+# Logging
+#
+# fmpy's native logger proxy (which formats the FMU's printf-style message with vsnprintf)
+# forwards to a single process-wide Python callback: the one of the most recent addLoggerProxy
+# call. So one recording callback serves every instance and tells them apart by the
+# componentEnvironment each was instantiated with, which the FMU must hand back (FMI 2.0,
+# 2.1.5). simulate_fmu must therefore never be given `logger=`: that would redirect the proxy.
+
+
+@dataclass(frozen=True)
+class LogRecord:
+    instance: str
+    status: int
+    category: str
+    text: str
+
+
+_records: dict[int, list[LogRecord]] = {}
+_records_lock = threading.Lock()
+_environments = itertools.count(1)
+# Messages that arrive with an environment no recorder registered (e.g. fmpy's default
+# callbacks, whose componentEnvironment is NULL, used by simulate_fmu).
+STRAY: list[LogRecord] = []
+
+
+def _record(env, instance_name, status, category, message):
+    rec = LogRecord(
+        instance=(instance_name or b"").decode("utf-8", "replace"),
+        status=int(status),
+        category=(category or b"").decode("utf-8", "replace"),
+        text=(message or b"").decode("utf-8", "replace"),
+    )
+    with _records_lock:
+        _records.get(env or 0, STRAY).append(rec)
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_record)
+_ALLOCATE = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FREE = fmi2CallbackFreeMemoryTYPE(free)
+
+
+def recording_callbacks() -> tuple[fmi2CallbackFunctions, list[LogRecord]]:
+    """Callbacks whose logger appends to a fresh list, returned with it."""
+    env = next(_environments)
+    messages: list[LogRecord] = []
+    with _records_lock:
+        _records[env] = messages
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = _LOGGER
+    callbacks.allocateMemory = _ALLOCATE
+    callbacks.freeMemory = _FREE
+    callbacks.stepFinished = fmi2StepFinishedTYPE()
+    callbacks.componentEnvironment = env
+    addLoggerProxy(byref(callbacks))
+    return callbacks, messages
+
+
+def texts(slave) -> list[str]:
+    """The text of every message `slave` (an instance from the make_plant fixture) logged."""
+    return [m.text for m in slave.messages]
+
+
+def forget_callbacks(callbacks: fmi2CallbackFunctions) -> None:
+    with _records_lock:
+        _records.pop(callbacks.componentEnvironment, None)
+
+
+# --------------------------------------------------------------------------------------------
+# Variables
+
+
+def variables(md: ModelDescription) -> dict[str, ModelVariable]:
+    return {v.name: v for v in md.modelVariables}
+
+
+def vr(md: ModelDescription, *names: str) -> list[int]:
+    """Value references of `names`, in order; KeyError names the missing variable."""
+    by_name = variables(md)
+    missing = [n for n in names if n not in by_name]
+    if missing:
+        raise KeyError(f"no variable named {missing} in {md.modelName}")
+    return [by_name[n].valueReference for n in names]
+
+
+def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, object]) -> None:
+    """Sets variables of any type by name, one typed call per type."""
+    by_name = variables(md)
+    groups: dict[str, tuple[list[int], list]] = {}
+    for name, value in values.items():
+        v = by_name[name]
+        refs, vals = groups.setdefault(v.type, ([], []))
+        refs.append(v.valueReference)
+        vals.append(value)
+    for type_, (refs, vals) in groups.items():
+        if type_ == "Real":
+            slave.setReal(refs, [float(x) for x in vals])
+        elif type_ == "Integer":
+            slave.setInteger(refs, [int(x) for x in vals])
+        elif type_ == "Boolean":
+            slave.setBoolean(refs, [bool(x) for x in vals])
+        else:
+            raise TypeError(f"cannot set {type_} variables")
+
+
+# --------------------------------------------------------------------------------------------
+# Running the plant
+
+ARMS = [f"theta[{i}]" for i in range(1, 5)] + [f"omega[{i}]" for i in range(1, 5)]
+TIPS = ["tip1.x", "tip1.y", "tip2.x", "tip2.y"]
+LOAD = ["load.x", "load.y", "load.ax", "load.ay", "load.m", "F1", "F2", "Fs_y"]
+NOISE = [f"w[{i}]" for i in range(1, 5)]
+ALL_OUTPUTS = ARMS + TIPS + LOAD + NOISE
+
+# An input value: constant, one value per step, or a function of (step index, time).
+InputSignal = Union[float, bool, Sequence, Callable[[int, float], object]]
+
+
+def _input_at(signal: InputSignal, k: int, t: float):
+    if callable(signal):
+        return signal(k, t)
+    if isinstance(signal, (str, bytes)) or not isinstance(signal, Iterable):
+        return signal
+    return signal[k]
+
+
+def initialize(
+    slave: FMU2Slave,
+    md: ModelDescription,
+    *,
+    parameters: Mapping[str, object] | None = None,
+    inputs: Mapping[str, InputSignal] | None = None,
+    start_time: float = 0.0,
+    stop_time: float | None = None,
+) -> None:
+    """From Instantiated to StepComplete with the given parameters and inputs (at step 0)."""
+    values = dict(parameters or {})
+    values.update({n: _input_at(s, 0, start_time) for n, s in (inputs or {}).items()})
+    if values:
+        set_values(slave, md, values)
+    slave.setupExperiment(startTime=start_time, stopTime=stop_time)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+
+
+def step(
+    slave: FMU2Slave,
+    md: ModelDescription,
+    first: int,
+    n_steps: int,
+    *,
+    h: float = 1e-4,
+    start_time: float = 0.0,
+    inputs: Mapping[str, InputSignal] | None = None,
+    outputs: Sequence[str] = ALL_OUTPUTS,
+) -> dict[str, np.ndarray]:
+    """Steps from communication point `first` (time start_time + first h) for `n_steps` steps,
+    the master's way: set inputs, doStep, read outputs. Returns one sample per step (the values
+    at the end of it) for each output, and 'time'."""
+    out_refs = vr(md, *outputs)
+    data = np.empty((n_steps, len(outputs)))
+    times = np.empty(n_steps)
+    for i, k in enumerate(range(first, first + n_steps)):
+        t = start_time + k * h
+        if inputs:
+            set_values(slave, md, {n: _input_at(s, k, t) for n, s in inputs.items()})
+        slave.doStep(t, h)
+        times[i] = start_time + (k + 1) * h
+        data[i] = slave.getReal(out_refs)
+    result = {name: data[:, j] for j, name in enumerate(outputs)}
+    result["time"] = times
+    return result
+
+
+def run_plant(
+    slave: FMU2Slave,
+    md: ModelDescription,
+    n_steps: int,
+    *,
+    h: float = 1e-4,
+    start_time: float = 0.0,
+    parameters: Mapping[str, object] | None = None,
+    inputs: Mapping[str, InputSignal] | None = None,
+    outputs: Sequence[str] = ALL_OUTPUTS,
+) -> dict[str, np.ndarray]:
+    """Initializes an Instantiated `slave` and runs it for `n_steps` communication steps of `h`.
+    Returns arrays of n_steps + 1 samples (the initial values first) per output, and 'time'."""
+    initialize(slave, md, parameters=parameters, inputs=inputs, start_time=start_time)
+    initial = slave.getReal(vr(md, *outputs))
+    rest = step(slave, md, 0, n_steps, h=h, start_time=start_time, inputs=inputs, outputs=outputs)
+    result = {name: np.concatenate([[initial[j]], rest[name]]) for j, name in enumerate(outputs)}
+    result["time"] = np.concatenate([[start_time], rest["time"]])
+    return result
+
+
+# --------------------------------------------------------------------------------------------
+# Kinematics of the test scenarios (independent of the plant's own code)
+
+
+def two_link_ik(target, base, lengths=(1.0, 1.0), elbow_sign=1.0) -> tuple[float, float]:
+    """Closed-form inverse kinematics of a planar 2-link arm with relative joint angles:
+    shoulder angle from the x axis, elbow angle relative to link 1, elbow on the side of
+    `elbow_sign`."""
+    l1, l2 = lengths
+    x, y = target[0] - base[0], target[1] - base[1]
+    c2 = (x * x + y * y - l1 * l1 - l2 * l2) / (2 * l1 * l2)
+    if not -1.0 <= c2 <= 1.0:
+        raise ValueError(f"target {target} out of reach from {base}")
+    q2 = elbow_sign * np.arccos(c2)
+    q1 = np.arctan2(y, x) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
+    return float(q1), float(q2)
+
+
+def two_link_fk(q, base, lengths=(1.0, 1.0)) -> tuple[float, float]:
+    l1, l2 = lengths
+    return (
+        base[0] + l1 * np.cos(q[0]) + l2 * np.cos(q[0] + q[1]),
+        base[1] + l1 * np.sin(q[0]) + l2 * np.sin(q[0] + q[1]),
+    )
+
+
+def two_link_jacobian(q, lengths=(1.0, 1.0)) -> np.ndarray:
+    l1, l2 = lengths
+    s1, c1 = np.sin(q[0]), np.cos(q[0])
+    s12, c12 = np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
+    return np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])

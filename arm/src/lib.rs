@@ -35,6 +35,29 @@ pub struct Links {
     pub com: [f64; 2],
 }
 
+impl Links {
+    /// Arm `arm` (0 or 1) of the dual-arm robot, from per-joint arrays over joints 1..4: joints
+    /// 1, 2 are arm 1 with its base at (+d2/2, 0), joints 3, 4 arm 2 with its base at (-d2/2, 0).
+    pub fn of_dual_arm(
+        arm: usize,
+        mass: &[f64; 4],
+        inertia: &[f64; 4],
+        length: &[f64; 4],
+        com: &[f64; 4],
+        d2: f64,
+    ) -> Links {
+        let (a, b) = (2 * arm, 2 * arm + 1);
+        let base_x = if arm == 0 { 0.5 * d2 } else { -0.5 * d2 };
+        Links {
+            base: [base_x, 0.0],
+            mass: [mass[a], mass[b]],
+            inertia: [inertia[a], inertia[b]],
+            length: [length[a], length[b]],
+            com: [com[a], com[b]],
+        }
+    }
+}
+
 /// Which of the two inverse-kinematics solutions to take: the sign of the elbow angle q2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Elbow {

@@ -640,15 +640,7 @@ fn variables() -> Vec<Variable<Controller>> {
 impl Nominal {
     /// The links of nominal arm `arm` (0 or 1), with its base at (+d2/2, 0) or (-d2/2, 0).
     fn links(&self, arm: usize) -> Links {
-        let (a, b) = (2 * arm, 2 * arm + 1);
-        let base_x = if arm == 0 { 0.5 * self.d2 } else { -0.5 * self.d2 };
-        Links {
-            base: [base_x, 0.0],
-            mass: [self.mass[a], self.mass[b]],
-            inertia: [self.inertia[a], self.inertia[b]],
-            length: [self.length[a], self.length[b]],
-            com: [self.com[a], self.com[b]],
-        }
+        Links::of_dual_arm(arm, &self.mass, &self.inertia, &self.length, &self.com, self.d2)
     }
 
     fn arms(&self) -> [Arm; 2] {

@@ -468,19 +468,8 @@ pub fn standard_noise(seed: i32, k: u64) -> [f64; 4] {
 
 impl Plant {
     fn links(&self, arm: usize) -> Links {
-        let (a, b) = (2 * arm, 2 * arm + 1);
-        let base_x = if arm == 0 {
-            0.5 * self.p.d2
-        } else {
-            -0.5 * self.p.d2
-        };
-        Links {
-            base: [base_x, 0.0],
-            mass: [self.p.mass[a], self.p.mass[b]],
-            inertia: [self.p.inertia[a], self.p.inertia[b]],
-            length: [self.p.length[a], self.p.length[b]],
-            com: [self.p.com[a], self.p.com[b]],
-        }
+        let p = &self.p;
+        Links::of_dual_arm(arm, &p.mass, &p.inertia, &p.length, &p.com, p.d2)
     }
 
     /// The two arms as currently parameterized.

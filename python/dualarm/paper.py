@@ -127,7 +127,7 @@ def write_csv(path: str, result: Result):
     np.savetxt(path, data, delimiter=",", fmt="%.17g", header=",".join(["time"] + names), comments="")
 
 
-def table(title: str, scale: float, ours: dict, paper: dict, unit: str) -> str:
+def table(title: str, scale: float, ours: dict, paper: dict, unit: str, digits: int) -> str:
     lines = [title, f"{'':10s}" + "".join(f"{'ISE(' + unit + str(j) + ')':>22s}" for j in JOINTS)]
     lines.append(f"{'':10s}" + "".join(f"{'ours / paper':>22s}" for _ in JOINTS))
     for name, values in ours.items():
@@ -135,7 +135,7 @@ def table(title: str, scale: float, ours: dict, paper: dict, unit: str) -> str:
         cells = []
         for i, v in enumerate(values):
             p = f"{ref[i]:.2f}" if ref else "-"
-            cells.append(f"{v / scale:>13.2f} / {p:>6s}")
+            cells.append(f"{v / scale:>13.{digits}f} / {p:>6s}")
         lines.append(f"{name:10s}" + "".join(f"{c:>22s}" for c in cells))
     return "\n".join(lines)
 
@@ -144,10 +144,10 @@ def report(all_metrics: dict) -> str:
     out = []
     rows = {n: m for n, m in all_metrics.items() if n in TABLE_RUNS}
     out.append(table("Table 1. ISE of the joint errors, x 1e-5 rad^2 s", 1e-5,
-                     {n: m.ise_e for n, m in rows.items()}, PAPER_ISE_E, "e"))
+                     {n: m.ise_e for n, m in rows.items()}, PAPER_ISE_E, "e", 3))
     out.append("")
     out.append(table("Table 2. ISE of the joint torques, x 1e4 N^2 m^2 s", 1e4,
-                     {n: m.ise_u for n, m in rows.items()}, PAPER_ISE_U, "u"))
+                     {n: m.ise_u for n, m in rows.items()}, PAPER_ISE_U, "u", 2))
     out.append("")
     out.append("Largest joint errors, degrees (joints 1-4)")
     for n, m in all_metrics.items():

@@ -33,37 +33,35 @@ def locate(model_identifier: str) -> Path:
     return path
 
 
-@pytest.fixture(scope="session")
-def plant_fmu() -> Path:
-    return locate("DualArmPlant")
+class Fmu:
+    """One packaged FMU for the session: its archive, model description and an extracted copy."""
+
+    def __init__(self, model_identifier: str, tmp_path_factory):
+        self.path = locate(model_identifier)
+        self.md = read_model_description(str(self.path))
+        self.dir = tmp_path_factory.mktemp(model_identifier)
+        fmpy.extract(str(self.path), unzipdir=str(self.dir))
 
 
-@pytest.fixture(scope="session")
-def plant_md(plant_fmu):
-    return read_model_description(str(plant_fmu))
+def _fmu(fixture_name: str, model_identifier: str):
+    @pytest.fixture(scope="session", name=fixture_name)
+    def fixture(tmp_path_factory) -> Fmu:
+        return Fmu(model_identifier, tmp_path_factory)
+    return fixture
 
 
-@pytest.fixture(scope="session")
-def plant_dir(plant_fmu, tmp_path_factory) -> Path:
-    """The plant FMU extracted once for the whole session."""
-    target = tmp_path_factory.mktemp("DualArmPlant")
-    fmpy.extract(str(plant_fmu), unzipdir=str(target))
-    return target
-
-
-@pytest.fixture
-def make_plant(plant_md, plant_dir):
-    """Factory of plant instances. Each has its own `messages` list (LogRecords of everything
+def _instances(fmu: Fmu, default_name: str):
+    """Factory of instances of `fmu`. Each has its own `messages` list (LogRecords of everything
     the FMU logged, after fmpy's proxy formatted it). All are terminated where possible and
     freed at teardown, whatever the test did to them."""
     created: list[FMU2Slave] = []
 
-    def make(*, name: str = "plant", guid: str | None = None, logging_on: bool = False,
+    def make(*, name: str = default_name, guid: str | None = None, logging_on: bool = False,
              instantiate: bool = True) -> FMU2Slave:
         slave = FMU2Slave(
-            guid=guid if guid is not None else plant_md.guid,
-            unzipDirectory=str(plant_dir),
-            modelIdentifier=plant_md.coSimulation.modelIdentifier,
+            guid=guid if guid is not None else fmu.md.guid,
+            unzipDirectory=str(fmu.dir),
+            modelIdentifier=fmu.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
         slave.recording_callbacks, slave.messages = fmi_host.recording_callbacks()
@@ -83,6 +81,54 @@ def make_plant(plant_md, plant_dir):
         slave.freeLibrary()
         fmi_host.forget_callbacks(slave.recording_callbacks)
 
+
+# The archive, description and extracted copy of each FMU, for the fixtures below.
+plant_package = _fmu("plant_package", "DualArmPlant")
+controller_package = _fmu("controller_package", "DualArmController")
+
+
+@pytest.fixture(scope="session")
+def plant_fmu(plant_package) -> Path:
+    return plant_package.path
+
+
+@pytest.fixture(scope="session")
+def plant_md(plant_package):
+    return plant_package.md
+
+
+@pytest.fixture(scope="session")
+def plant_dir(plant_package) -> Path:
+    """The plant FMU extracted once for the whole session."""
+    return plant_package.dir
+
+
+@pytest.fixture
+def make_plant(plant_package):
+    """Factory of plant instances (see _instances)."""
+    yield from _instances(plant_package, "plant")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu(controller_package) -> Path:
+    return controller_package.path
+
+
+@pytest.fixture(scope="session")
+def controller_md(controller_package):
+    return controller_package.md
+
+
+@pytest.fixture(scope="session")
+def controller_dir(controller_package) -> Path:
+    """The controller FMU extracted once for the whole session."""
+    return controller_package.dir
+
+
+@pytest.fixture
+def make_controller(controller_package):
+    """Factory of controller instances (see _instances)."""
+    yield from _instances(controller_package, "controller")
 
 
 @pytest.fixture

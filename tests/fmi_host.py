@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import itertools
 import threading
-from ctypes import byref
+from ctypes import byref, c_double, c_uint
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping, Sequence, Union
 
@@ -83,13 +83,37 @@ def recording_callbacks() -> tuple[fmi2CallbackFunctions, list[LogRecord]]:
 
 
 def texts(slave) -> list[str]:
-    """The text of every message `slave` (an instance from the make_plant fixture) logged."""
+    """The text of every message `slave` (an instance from the make_plant or make_controller
+    fixture) logged."""
     return [m.text for m in slave.messages]
 
 
 def forget_callbacks(callbacks: fmi2CallbackFunctions) -> None:
     with _records_lock:
         _records.pop(callbacks.componentEnvironment, None)
+
+
+# --------------------------------------------------------------------------------------------
+# Raw FMI calls: status codes instead of exceptions, NULL pointers where asked
+
+
+def raw(slave: FMU2Slave, function: str, *args) -> int:
+    return getattr(slave.dll, function)(slave.component, *args)
+
+
+def refs(*vrs: int):
+    return (c_uint * len(vrs))(*vrs)
+
+
+def reals(*values: float):
+    return (c_double * len(values))(*values)
+
+
+def last_error(slave) -> LogRecord:
+    """The last message `slave` logged at status fmi2Error (3)."""
+    errors = [m for m in slave.messages if m.status == 3]
+    assert errors, f"nothing logged at status fmi2Error; log: {texts(slave)}"
+    return errors[-1]
 
 
 # --------------------------------------------------------------------------------------------
@@ -121,7 +145,7 @@ def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, obje
     for type_, (refs, vals) in groups.items():
         if type_ == "Real":
             slave.setReal(refs, [float(x) for x in vals])
-        elif type_ == "Integer":
+        elif type_ in ("Integer", "Enumeration"):
             slave.setInteger(refs, [int(x) for x in vals])
         elif type_ == "Boolean":
             slave.setBoolean(refs, [bool(x) for x in vals])
@@ -130,7 +154,7 @@ def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, obje
 
 
 # --------------------------------------------------------------------------------------------
-# Running the plant
+# Running an instance
 
 ARMS = [f"theta[{i}]" for i in range(1, 5)] + [f"omega[{i}]" for i in range(1, 5)]
 TIPS = ["tip1.x", "tip1.y", "tip2.x", "tip2.y"]
@@ -198,7 +222,7 @@ def step(
     return result
 
 
-def run_plant(
+def run(
     slave: FMU2Slave,
     md: ModelDescription,
     n_steps: int,
@@ -217,6 +241,10 @@ def run_plant(
     result = {name: np.concatenate([[initial[j]], rest[name]]) for j, name in enumerate(outputs)}
     result["time"] = np.concatenate([[start_time], rest["time"]])
     return result
+
+
+# The name the plant tests use (the default outputs are the plant's).
+run_plant = run
 
 
 # --------------------------------------------------------------------------------------------

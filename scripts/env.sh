@@ -27,6 +27,21 @@ setup_python() {
     fi
 }
 
+# The fmi crate (the second, independent FMI master of the tests) generates its C bindings with
+# bindgen, which needs libclang at build time.
+ensure_libclang() {
+    if compgen -G "/usr/lib/llvm-*/lib/libclang.so*" >/dev/null \
+        || compgen -G "/usr/lib/*/libclang-[0-9]*.so*" >/dev/null; then
+        return
+    fi
+    step "installing libclang (apt) for bindgen"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq libclang1-14 libclang-common-14-dev >/dev/null \
+        || $sudo apt-get install -y -qq libclang-dev >/dev/null
+}
+
 build_fmus() {
     step "building the FMUs (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)

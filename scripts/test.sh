@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# All tests: formatting and lints, the Rust tests, the FMUs built and validated, and the
-# pytest suite that drives them through fmpy.
+# All tests: formatting and lints, the FMUs built, the Rust tests, valgrind memcheck and the
+# 1000-instance check on both FMUs, a short fuzzing run, `fmpy validate`, and the pytest suite
+# that drives the FMUs through fmpy.
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 ensure_libclang
@@ -12,6 +13,20 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 build_fmus
 step "cargo test"
 cargo test --workspace --release
+
+cargo build --release --quiet -p fmu-host --bins
+HOST_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release"
+command -v valgrind >/dev/null || { apt-get update -qq && apt-get install -y -qq valgrind >/dev/null; }
+for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmController.fmu; do
+    step "valgrind memcheck: 1000 instance life cycles of $(basename "$fmu")"
+    valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
+        "$HOST_BIN/fmu-cycles" "$fmu"
+    step "1000 instances of $(basename "$fmu") alive in one process"
+    "$HOST_BIN/fmu-instances" "$fmu"
+done
+
+step "fuzzing (cargo-fuzz, ${DUALARM_FUZZ_SECONDS:-60} s per target)"
+bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-60}"
 setup_python
 step "fmpy validate"
 for fmu in "$DUALARM_FMU_DIR"/*.fmu; do

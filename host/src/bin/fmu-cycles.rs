@@ -1,0 +1,190 @@
+//! `fmu-cycles FMU [--cycles N] [--steps N] [--reload]`: runs N (default 1000) whole instance
+//! life cycles of any FMU, the load for a leak check under valgrind:
+//!
+//! instantiate, setup, initialize, a short run with inputs set by name (the plant's `grasp`
+//! closes halfway), get the FMU state, serialize and deserialize it, set it, free the states,
+//! reset, initialize again, a few steps, terminate, free. Every other cycle runs with debug
+//! logging on, and each cycle makes a few refused calls, so the logging and error paths are in
+//! the load too.
+//!
+//! The library is loaded once and kept mapped until exit (`RTLD_NODELETE`): the FMU's one-time
+//! statics (its variable table, its GUID) then show as "still reachable" instead of "lost" when
+//! the process ends, and valgrind can still name the FMU's functions in its report. With
+//! `--reload`, each cycle loads and unloads the FMU as a fresh library instead, as fmpy's
+//! `simulate_fmu` does, which shows what one load-unload costs.
+
+use std::error::Error;
+
+use fmu_host::{Causality, Instance, Library, Type, Value};
+
+struct Args {
+    fmu: String,
+    cycles: usize,
+    steps: usize,
+    reload: bool,
+}
+
+fn args() -> Result<Args, String> {
+    let usage = "usage: fmu-cycles FMU [--cycles N] [--steps N] [--reload]";
+    let mut fmu = None;
+    let mut cycles = 1000;
+    let mut steps = 20;
+    let mut reload = false;
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut number = |what: &str| {
+            it.next()
+                .and_then(|v| v.parse::<usize>().ok())
+                .ok_or_else(|| format!("{what} needs a number; {usage}"))
+        };
+        match a.as_str() {
+            "--cycles" => cycles = number("--cycles")?,
+            "--steps" => steps = number("--steps")?,
+            "--reload" => reload = true,
+            "-h" | "--help" => return Err(usage.into()),
+            _ if fmu.is_none() && !a.starts_with('-') => fmu = Some(a),
+            _ => return Err(format!("unexpected argument {a:?}; {usage}")),
+        }
+    }
+    Ok(Args {
+        fmu: fmu.ok_or(usage)?,
+        cycles,
+        steps,
+        reload,
+    })
+}
+
+/// The FMU's inputs and outputs by type.
+struct Io {
+    real_inputs: Vec<(u32, f64)>,
+    grasp: Option<u32>,
+    real_outputs: Vec<u32>,
+    integer_outputs: Vec<u32>,
+    boolean_outputs: Vec<u32>,
+}
+
+fn io(lib: &Library) -> Io {
+    let mut io = Io {
+        real_inputs: Vec::new(),
+        grasp: None,
+        real_outputs: Vec::new(),
+        integer_outputs: Vec::new(),
+        boolean_outputs: Vec::new(),
+    };
+    for v in lib.variables() {
+        match (v.causality, v.ty) {
+            (Causality::Input, Type::Real) => {
+                let start = match v.start {
+                    Some(Value::Real(x)) => x,
+                    _ => 0.0,
+                };
+                io.real_inputs.push((v.vr, start));
+            }
+            (Causality::Input, Type::Boolean) if v.name == "grasp" => io.grasp = Some(v.vr),
+            (Causality::Output, Type::Real) => io.real_outputs.push(v.vr),
+            (Causality::Output, Type::Integer | Type::Enumeration) => io.integer_outputs.push(v.vr),
+            (Causality::Output, Type::Boolean) => io.boolean_outputs.push(v.vr),
+            _ => {}
+        }
+    }
+    io
+}
+
+const H: f64 = 1e-3;
+
+/// `steps` communication steps from `t`: inputs near their start values, outputs read back.
+fn run(
+    inst: &mut Instance,
+    io: &Io,
+    t: &mut f64,
+    steps: usize,
+    grasp_at: usize,
+) -> Result<(), Box<dyn Error>> {
+    let vrs: Vec<u32> = io.real_inputs.iter().map(|v| v.0).collect();
+    let mut outputs = vec![0.0; io.real_outputs.len()];
+    for k in 0..steps {
+        inst.get_real_into(&io.real_outputs, &mut outputs)?;
+        inst.get_integer(&io.integer_outputs)?;
+        inst.get_boolean(&io.boolean_outputs)?;
+        let values: Vec<f64> = io
+            .real_inputs
+            .iter()
+            .map(|(_, start)| start + 1e-3 * (k as f64).sin())
+            .collect();
+        inst.set_real(&vrs, &values)?;
+        if let Some(g) = io.grasp {
+            inst.set_boolean(&[g], &[k >= grasp_at])?;
+        }
+        inst.do_step(*t, H)?;
+        *t += H;
+    }
+    Ok(())
+}
+
+/// One life cycle; returns the number of messages the FMU logged.
+fn cycle(lib: &Library, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dyn Error>> {
+    let mut inst = lib.instantiate(&format!("cycle{i}"))?;
+    if i % 2 == 1 {
+        inst.set_debug_logging(true, &[])?;
+    }
+    inst.setup_experiment(None, 0.0, None)?;
+    inst.enter_initialization_mode()?;
+    inst.exit_initialization_mode()?;
+    let mut t = 0.0;
+    run(&mut inst, io, &mut t, steps, steps / 2)?;
+
+    // Refused calls: an unknown value reference, a step from the wrong time.
+    if inst.get_real(&[u32::MAX]).is_ok() || inst.do_step(t + 1.0, H).is_ok() {
+        return Err("a call that must be refused succeeded".into());
+    }
+
+    let state = inst.get_fmu_state()?;
+    inst.update_fmu_state(&state)?;
+    let bytes = inst.serialize_fmu_state(&state)?;
+    let copy = inst.deserialize_fmu_state(&bytes)?;
+    inst.set_fmu_state(&copy)?;
+    inst.free_fmu_state(state)?;
+    inst.free_fmu_state(copy)?;
+    run(&mut inst, io, &mut t, 2, 0)?;
+
+    inst.reset()?;
+    inst.initialize(0.0, Some(1.0))?;
+    let mut t = 0.0;
+    run(&mut inst, io, &mut t, steps / 4, 0)?;
+    inst.terminate()?;
+    let messages = inst.environment().count();
+    inst.free();
+    Ok(messages)
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let args = args()?;
+    let lib = Library::load_resident(&args.fmu)?;
+    let io = io(&lib);
+    let start = std::time::Instant::now();
+    let mut messages = 0;
+    for i in 0..args.cycles {
+        let result = if args.reload {
+            Library::load(&args.fmu)
+                .map_err(Box::from)
+                .and_then(|fresh| cycle(&fresh, &io, i, args.steps))
+        } else {
+            cycle(&lib, &io, i, args.steps)
+        };
+        messages += result.map_err(|e| format!("cycle {i}: {e}"))?;
+    }
+    println!(
+        "{}: {} cycles{} of {} + {} steps, {messages} messages logged, in {:.1} s",
+        lib.model_description().model_name,
+        args.cycles,
+        if args.reload {
+            ", each with its own load of the library,"
+        } else {
+            ""
+        },
+        args.steps + 2,
+        args.steps / 4,
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

@@ -1,0 +1,110 @@
+//! `fmu-instances FMU [--count N] [--steps N]`: keeps N (default 1000) instances of one FMU
+//! alive at once in this process, each initialized and stepped a few times, checks that they
+//! all give the results of a lone instance, and reports the memory per instance (resident set
+//! from /proc/self/statm before and after, divided by N) and the size of one serialized state.
+
+use std::error::Error;
+
+use fmu_host::{Causality, Instance, Library, Type};
+
+fn args() -> Result<(String, usize, usize), String> {
+    let usage = "usage: fmu-instances FMU [--count N] [--steps N]";
+    let (mut fmu, mut count, mut steps) = (None, 1000, 5);
+    let mut it = std::env::args().skip(1);
+    while let Some(a) = it.next() {
+        let mut number = |what: &str| {
+            it.next()
+                .and_then(|v| v.parse::<usize>().ok())
+                .filter(|&n| n > 0)
+                .ok_or_else(|| format!("{what} needs a positive number; {usage}"))
+        };
+        match a.as_str() {
+            "--count" => count = number("--count")?,
+            "--steps" => steps = number("--steps")?,
+            "-h" | "--help" => return Err(usage.into()),
+            _ if fmu.is_none() && !a.starts_with('-') => fmu = Some(a),
+            _ => return Err(format!("unexpected argument {a:?}; {usage}")),
+        }
+    }
+    Ok((fmu.ok_or(usage)?, count, steps))
+}
+
+/// Resident set size of this process, bytes.
+fn rss() -> Result<u64, Box<dyn Error>> {
+    let statm = std::fs::read_to_string("/proc/self/statm")?;
+    let pages: u64 = statm
+        .split_whitespace()
+        .nth(1)
+        .ok_or("/proc/self/statm has no resident field")?
+        .parse()?;
+    // SAFETY: sysconf has no preconditions.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+    Ok(pages * u64::try_from(page).unwrap_or(4096))
+}
+
+const H: f64 = 1e-3;
+
+fn outputs(lib: &Library) -> Vec<u32> {
+    lib.variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == Type::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
+/// Initializes and steps `inst` to `steps * H` and returns its Real outputs (as bits).
+fn advance(inst: &mut Instance, outs: &[u32], steps: usize) -> Result<Vec<u64>, Box<dyn Error>> {
+    inst.initialize(0.0, None)?;
+    for k in 0..steps {
+        inst.do_step(k as f64 * H, H)?;
+    }
+    Ok(inst.get_real(outs)?.iter().map(|x| x.to_bits()).collect())
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let (fmu, count, steps) = args()?;
+    let lib = Library::load(&fmu)?;
+    let outs = outputs(&lib);
+
+    // The lone instance first, so that one-time allocations (the FMU's tables, the allocator's
+    // arenas) are in the "before" figure.
+    let mut lone = lib.instantiate("lone")?;
+    let expected = advance(&mut lone, &outs, steps)?;
+    let state = lone.get_fmu_state()?;
+    let state_size = lone.serialize_fmu_state(&state)?.len();
+    lone.free_fmu_state(state)?;
+    drop(lone);
+
+    let before = rss()?;
+    let mut instances = Vec::with_capacity(count);
+    for i in 0..count {
+        instances.push(lib.instantiate(&format!("instance{i}"))?);
+    }
+    let mut results = Vec::with_capacity(count);
+    for inst in &mut instances {
+        results.push(advance(inst, &outs, steps)?);
+    }
+    // One more step for every instance while all are alive: none disturbs another.
+    for inst in &mut instances {
+        inst.do_step(steps as f64 * H, H)?;
+    }
+    let after = rss()?;
+    if let Some(i) = results.iter().position(|r| *r != expected) {
+        return Err(format!("instance {i} differs from the lone instance").into());
+    }
+    let per_instance = after.saturating_sub(before) as f64 / count as f64;
+    println!(
+        "{}: {count} instances alive, each initialized and stepped {} times, all equal to a lone instance",
+        lib.model_description().model_name,
+        steps + 1
+    );
+    println!(
+        "resident set {:.1} MiB before, {:.1} MiB after: {:.0} bytes ({:.1} KiB) per instance",
+        before as f64 / 1048576.0,
+        after as f64 / 1048576.0,
+        per_instance,
+        per_instance / 1024.0
+    );
+    println!("serialized FMU state: {state_size} bytes");
+    Ok(())
+}

@@ -362,14 +362,7 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M>(c, Function::GetBoolean, |inst| {
-            let vrs = slice(vr, nvr, "vr")?;
-            let out = slice_mut(value, nvr, "value")?;
-            let mut values = vec![false; vrs.len()];
-            inst.get_boolean(vrs, &mut values)?;
-            for (o, v) in out.iter_mut().zip(values) {
-                *o = Boolean::from(v);
-            }
-            Ok(Status::Ok)
+            ok(inst.get_boolean_c(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
 }
@@ -437,8 +430,8 @@ pub unsafe fn set_boolean<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M>(c, Function::SetBoolean, |inst| {
-            let values: Vec<bool> = slice(value, nvr, "value")?.iter().map(|&b| b != 0).collect();
-            ok(inst.set_boolean(slice(vr, nvr, "vr")?, &values))
+            let values = slice(value, nvr, "value")?;
+            ok(inst.set_boolean_c(slice(vr, nvr, "vr")?, values))
         })
     }
 }
@@ -599,12 +592,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             let slot = out(state, "FMUstate")?;
             let data = slice(bytes as *const u8, size, "serializedState")?;
             let core: Core<M> = snapshot::decode(inst.guid(), data)?;
-            if matches!(core.state(), State::Fatal | State::StepInProgress) {
-                return Err(Failure::refused(format!(
-                    "serialized state is in state {}, which cannot be restored",
-                    core.state().name()
-                )));
-            }
+            core.check_restorable()?;
             store(slot, core)
         })
     }

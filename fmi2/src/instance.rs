@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 use model_description::{Causality, Variability};
 use serde::{Deserialize, Serialize};
 
-use crate::ffi::Status;
+use crate::ffi::{Boolean, Status};
 use crate::logging::Log;
 use crate::model::{Kind, Model, StepFailure, Variable};
 use crate::state::{Function, State};
@@ -74,6 +74,32 @@ impl From<String> for Failure {
 
 /// Result of an instance operation.
 pub type Outcome<T = ()> = Result<T, Failure>;
+
+/// The base type a get or set function handles (Enumerations go through Integer).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Base {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl Base {
+    fn of<M>(kind: &Kind<M>) -> Base {
+        match kind {
+            Kind::Real { .. } => Base::Real,
+            Kind::Integer { .. } | Kind::Enumeration { .. } => Base::Integer,
+            Kind::Boolean { .. } => Base::Boolean,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Base::Real => "Real",
+            Base::Integer => "Integer",
+            Base::Boolean => "Boolean",
+        }
+    }
+}
 
 /// What an FMU state holds: everything of an instance but its host-side settings (logger,
 /// name), so that restoring a state gives back exactly the simulation it was taken from.
@@ -147,6 +173,36 @@ impl<M: Model> Core<M> {
     /// The FMU's time, s.
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Refuses a deserialized core that no run of this FMU can produce: non-finite times, or
+    /// parameters that fmi2ExitInitializationMode would have refused in a state after it. (The
+    /// checksum already refuses damaged bytes; this guards against crafted ones.)
+    pub(crate) fn check_restorable(&self) -> Result<(), String> {
+        if matches!(self.state, State::Fatal | State::StepInProgress) {
+            return Err(format!(
+                "serialized state is in state {}, which cannot be restored",
+                self.state.name()
+            ));
+        }
+        for (name, t) in [
+            ("time", self.time),
+            ("startTime", self.start_time),
+            ("last successful time", self.last_successful_time),
+        ] {
+            if !t.is_finite() {
+                return Err(format!("serialized state has a non-finite {name} ({t})"));
+            }
+        }
+        if !matches!(self.state, State::Instantiated | State::InitializationMode) {
+            validate(&self.model).map_err(|errors| {
+                format!(
+                    "serialized state has parameters this FMU refuses: {}",
+                    join(&errors)
+                )
+            })?;
+        }
+        Ok(())
     }
 }
 
@@ -230,29 +286,35 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    fn variable(&self, vr: u32, wanted: &str) -> Outcome<&'static Variable<M>> {
-        let vars = M::variables();
-        let v = vars.get(vr as usize).ok_or_else(|| {
-            format!(
+    /// The variable with value reference `vr` in `vars` (the model's table, fetched once per
+    /// call by the caller), if it has the base type `wanted`. On the path of every value of every
+    /// get and set: inlined, with the messages out of line.
+    #[inline]
+    fn variable(vars: &'static [Variable<M>], vr: u32, wanted: Base) -> Outcome<&'static Variable<M>> {
+        match vars.get(vr as usize) {
+            Some(v) if Base::of(&v.kind) == wanted => Ok(v),
+            found => Err(Self::no_such_variable(vars, vr, found, wanted)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn no_such_variable(vars: &[Variable<M>], vr: u32, found: Option<&Variable<M>>, wanted: Base) -> Failure {
+        Failure::refused(match found {
+            None => format!(
                 "unknown value reference {vr} (this FMU has value references 0 to {})",
                 vars.len().saturating_sub(1)
-            )
-        })?;
-        let matches = match v.kind {
-            Kind::Real { .. } => wanted == "Real",
-            Kind::Integer { .. } | Kind::Enumeration { .. } => wanted == "Integer",
-            Kind::Boolean { .. } => wanted == "Boolean",
-        };
-        if matches {
-            Ok(v)
-        } else {
-            Err(Failure::refused(format!(
-                "value reference {vr} is {} {}, not {} {wanted} variable",
-                article(v.type_name()),
-                v.type_name(),
-                article(wanted)
-            )))
-        }
+            ),
+            Some(v) => {
+                let wanted = wanted.name();
+                format!(
+                    "value reference {vr} is {} {}, not {} {wanted} variable",
+                    article(v.type_name()),
+                    v.type_name(),
+                    article(wanted)
+                )
+            }
+        })
     }
 
     /// Refuses writing `v` in the current state.
@@ -293,26 +355,31 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// Writes each value with a setter chosen by `pick`, after checking every one: a refused
-    /// value leaves every variable as it was.
-    fn set_values<T: Copy>(
+    /// Writes each value (converted by `convert`) with the setter that `check` accepts, after
+    /// checking every one: a refused value leaves every variable as it was. The checks run again
+    /// while writing instead of being collected, so that a call allocates nothing; they are
+    /// pure table lookups and cannot fail the second time.
+    fn set_values<T: Copy, U: Copy>(
         &mut self,
         vrs: &[u32],
         values: &[T],
-        wanted: &str,
-        check: impl Fn(&Variable<M>, T) -> Outcome<fn(&mut M, usize, T)>,
+        convert: impl Fn(T) -> U,
+        wanted: Base,
+        check: impl Fn(&Variable<M>, U) -> Outcome<fn(&mut M, usize, U)>,
     ) -> Outcome {
-        let mut setters = Vec::with_capacity(vrs.len());
+        let vars = M::variables();
         let mut tunable = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.variable(vr, wanted)?;
+            let v = Self::variable(vars, vr, wanted)?;
             self.check_writable(vr, v)?;
             tunable |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
-            setters.push((check(v, value)?, v.index));
+            check(v, convert(value))?;
         }
         let before = (tunable && self.core.state == State::StepComplete).then(|| self.core.model.clone());
-        for ((set, index), &value) in setters.into_iter().zip(values) {
-            set(&mut self.core.model, index, value);
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = Self::variable(vars, vr, wanted)?;
+            let value = convert(value);
+            check(v, value)?(&mut self.core.model, v.index, value);
         }
         if let Some(before) = before {
             if let Err(errors) = validate(&self.core.model) {
@@ -331,64 +398,86 @@ impl<M: Model> Instance<M> {
 
     /// fmi2SetReal.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
-        self.set_values(vrs, values, "Real", |v, x| match v.kind {
-            Kind::Real { set: Some(set), .. } if x.is_finite() => Ok(set),
-            Kind::Real { set: Some(_), .. } => Err(Failure::refused(format!(
-                "{} = {x} is not a finite number",
-                v.name
-            ))),
-            _ => Err(Failure::refused(format!("cannot set {}", v.name))),
-        })
+        self.set_values(
+            vrs,
+            values,
+            |x| x,
+            Base::Real,
+            |v, x| match v.kind {
+                Kind::Real { set: Some(set), .. } if x.is_finite() => Ok(set),
+                Kind::Real { set: Some(_), .. } => Err(Failure::refused(format!(
+                    "{} = {x} is not a finite number",
+                    v.name
+                ))),
+                _ => Err(Failure::refused(format!("cannot set {}", v.name))),
+            },
+        )
     }
 
     /// fmi2SetInteger (Integer and Enumeration variables).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Outcome {
-        self.set_values(vrs, values, "Integer", |v, x| match v.kind {
-            Kind::Integer { set: Some(set), .. } => Ok(set),
-            Kind::Enumeration {
-                declared,
-                set: Some(set),
-                ..
-            } => match declared.item(x) {
-                Some(_) => Ok(set),
-                None => Err(Failure::refused(format!(
-                    "{} = {x} is not an item of {} (legal: {})",
-                    v.name,
-                    declared.name,
-                    declared
-                        .items
-                        .iter()
-                        .map(|i| format!("{} = {}", i.1, i.0))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ))),
+        self.set_values(
+            vrs,
+            values,
+            |x| x,
+            Base::Integer,
+            |v, x| match v.kind {
+                Kind::Integer { set: Some(set), .. } => Ok(set),
+                Kind::Enumeration {
+                    declared,
+                    set: Some(set),
+                    ..
+                } => match declared.item(x) {
+                    Some(_) => Ok(set),
+                    None => Err(Failure::refused(format!(
+                        "{} = {x} is not an item of {} (legal: {})",
+                        v.name,
+                        declared.name,
+                        declared
+                            .items
+                            .iter()
+                            .map(|i| format!("{} = {}", i.1, i.0))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ))),
+                },
+                _ => Err(Failure::refused(format!("cannot set {}", v.name))),
             },
-            _ => Err(Failure::refused(format!("cannot set {}", v.name))),
-        })
+        )
     }
 
-    /// fmi2SetBoolean (any non-zero value is true, as in C).
+    /// fmi2SetBoolean.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Outcome {
-        self.set_values(vrs, values, "Boolean", |v, _| match v.kind {
+        self.set_values(vrs, values, |b| b, Base::Boolean, Self::boolean_setter)
+    }
+
+    /// fmi2SetBoolean with the C values: any non-zero value is true, as in C.
+    pub(crate) fn set_boolean_c(&mut self, vrs: &[u32], values: &[Boolean]) -> Outcome {
+        self.set_values(vrs, values, |b| b != 0, Base::Boolean, Self::boolean_setter)
+    }
+
+    fn boolean_setter(v: &Variable<M>, _: bool) -> Outcome<fn(&mut M, usize, bool)> {
+        match v.kind {
             Kind::Boolean { set: Some(set), .. } => Ok(set),
             _ => Err(Failure::refused(format!("cannot set {}", v.name))),
-        })
+        }
     }
 
     fn get_values<T>(
         &mut self,
         vrs: &[u32],
         out: &mut [T],
-        wanted: &str,
+        wanted: Base,
         get: impl Fn(&Variable<M>, &M) -> T,
     ) -> Outcome {
         // Check every reference before computing anything, so a refused call changes nothing.
+        let vars = M::variables();
         for &vr in vrs {
-            self.variable(vr, wanted)?;
+            Self::variable(vars, vr, wanted)?;
         }
         self.refresh_initial_outputs();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = self.variable(vr, wanted)?;
+            let v = Self::variable(vars, vr, wanted)?;
             *slot = get(v, &self.core.model);
         }
         Ok(())
@@ -396,7 +485,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetReal.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
-        self.get_values(vrs, out, "Real", |v, m| match v.kind {
+        self.get_values(vrs, out, Base::Real, |v, m| match v.kind {
             Kind::Real { get, .. } => get(m, v.index),
             _ => f64::NAN,
         })
@@ -404,7 +493,7 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetInteger (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(vrs, out, "Integer", |v, m| match v.kind {
+        self.get_values(vrs, out, Base::Integer, |v, m| match v.kind {
             Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => get(m, v.index),
             _ => 0,
         })
@@ -412,9 +501,17 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Outcome {
-        self.get_values(vrs, out, "Boolean", |v, m| match v.kind {
+        self.get_values(vrs, out, Base::Boolean, |v, m| match v.kind {
             Kind::Boolean { get, .. } => get(m, v.index),
             _ => false,
+        })
+    }
+
+    /// fmi2GetBoolean into the C values (fmi2True = 1, fmi2False = 0).
+    pub(crate) fn get_boolean_c(&mut self, vrs: &[u32], out: &mut [Boolean]) -> Outcome {
+        self.get_values(vrs, out, Base::Boolean, |v, m| match v.kind {
+            Kind::Boolean { get, .. } => Boolean::from(get(m, v.index)),
+            _ => 0,
         })
     }
 
@@ -500,7 +597,12 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        match core.model.do_step(t, h, &self.log) {
+        #[cfg(not(feature = "idle"))]
+        let stepped = core.model.do_step(t, h, &self.log);
+        // The benchmarks' idle build: the same checks and time keeping, no model work.
+        #[cfg(feature = "idle")]
+        let stepped: Result<(), StepFailure> = Ok(());
+        match stepped {
             Ok(()) => {
                 core.time = t + h;
                 core.last_successful_time = core.time;
@@ -582,7 +684,7 @@ impl<M: Model> Instance<M> {
 }
 
 /// The table's range rules, then the model's own checks.
-fn validate<M: Model>(model: &M) -> Result<(), Vec<crate::model::ParameterError>> {
+pub(crate) fn validate<M: Model>(model: &M) -> Result<(), Vec<crate::model::ParameterError>> {
     let mut checks = crate::model::Checks::default();
     checks.rules(M::variables(), model);
     let mut errors = checks.finish().err().unwrap_or_default();

@@ -1,5 +1,7 @@
 //! Bad arguments: each refused with fmi2Error and a message that names the problem, and the
 //! instance left exactly as it was. fmi2Instantiate's arguments, and the logger's categories.
+//! The argument suites run against the toy, the plant and the controller; the logging tests
+//! against the toy.
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
 // #[test] functions, not in the helpers of an integration test).
@@ -30,7 +32,13 @@ struct Cases {
 impl Cases {
     /// `call` must return fmi2Error, log exactly one error "<function>: ..." that contains
     /// `fragment`, and change nothing.
-    fn refused<M: Toy>(&self, inst: &Inst<M>, function: &str, fragment: &str, call: impl FnOnce() -> Status) {
+    fn refused<M: Subject>(
+        &self,
+        inst: &Inst<M>,
+        function: &str,
+        fragment: &str,
+        call: impl FnOnce() -> Status,
+    ) {
         self.refused.set(self.refused.get() + 1);
         let before = inst.fingerprint();
         let state = inst.state();
@@ -38,35 +46,46 @@ impl Cases {
         let status = call();
         let records = inst.take();
         let errors: Vec<_> = records.iter().filter(|r| r.status == Status::Error).collect();
-        assert_eq!(status, Status::Error, "{function} ({fragment}): {records:?}");
-        assert_eq!(errors.len(), 1, "{function} ({fragment}): {records:?}");
+        let label = M::LABEL;
+        assert_eq!(
+            status,
+            Status::Error,
+            "{label}: {function} ({fragment}): {records:?}"
+        );
+        assert_eq!(errors.len(), 1, "{label}: {function} ({fragment}): {records:?}");
         let e = errors[0];
         assert_eq!(e.category, "logStatusError");
         assert_eq!(e.instance, NAME);
         assert!(
             e.message.starts_with(&format!("{function}: ")) && e.message.contains(fragment),
-            "{function}: expected a message about \"{fragment}\", got \"{}\"",
+            "{label}: {function}: expected a message about \"{fragment}\", got \"{}\"",
             e.message
         );
-        assert_eq!(inst.state(), state, "{function} ({fragment}) changed the state");
+        assert_eq!(
+            inst.state(),
+            state,
+            "{label}: {function} ({fragment}) changed the state"
+        );
         assert!(
             inst.fingerprint() == before,
-            "{function} ({fragment}) changed the instance"
+            "{label}: {function} ({fragment}) changed the instance"
         );
     }
 
     /// `call` must return fmi2OK and log no error.
-    fn accepted<M: Toy>(&self, inst: &Inst<M>, what: &str, call: impl FnOnce() -> Status) {
+    fn accepted<M: Subject>(&self, inst: &Inst<M>, what: &str, call: impl FnOnce() -> Status) {
         self.accepted.set(self.accepted.get() + 1);
         inst.take();
         let status = call();
-        assert_eq!(status, Status::Ok, "{what}: {:?}", inst.records());
-        assert!(inst.errors().is_empty(), "{what}: {:?}", inst.records());
+        let label = M::LABEL;
+        assert_eq!(status, Status::Ok, "{label}: {what}: {:?}", inst.records());
+        assert!(inst.errors().is_empty(), "{label}: {what}: {:?}", inst.records());
     }
 
-    fn report(&self, test: &str) {
+    fn report<M: Subject>(&self, test: &str) {
         println!(
-            "{test}: {} refused cases, {} accepted cases",
+            "{test}, {}: {} refused cases, {} accepted cases",
+            M::LABEL,
             self.refused.get(),
             self.accepted.get()
         );
@@ -74,116 +93,150 @@ impl Cases {
 }
 
 /// An instance in StepComplete after a few steps.
-fn running() -> Inst<PointMass> {
-    let inst = Inst::<PointMass>::new();
+fn running<S: Subject>() -> Inst<S> {
+    let inst = Inst::<S>::new();
     drive(&inst, State::StepComplete);
     inst
 }
 
-fn in_initialization_mode() -> Inst<PointMass> {
-    let inst = Inst::<PointMass>::new();
+fn in_initialization_mode<S: Subject>() -> Inst<S> {
+    let inst = Inst::<S>::new();
     drive(&inst, State::InitializationMode);
     inst
 }
 
-#[test]
-fn null_arrays_and_zero_counts() {
+for_each_subject!(
+    null_arrays_and_zero_counts,
+    value_references,
+    parameters_after_initialization,
+    values,
+    multi_value_sets_are_atomic,
+    strings,
+    fmu_state_pointers,
+    step_arguments,
+    setup_experiment_arguments,
+    status_arguments,
+    debug_logging_categories,
+    instantiate_arguments,
+    free_instance_null_is_harmless,
+    null_instance_is_refused,
+    instance_of_another_model_is_refused,
+);
+
+fn null_arrays_and_zero_counts<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
     let c = inst.c;
-    let one = [vr::X];
+    let one = [S::real_outputs()[0].vr];
+    let input = S::real_input().var.vr;
+    let int = integer_var::<S>().vr;
+    let b = boolean_var::<S>().vr;
     let mut r = [0.0];
     let mut i = [0];
-    let mut b = [0];
+    let mut bv = [0];
     let mut s: [FmiString; 1] = [null()];
     let vs: [FmiString; 1] = [c"text".as_ptr()];
     unsafe {
         k.refused(&inst, "fmi2GetReal", "vr is NULL", || {
-            api::get_real::<PointMass>(c, null(), 1, r.as_mut_ptr())
+            api::get_real::<S>(c, null(), 1, r.as_mut_ptr())
         });
         k.refused(&inst, "fmi2GetReal", "value is NULL", || {
-            api::get_real::<PointMass>(c, one.as_ptr(), 1, null_mut())
+            api::get_real::<S>(c, one.as_ptr(), 1, null_mut())
         });
         k.refused(&inst, "fmi2GetInteger", "vr is NULL", || {
-            api::get_integer::<PointMass>(c, null(), 1, i.as_mut_ptr())
+            api::get_integer::<S>(c, null(), 1, i.as_mut_ptr())
         });
         k.refused(&inst, "fmi2GetInteger", "value is NULL", || {
-            api::get_integer::<PointMass>(c, [vr::SUBSTEPS].as_ptr(), 1, null_mut())
+            api::get_integer::<S>(c, [int].as_ptr(), 1, null_mut())
         });
         k.refused(&inst, "fmi2GetBoolean", "vr is NULL", || {
-            api::get_boolean::<PointMass>(c, null(), 1, b.as_mut_ptr())
+            api::get_boolean::<S>(c, null(), 1, bv.as_mut_ptr())
         });
         k.refused(&inst, "fmi2GetBoolean", "value is NULL", || {
-            api::get_boolean::<PointMass>(c, [vr::MOVING].as_ptr(), 1, null_mut())
+            api::get_boolean::<S>(c, [b].as_ptr(), 1, null_mut())
         });
         k.refused(&inst, "fmi2GetString", "vr is NULL", || {
-            api::get_string::<PointMass>(c, null(), 1, s.as_mut_ptr())
+            api::get_string::<S>(c, null(), 1, s.as_mut_ptr())
         });
         k.refused(&inst, "fmi2GetString", "value is NULL", || {
-            api::get_string::<PointMass>(c, one.as_ptr(), 1, null_mut())
+            api::get_string::<S>(c, one.as_ptr(), 1, null_mut())
         });
         k.refused(&inst, "fmi2SetReal", "vr is NULL", || {
-            api::set_real::<PointMass>(c, null(), 1, [1.0].as_ptr())
+            api::set_real::<S>(c, null(), 1, [1.0].as_ptr())
         });
         k.refused(&inst, "fmi2SetReal", "value is NULL", || {
-            api::set_real::<PointMass>(c, [vr::F].as_ptr(), 1, null())
+            api::set_real::<S>(c, [input].as_ptr(), 1, null())
         });
         k.refused(&inst, "fmi2SetInteger", "vr is NULL", || {
-            api::set_integer::<PointMass>(c, null(), 1, [3].as_ptr())
+            api::set_integer::<S>(c, null(), 1, [3].as_ptr())
         });
         k.refused(&inst, "fmi2SetInteger", "value is NULL", || {
-            api::set_integer::<PointMass>(c, [vr::SUBSTEPS].as_ptr(), 1, null())
+            api::set_integer::<S>(c, [int].as_ptr(), 1, null())
         });
         k.refused(&inst, "fmi2SetBoolean", "vr is NULL", || {
-            api::set_boolean::<PointMass>(c, null(), 1, [TRUE].as_ptr())
+            api::set_boolean::<S>(c, null(), 1, [TRUE].as_ptr())
         });
         k.refused(&inst, "fmi2SetBoolean", "value is NULL", || {
-            api::set_boolean::<PointMass>(c, [vr::FAIL].as_ptr(), 1, null())
+            api::set_boolean::<S>(c, [b].as_ptr(), 1, null())
         });
         k.refused(&inst, "fmi2SetString", "vr is NULL", || {
-            api::set_string::<PointMass>(c, null(), 1, vs.as_ptr())
+            api::set_string::<S>(c, null(), 1, vs.as_ptr())
         });
         k.refused(&inst, "fmi2SetString", "value is NULL", || {
-            api::set_string::<PointMass>(c, one.as_ptr(), 1, null())
+            api::set_string::<S>(c, one.as_ptr(), 1, null())
+        });
+        // The length says how many elements the arrays hold: NULL with nvr = 3 is named.
+        k.refused(&inst, "fmi2GetReal", "its length is 3", || {
+            api::get_real::<S>(c, one.as_ptr(), 3, null_mut())
         });
 
         // nvr = 0: nothing to read or write, the pointers are not looked at.
         let before = inst.fingerprint();
         k.accepted(&inst, "fmi2GetReal nvr=0", || {
-            api::get_real::<PointMass>(c, null(), 0, null_mut())
+            api::get_real::<S>(c, null(), 0, null_mut())
         });
         k.accepted(&inst, "fmi2GetInteger nvr=0", || {
-            api::get_integer::<PointMass>(c, null(), 0, null_mut())
+            api::get_integer::<S>(c, null(), 0, null_mut())
         });
         k.accepted(&inst, "fmi2GetBoolean nvr=0", || {
-            api::get_boolean::<PointMass>(c, null(), 0, null_mut())
+            api::get_boolean::<S>(c, null(), 0, null_mut())
         });
         k.accepted(&inst, "fmi2GetString nvr=0", || {
-            api::get_string::<PointMass>(c, null(), 0, null_mut())
+            api::get_string::<S>(c, null(), 0, null_mut())
         });
         k.accepted(&inst, "fmi2SetReal nvr=0", || {
-            api::set_real::<PointMass>(c, null(), 0, null())
+            api::set_real::<S>(c, null(), 0, null())
         });
         k.accepted(&inst, "fmi2SetInteger nvr=0", || {
-            api::set_integer::<PointMass>(c, null(), 0, null())
+            api::set_integer::<S>(c, null(), 0, null())
         });
         k.accepted(&inst, "fmi2SetBoolean nvr=0", || {
-            api::set_boolean::<PointMass>(c, null(), 0, null())
+            api::set_boolean::<S>(c, null(), 0, null())
         });
         k.accepted(&inst, "fmi2SetString nvr=0", || {
-            api::set_string::<PointMass>(c, null(), 0, null())
+            api::set_string::<S>(c, null(), 0, null())
         });
         assert!(inst.fingerprint() == before);
     }
-    k.report("NULL arrays");
+    k.report::<S>("NULL arrays");
 }
 
-#[test]
-fn value_references() {
+fn value_references<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
-    k.refused(&inst, "fmi2SetReal", "unknown value reference 13", || {
-        inst.set_real(&[vr::COUNT], &[1.0])
+    let inst = running::<S>();
+    let unknown = unknown_vr::<S>();
+    let input = S::real_input().var.vr;
+    let outs = S::real_outputs();
+    // A Boolean to write (an input where there is one) and one to read (an output where there
+    // is one).
+    let b_in = S::boolean_input()
+        .map(|s| s.var)
+        .unwrap_or_else(boolean_var::<S>)
+        .vr;
+    let b_out = boolean_var::<S>().vr;
+    let fragment = format!("unknown value reference {unknown}");
+    k.refused(&inst, "fmi2SetReal", &fragment, || {
+        inst.set_real(&[unknown], &[1.0])
     });
     k.refused(&inst, "fmi2SetReal", "unknown value reference 4294967295", || {
         inst.set_real(&[u32::MAX], &[1.0])
@@ -191,262 +244,377 @@ fn value_references() {
     k.refused(&inst, "fmi2GetReal", "unknown value reference 9999", || {
         inst.get_real(&[9999]).0
     });
-    k.refused(&inst, "fmi2GetInteger", "unknown value reference 13", || {
-        inst.get_integer(&[vr::COUNT]).0
+    k.refused(&inst, "fmi2GetInteger", &fragment, || {
+        inst.get_integer(&[unknown]).0
     });
-    k.refused(&inst, "fmi2GetBoolean", "unknown value reference 13", || {
-        inst.get_boolean(&[vr::COUNT]).0
+    k.refused(&inst, "fmi2GetBoolean", &fragment, || {
+        inst.get_boolean(&[unknown]).0
     });
-    k.refused(&inst, "fmi2SetBoolean", "unknown value reference 13", || {
-        inst.set_boolean(&[vr::COUNT], &[true])
+    k.refused(&inst, "fmi2SetBoolean", &fragment, || {
+        inst.set_boolean(&[unknown], &[true])
     });
-    k.refused(&inst, "fmi2SetInteger", "unknown value reference 13", || {
-        inst.set_integer(&[vr::COUNT], &[1])
+    k.refused(&inst, "fmi2SetInteger", &fragment, || {
+        inst.set_integer(&[unknown], &[1])
     });
 
     // Wrong types.
-    k.refused(&inst, "fmi2SetInteger", "value reference 0 is a Real", || {
-        inst.set_integer(&[vr::F], &[1])
-    });
-    k.refused(&inst, "fmi2SetReal", "value reference 5 is an Integer", || {
-        inst.set_real(&[vr::SUBSTEPS], &[4.0])
-    });
-    k.refused(
-        &inst,
-        "fmi2SetReal",
-        "value reference 6 is an Enumeration",
-        || inst.set_real(&[vr::METHOD], &[1.0]),
-    );
-    k.refused(&inst, "fmi2SetBoolean", "value reference 0 is a Real", || {
-        inst.set_boolean(&[vr::F], &[true])
-    });
-    k.refused(&inst, "fmi2SetReal", "value reference 1 is a Boolean", || {
-        inst.set_real(&[vr::FAIL], &[1.0])
-    });
-    k.refused(&inst, "fmi2GetReal", "value reference 12 is a Boolean", || {
-        inst.get_real(&[vr::MOVING]).0
-    });
-    k.refused(&inst, "fmi2GetInteger", "value reference 8 is a Real", || {
-        inst.get_integer(&[vr::X]).0
-    });
-    k.refused(&inst, "fmi2GetBoolean", "value reference 9 is a Real", || {
-        inst.get_boolean(&[vr::V]).0
-    });
-    k.refused(
-        &inst,
-        "fmi2GetString",
-        "value reference 8 is not a String",
-        || unsafe {
-            let mut s: [FmiString; 1] = [null()];
-            api::get_string::<PointMass>(inst.c, [vr::X].as_ptr(), 1, s.as_mut_ptr())
-        },
-    );
-    k.refused(
-        &inst,
-        "fmi2SetString",
-        "value reference 8 is not a String",
-        || unsafe { api::set_string::<PointMass>(inst.c, [vr::X].as_ptr(), 1, [c"abc".as_ptr()].as_ptr()) },
-    );
-    // An Enumeration is read and written as an Integer.
-    assert_eq!(inst.integer(vr::METHOD), 2);
-
-    // Outputs cannot be set.
-    k.refused(&inst, "fmi2SetReal", "cannot set output x", || {
-        inst.set_real(&[vr::X], &[1.0])
-    });
-    k.refused(&inst, "fmi2SetReal", "cannot set output energy", || {
-        inst.set_real(&[vr::ENERGY], &[1.0])
-    });
-    k.refused(&inst, "fmi2SetBoolean", "cannot set output moving", || {
-        inst.set_boolean(&[vr::MOVING], &[true])
-    });
-    k.report("value references");
-}
-
-#[test]
-fn parameters_after_initialization() {
-    let k = Cases::default();
-    let inst = running();
-    k.refused(&inst, "fmi2SetReal", "fixed parameter m", || {
-        inst.set_real(&[vr::M], &[2.0])
-    });
-    k.refused(&inst, "fmi2SetReal", "fixed parameter x0", || {
-        inst.set_real(&[vr::X0], &[2.0])
-    });
-    k.refused(&inst, "fmi2SetInteger", "fixed parameter method", || {
-        inst.set_integer(&[vr::METHOD], &[1])
-    });
-    // Tunable parameters can be set between steps, and take effect.
-    k.accepted(&inst, "tunable gain", || inst.set_real(&[vr::GAIN], &[2.5]));
-    assert_eq!(inst.real(vr::GAIN), 2.5);
-    k.accepted(&inst, "tunable substeps", || {
-        inst.set_integer(&[vr::SUBSTEPS], &[7])
-    });
-    assert_eq!(inst.integer(vr::SUBSTEPS), 7);
-    // ... but not to a value the model refuses.
     k.refused(
         &inst,
         "fmi2SetInteger",
-        "substeps = 0 is invalid: must be >= 1",
-        || inst.set_integer(&[vr::SUBSTEPS], &[0]),
+        &format!("value reference {input} is a Real"),
+        || inst.set_integer(&[input], &[1]),
     );
-    // A refused tunable value in a multi-value set leaves the other values alone too.
-    k.refused(&inst, "fmi2SetInteger", "substeps = -3", || {
-        inst.set_integer(&[vr::SUBSTEPS], &[-3])
+    if let Some(int) = S::integer() {
+        k.refused(
+            &inst,
+            "fmi2SetReal",
+            &format!("value reference {} is an Integer", int.vr),
+            || inst.set_real(&[int.vr], &[4.0]),
+        );
+    }
+    if let Some(e) = S::enumeration() {
+        k.refused(
+            &inst,
+            "fmi2SetReal",
+            &format!("value reference {} is an Enumeration", e.var.vr),
+            || inst.set_real(&[e.var.vr], &[1.0]),
+        );
+    }
+    k.refused(
+        &inst,
+        "fmi2SetBoolean",
+        &format!("value reference {input} is a Real"),
+        || inst.set_boolean(&[input], &[true]),
+    );
+    k.refused(
+        &inst,
+        "fmi2SetReal",
+        &format!("value reference {b_in} is a Boolean"),
+        || inst.set_real(&[b_in], &[1.0]),
+    );
+    k.refused(
+        &inst,
+        "fmi2GetReal",
+        &format!("value reference {b_out} is a Boolean"),
+        || inst.get_real(&[b_out]).0,
+    );
+    k.refused(
+        &inst,
+        "fmi2GetInteger",
+        &format!("value reference {} is a Real", outs[0].vr),
+        || inst.get_integer(&[outs[0].vr]).0,
+    );
+    k.refused(
+        &inst,
+        "fmi2GetBoolean",
+        &format!("value reference {} is a Real", outs[1].vr),
+        || inst.get_boolean(&[outs[1].vr]).0,
+    );
+    let not_a_string = format!("value reference {} is not a String", outs[0].vr);
+    k.refused(&inst, "fmi2GetString", &not_a_string, || unsafe {
+        let mut s: [FmiString; 1] = [null()];
+        api::get_string::<S>(inst.c, [outs[0].vr].as_ptr(), 1, s.as_mut_ptr())
     });
-    assert_eq!(inst.step(inst.time(), 0.1), Status::Ok);
+    k.refused(&inst, "fmi2SetString", &not_a_string, || unsafe {
+        api::set_string::<S>(inst.c, [outs[0].vr].as_ptr(), 1, [c"abc".as_ptr()].as_ptr())
+    });
+    // An Enumeration is read and written as an Integer.
+    if let Some(e) = S::enumeration() {
+        assert_eq!(inst.integer(e.var.vr), e.start);
+    }
+
+    // Outputs cannot be set.
+    for o in outs {
+        k.refused(
+            &inst,
+            "fmi2SetReal",
+            &format!("cannot set output {}", o.name),
+            || inst.set_real(&[o.vr], &[1.0]),
+        );
+    }
+    if let Some(o) = S::boolean_output() {
+        k.refused(
+            &inst,
+            "fmi2SetBoolean",
+            &format!("cannot set output {}", o.name),
+            || inst.set_boolean(&[o.vr], &[true]),
+        );
+    }
+    k.report::<S>("value references");
+}
+
+fn parameters_after_initialization<S: Subject>() {
+    let k = Cases::default();
+    let inst = running::<S>();
+    let ranged = S::ranged();
+    let fixed: Vec<Setting> = S::fixed()
+        .into_iter()
+        .chain(ranged.iter().map(|r| r.bad.with(r.good)))
+        .collect();
+    for s in &fixed {
+        k.refused(
+            &inst,
+            s.value.setter(),
+            &format!("fixed parameter {}", s.var.name),
+            || inst.set(s),
+        );
+    }
+    // Tunable parameters can be set between steps, and take effect.
+    for s in S::tunable() {
+        k.accepted(&inst, &format!("tunable {}", s.var.name), || inst.set(&s));
+        assert_eq!(inst.value(&s), s.value, "{}", s.var.name);
+    }
+    // ... but not to a value the model refuses, which leaves the parameter as it was.
+    for (s, fragment) in S::tunable_refused() {
+        k.refused(&inst, s.value.setter(), fragment, || inst.set(&s));
+    }
+    assert_eq!(inst.step(inst.time(), S::H), Status::Ok, "{:?}", inst.records());
 
     // Range rules and the model's checks are applied at fmi2ExitInitializationMode; the
     // instance stays in initialization mode so the host can correct the value.
-    let inst = in_initialization_mode();
-    k.accepted(&inst, "m = -1 before initialization", || {
-        inst.set_real(&[vr::M], &[-1.0])
-    });
-    k.accepted(&inst, "c = -0.5 before initialization", || {
-        inst.set_real(&[vr::C], &[-0.5])
-    });
-    k.refused(
-        &inst,
-        "fmi2ExitInitializationMode",
-        "m = -1 is invalid: must be > 0",
-        || inst.exit(),
-    );
-    k.refused(
-        &inst,
-        "fmi2ExitInitializationMode",
-        "c = -0.5 is invalid: must be >= 0",
-        || inst.exit(),
-    );
-    assert_eq!(inst.set_real(&[vr::M, vr::C], &[2.0, 0.0]), Status::Ok);
+    let inst = in_initialization_mode::<S>();
+    for r in &ranged {
+        k.accepted(&inst, &format!("{} before initialization", r.fragment()), || {
+            inst.set(&r.bad)
+        });
+    }
+    for r in &ranged {
+        k.refused(&inst, "fmi2ExitInitializationMode", &r.fragment(), || inst.exit());
+    }
+    for r in &ranged {
+        assert_eq!(inst.set(&r.bad.with(r.good)), Status::Ok);
+    }
     k.accepted(&inst, "exit after correction", || inst.exit());
-    assert_eq!(inst.real(vr::M), 2.0);
-    k.report("parameters");
+    for r in &ranged {
+        assert_eq!(inst.value(&r.bad), r.good);
+    }
+    k.report::<S>("parameters");
 }
 
-#[test]
-fn values() {
+fn values<S: Subject>() {
     let k = Cases::default();
-    for inst in [in_initialization_mode(), running()] {
+    let input = S::real_input();
+    let tunable_reals: Vec<Setting> = S::tunable()
+        .into_iter()
+        .filter(|s| matches!(s.value, Value::Real(_)))
+        .collect();
+    let fixed_real = S::fixed()[0];
+    for (inst, initializing) in [(in_initialization_mode::<S>(), true), (running::<S>(), false)] {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
+            let bad = Value::Real(bad);
             k.refused(&inst, "fmi2SetReal", "is not a finite number", || {
-                inst.set_real(&[vr::F], &[bad])
+                inst.set(&input.with(bad))
             });
-            k.refused(&inst, "fmi2SetReal", "gain = ", || {
-                inst.set_real(&[vr::GAIN], &[bad])
-            });
+            for s in &tunable_reals {
+                k.refused(&inst, "fmi2SetReal", &format!("{} = ", s.var.name), || {
+                    inst.set(&s.with(bad))
+                });
+            }
+            if initializing {
+                let fragment = format!("{} = {bad} is not a finite number", fixed_real.var.name);
+                k.refused(&inst, "fmi2SetReal", &fragment, || {
+                    inst.set(&fixed_real.with(bad))
+                });
+            }
         }
     }
-    // Enumeration values outside the declared items (a fixed parameter: settable until
-    // fmi2ExitInitializationMode).
-    let fresh = Inst::<PointMass>::new();
-    for inst in [&fresh, &in_initialization_mode()] {
-        for bad in [0, 4, -1, i32::MIN, i32::MAX] {
-            let fragment = format!("method = {bad} is not an item of Toy.Method");
-            k.refused(inst, "fmi2SetInteger", &fragment, || {
-                inst.set_integer(&[vr::METHOD], &[bad])
-            });
-        }
-        for good in [1, 2, 3] {
-            k.accepted(inst, "method item", || inst.set_integer(&[vr::METHOD], &[good]));
+    // Enumeration values outside the declared items: settable until
+    // fmi2ExitInitializationMode, and after it where the parameter is tunable.
+    if let Some(e) = S::enumeration() {
+        let fresh = Inst::<S>::new();
+        let init = in_initialization_mode::<S>();
+        let run = e.tunable.then(running::<S>);
+        for inst in [Some(&fresh), Some(&init), run.as_ref()].into_iter().flatten() {
+            for bad in [0, 4, -1, i32::MIN, i32::MAX] {
+                let fragment = format!("{} = {bad} is not an item of {}", e.var.name, e.type_name);
+                k.refused(inst, "fmi2SetInteger", &fragment, || {
+                    inst.set_integer(&[e.var.vr], &[bad])
+                });
+            }
+            for &good in e.items {
+                k.accepted(inst, "enumeration item", || {
+                    inst.set_integer(&[e.var.vr], &[good])
+                });
+            }
         }
     }
-    k.report("values");
+    k.report::<S>("values");
 }
 
-#[test]
-fn multi_value_sets_are_atomic() {
+fn multi_value_sets_are_atomic<S: Subject>() {
     let k = Cases::default();
-    let init = in_initialization_mode();
-    k.refused(&init, "fmi2SetReal", "not a finite number", || {
-        init.set_real(&[vr::F, vr::GAIN, vr::X0], &[1.0, f64::NAN, 0.3])
-    });
+    let unknown = unknown_vr::<S>();
+    let input = S::real_input();
+    let tunable_reals: Vec<Setting> = S::tunable()
+        .into_iter()
+        .filter(|s| matches!(s.value, Value::Real(_)))
+        .collect();
+    // Reals settable in initialization mode: the input, the tunable and fixed Real parameters.
+    let mut good = vec![input];
+    good.extend(tunable_reals.iter().copied());
+    good.extend(
+        S::fixed()
+            .into_iter()
+            .filter(|s| matches!(s.value, Value::Real(_))),
+    );
+    assert!(good.len() >= 2, "{}: too few Reals", S::LABEL);
+    let out = S::real_outputs()[0];
+    let as_real = |v: Var| Setting {
+        var: v,
+        value: Value::Real(3.0),
+    };
+
+    let init = in_initialization_mode::<S>();
+    let mut nan = good.clone();
+    nan[1] = nan[1].with(Value::Real(f64::NAN));
+    k.refused(&init, "fmi2SetReal", "not a finite number", || init.set_all(&nan));
     k.refused(&init, "fmi2SetReal", "cannot set output", || {
-        init.set_real(&[vr::F, vr::X, vr::GAIN], &[1.0, 2.0, 3.0])
+        init.set_all(&[input, as_real(out), good[1]])
     });
-    k.refused(&init, "fmi2SetReal", "unknown value reference 99", || {
-        init.set_real(&[vr::F, vr::GAIN, 99], &[1.0, 2.0, 3.0])
+    let unknown_real = as_real(Var {
+        vr: unknown,
+        name: "unknown",
     });
-    k.refused(&init, "fmi2SetReal", "is an Integer", || {
-        init.set_real(&[vr::F, vr::SUBSTEPS], &[1.0, 2.0])
-    });
-    k.refused(&init, "fmi2SetInteger", "method = 7", || {
-        init.set_integer(&[vr::SUBSTEPS, vr::METHOD, vr::SUBSTEPS], &[3, 7, 9])
-    });
-    k.refused(&init, "fmi2SetBoolean", "cannot set output", || {
-        init.set_boolean(&[vr::FAIL, vr::MOVING], &[true, true])
-    });
-    let run = running();
-    k.refused(&run, "fmi2SetReal", "fixed parameter m", || {
-        run.set_real(&[vr::F, vr::GAIN, vr::M], &[1.0, 2.0, 3.0])
-    });
-    k.refused(&run, "fmi2SetInteger", "substeps = 0", || {
+    k.refused(
+        &init,
+        "fmi2SetReal",
+        &format!("unknown value reference {unknown}"),
+        || init.set_all(&[input, good[1], unknown_real]),
+    );
+    if let Some(int) = S::integer() {
+        k.refused(&init, "fmi2SetReal", "is an Integer", || {
+            init.set_all(&[input, as_real(int)])
+        });
+    }
+    if let Some(e) = S::enumeration() {
+        k.refused(&init, "fmi2SetReal", "is an Enumeration", || {
+            init.set_all(&[input, as_real(e.var)])
+        });
+        // The refused value between two legal ones.
+        let around = settable_integers::<S>(State::InitializationMode)
+            .into_iter()
+            .find(|s| s.var != e.var)
+            .unwrap_or(Setting {
+                var: e.var,
+                value: Value::Integer(e.items[0]),
+            });
+        let bad = Setting {
+            var: e.var,
+            value: Value::Integer(7),
+        };
+        k.refused(&init, "fmi2SetInteger", &format!("{} = 7", e.var.name), || {
+            init.set_all(&[around, bad, around])
+        });
+    }
+    if let Some(int) = settable_integers::<S>(State::InitializationMode).first() {
+        let unknown_int = Setting {
+            var: Var {
+                vr: unknown,
+                name: "unknown",
+            },
+            value: Value::Integer(1),
+        };
+        k.refused(&init, "fmi2SetInteger", "unknown value reference", || {
+            init.set_all(&[*int, unknown_int])
+        });
+    }
+    if let Some(b) = S::boolean_input() {
+        match S::boolean_output() {
+            Some(o) => k.refused(&init, "fmi2SetBoolean", "cannot set output", || {
+                init.set_all(&[b, b.with(Value::Boolean(true)).with_var(o)])
+            }),
+            None => k.refused(&init, "fmi2SetBoolean", "unknown value reference", || {
+                init.set_all(&[
+                    b,
+                    b.with_var(Var {
+                        vr: unknown,
+                        name: "unknown",
+                    }),
+                ])
+            }),
+        }
+    }
+
+    let run = running::<S>();
+    let fixed = S::ranged()[0].bad;
+    let mut with_fixed = vec![input];
+    with_fixed.extend(tunable_reals.iter().copied());
+    with_fixed.push(fixed.with(Value::Real(3.0)));
+    k.refused(
+        &run,
+        "fmi2SetReal",
+        &format!("fixed parameter {}", fixed.var.name),
+        || run.set_all(&with_fixed),
+    );
+    for (bad, fragment) in S::tunable_refused() {
         // The refused value comes after a legal one of the same variable.
-        run.set_integer(&[vr::SUBSTEPS, vr::SUBSTEPS], &[6, 0])
-    });
+        if let Some(legal) = S::tunable().into_iter().find(|s| s.var == bad.var) {
+            k.refused(&run, bad.value.setter(), fragment, || run.set_all(&[legal, bad]));
+        }
+    }
     // The same sets without the bad element work.
-    k.accepted(&init, "good multi-set", || {
-        init.set_real(&[vr::F, vr::GAIN, vr::X0], &[1.0, 2.0, 0.3])
-    });
-    k.accepted(&run, "good multi-set", || {
-        run.set_real(&[vr::F, vr::GAIN], &[1.0, 2.0])
-    });
-    assert_eq!(run.get_real(&[vr::F, vr::GAIN]), (Status::Ok, vec![1.0, 2.0]));
-    k.report("atomic sets");
+    k.accepted(&init, "good multi-set", || init.set_all(&good));
+    let mut good_run = vec![input];
+    good_run.extend(tunable_reals.iter().copied());
+    k.accepted(&run, "good multi-set", || run.set_all(&good_run));
+    for s in &good_run {
+        assert_eq!(run.value(s), s.value, "{}", s.var.name);
+    }
+    k.report::<S>("atomic sets");
 }
 
-#[test]
-fn strings() {
+fn strings<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
+    let vr = S::real_input().var.vr;
     let bad: [u8; 4] = [0xC3, 0x28, 0xFF, 0];
     let overlong: [u8; 3] = [0xC0, 0xAF, 0];
     for bytes in [&bad[..], &overlong[..]] {
         k.refused(&inst, "fmi2SetString", "not valid UTF-8", || unsafe {
             let v = [bytes.as_ptr() as *const c_char];
-            api::set_string::<PointMass>(inst.c, [vr::F].as_ptr(), 1, v.as_ptr())
+            api::set_string::<S>(inst.c, [vr].as_ptr(), 1, v.as_ptr())
         });
     }
     k.refused(&inst, "fmi2SetString", "a string value is NULL", || unsafe {
         let v: [FmiString; 1] = [null()];
-        api::set_string::<PointMass>(inst.c, [vr::F].as_ptr(), 1, v.as_ptr())
+        api::set_string::<S>(inst.c, [vr].as_ptr(), 1, v.as_ptr())
     });
-    k.report("strings");
+    k.report::<S>("strings");
 }
 
-#[test]
-fn fmu_state_pointers() {
+fn fmu_state_pointers<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
     let c = inst.c;
     let mut saved = null_mut();
     assert_eq!(inst.get_state(&mut saved), Status::Ok);
     let bytes = inst.serialize(saved);
     unsafe {
         k.refused(&inst, "fmi2SetFMUstate", "FMUstate is NULL", || {
-            api::set_fmu_state::<PointMass>(c, null_mut())
+            api::set_fmu_state::<S>(c, null_mut())
         });
         k.refused(&inst, "fmi2GetFMUstate", "FMUstate is NULL", || {
-            api::get_fmu_state::<PointMass>(c, null_mut())
+            api::get_fmu_state::<S>(c, null_mut())
         });
         k.refused(&inst, "fmi2FreeFMUstate", "FMUstate is NULL", || {
-            api::free_fmu_state::<PointMass>(c, null_mut())
+            api::free_fmu_state::<S>(c, null_mut())
         });
         k.refused(&inst, "fmi2SerializedFMUstateSize", "FMUstate is NULL", || {
             let mut size = 0;
-            api::serialized_fmu_state_size::<PointMass>(c, null_mut(), &mut size)
+            api::serialized_fmu_state_size::<S>(c, null_mut(), &mut size)
         });
         k.refused(&inst, "fmi2SerializedFMUstateSize", "size is NULL", || {
-            api::serialized_fmu_state_size::<PointMass>(c, saved, null_mut())
+            api::serialized_fmu_state_size::<S>(c, saved, null_mut())
         });
         k.refused(&inst, "fmi2SerializeFMUstate", "FMUstate is NULL", || {
             let mut buf = vec![0u8; bytes.len()];
-            api::serialize_fmu_state::<PointMass>(c, null_mut(), buf.as_mut_ptr().cast(), buf.len())
+            api::serialize_fmu_state::<S>(c, null_mut(), buf.as_mut_ptr().cast(), buf.len())
         });
         k.refused(&inst, "fmi2SerializeFMUstate", "serializedState is NULL", || {
-            api::serialize_fmu_state::<PointMass>(c, saved, null_mut(), bytes.len())
+            api::serialize_fmu_state::<S>(c, saved, null_mut(), bytes.len())
         });
         k.refused(&inst, "fmi2DeSerializeFMUstate", "FMUstate is NULL", || {
-            api::deserialize_fmu_state::<PointMass>(c, bytes.as_ptr().cast(), bytes.len(), null_mut())
+            api::deserialize_fmu_state::<S>(c, bytes.as_ptr().cast(), bytes.len(), null_mut())
         });
         k.refused(
             &inst,
@@ -454,7 +622,7 @@ fn fmu_state_pointers() {
             "serializedState is NULL",
             || {
                 let mut s = null_mut();
-                api::deserialize_fmu_state::<PointMass>(c, null(), bytes.len(), &mut s)
+                api::deserialize_fmu_state::<S>(c, null(), bytes.len(), &mut s)
             },
         );
         // fmi2FreeFMUstate with *FMUstate == NULL: "the call is ignored" (FMI 2.0.4, 2.1.8).
@@ -463,7 +631,7 @@ fn fmu_state_pointers() {
         assert!(none.is_null());
     }
     // A state of another FMU is not one of this FMU.
-    let other = Inst::<OtherMass>::new();
+    let other = Inst::<S::Foreign>::new();
     drive(&other, State::StepComplete);
     let mut foreign = null_mut();
     assert_eq!(other.get_state(&mut foreign), Status::Ok);
@@ -482,65 +650,63 @@ fn fmu_state_pointers() {
     assert!(!foreign.is_null());
     assert_eq!(other.free_state(&mut foreign), Status::Ok);
     assert_eq!(inst.free_state(&mut saved), Status::Ok);
-    k.report("FMU state pointers");
+    k.report::<S>("FMU state pointers");
 }
 
-#[test]
-fn step_arguments() {
+fn step_arguments<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
     let t = inst.time();
     for h in [0.0, -0.0, -0.1, f64::NAN, f64::INFINITY, -f64::INFINITY] {
         k.refused(&inst, "fmi2DoStep", "communicationStepSize", || inst.step(t, h));
     }
     for bad_t in [t + 0.5, t - 1e-6, t + 1e-6, 0.0, f64::NAN, f64::INFINITY] {
         k.refused(&inst, "fmi2DoStep", "currentCommunicationPoint", || {
-            inst.step(bad_t, 0.1)
+            inst.step(bad_t, S::H)
         });
     }
-    k.accepted(&inst, "good step", || inst.step(t, 0.1));
+    k.accepted(&inst, "good step", || inst.step(t, S::H));
 
     // Past the stop time.
-    let inst = Inst::<PointMass>::new();
-    inst.init(0.0, Some(1.0));
-    k.refused(&inst, "fmi2DoStep", "stopTime", || inst.step(0.0, 1.5));
-    k.accepted(&inst, "step to the stop time", || inst.step(0.0, 1.0));
-    k.report("step arguments");
+    let stop = 10.0 * S::H;
+    let inst = Inst::<S>::new();
+    inst.init(0.0, Some(stop));
+    k.refused(&inst, "fmi2DoStep", "stopTime", || inst.step(0.0, 15.0 * S::H));
+    k.accepted(&inst, "step to the stop time", || inst.step(0.0, stop));
+    k.report::<S>("step arguments");
 }
 
-#[test]
-fn setup_experiment_arguments() {
+fn setup_experiment_arguments<S: Subject>() {
     let k = Cases::default();
-    let inst = Inst::<PointMass>::new();
+    let inst = Inst::<S>::new();
     let c = inst.c;
     unsafe {
         k.refused(&inst, "fmi2SetupExperiment", "stopTime", || {
-            api::setup_experiment::<PointMass>(c, 0, 0.0, 2.0, TRUE, 1.0)
+            api::setup_experiment::<S>(c, 0, 0.0, 2.0, TRUE, 1.0)
         });
         k.refused(&inst, "fmi2SetupExperiment", "stopTime", || {
-            api::setup_experiment::<PointMass>(c, 0, 0.0, 0.0, TRUE, f64::NAN)
+            api::setup_experiment::<S>(c, 0, 0.0, 0.0, TRUE, f64::NAN)
         });
         k.refused(&inst, "fmi2SetupExperiment", "startTime", || {
-            api::setup_experiment::<PointMass>(c, 0, 0.0, f64::NAN, 0, 0.0)
+            api::setup_experiment::<S>(c, 0, 0.0, f64::NAN, 0, 0.0)
         });
         k.refused(&inst, "fmi2SetupExperiment", "startTime", || {
-            api::setup_experiment::<PointMass>(c, 0, 0.0, f64::INFINITY, 0, 0.0)
+            api::setup_experiment::<S>(c, 0, 0.0, f64::INFINITY, 0, 0.0)
         });
         // An undefined stop time is not looked at; stop == start is a legal (empty) run.
         k.accepted(&inst, "stop undefined", || {
-            api::setup_experiment::<PointMass>(c, 0, 0.0, 1.0, 0, f64::NAN)
+            api::setup_experiment::<S>(c, 0, 0.0, 1.0, 0, f64::NAN)
         });
         k.accepted(&inst, "stop == start", || {
-            api::setup_experiment::<PointMass>(c, TRUE, 1e-6, 1.0, TRUE, 1.0)
+            api::setup_experiment::<S>(c, TRUE, 1e-6, 1.0, TRUE, 1.0)
         });
     }
-    k.report("setup experiment");
+    k.report::<S>("setup experiment");
 }
 
-#[test]
-fn status_arguments() {
+fn status_arguments<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
     let c = inst.c;
     k.refused(&inst, "fmi2GetRealStatus", "status kind 0", || {
         inst.real_status(DO_STEP_STATUS).0
@@ -553,22 +719,21 @@ fn status_arguments() {
     });
     unsafe {
         k.refused(&inst, "fmi2GetRealStatus", "value is NULL", || {
-            api::get_real_status::<PointMass>(c, LAST_SUCCESSFUL_TIME, null_mut())
+            api::get_real_status::<S>(c, LAST_SUCCESSFUL_TIME, null_mut())
         });
         k.refused(&inst, "fmi2GetBooleanStatus", "value is NULL", || {
-            api::get_boolean_status::<PointMass>(c, TERMINATED, null_mut())
+            api::get_boolean_status::<S>(c, TERMINATED, null_mut())
         });
         k.refused(&inst, "fmi2GetStatus", "value is NULL", || {
-            api::get_status::<PointMass>(c, DO_STEP_STATUS, null_mut())
+            api::get_status::<S>(c, DO_STEP_STATUS, null_mut())
         });
     }
-    k.report("status");
+    k.report::<S>("status");
 }
 
-#[test]
-fn debug_logging_categories() {
+fn debug_logging_categories<S: Subject>() {
     let k = Cases::default();
-    let inst = running();
+    let inst = running::<S>();
     let c = inst.c;
     k.refused(
         &inst,
@@ -581,16 +746,16 @@ fn debug_logging_categories() {
     });
     unsafe {
         k.refused(&inst, "fmi2SetDebugLogging", "NULL", || {
-            api::set_debug_logging::<PointMass>(c, TRUE, 2, null())
+            api::set_debug_logging::<S>(c, TRUE, 2, null())
         });
         k.refused(&inst, "fmi2SetDebugLogging", "NULL", || {
             let cats: [FmiString; 2] = [c"logEvents".as_ptr(), null()];
-            api::set_debug_logging::<PointMass>(c, TRUE, 2, cats.as_ptr())
+            api::set_debug_logging::<S>(c, TRUE, 2, cats.as_ptr())
         });
         k.refused(&inst, "fmi2SetDebugLogging", "UTF-8", || {
             let bad = [0xFFu8, 0];
             let cats: [FmiString; 1] = [bad.as_ptr().cast()];
-            api::set_debug_logging::<PointMass>(c, TRUE, 1, cats.as_ptr())
+            api::set_debug_logging::<S>(c, TRUE, 1, cats.as_ptr())
         });
     }
     // A '%' in a message is text, never a conversion (the logger asserts the format is "%s"),
@@ -608,7 +773,7 @@ fn debug_logging_categories() {
         e[0].len()
     );
     // Every category of the modelDescription is known.
-    let md = fmi2::description::model_description::<PointMass>();
+    let md = fmi2::description::model_description::<S>();
     let names: Vec<String> = md
         .log_categories
         .expect("LogCategories")
@@ -623,7 +788,7 @@ fn debug_logging_categories() {
     let all: Vec<&str> = names.iter().map(String::as_str).collect();
     k.accepted(&inst, "all", || inst.set_debug_logging(true, &all));
     k.accepted(&inst, "none", || inst.set_debug_logging(false, &[]));
-    k.report("debug logging");
+    k.report::<S>("debug logging");
 }
 
 /// The categories and statuses of every message during a run with everything logged.
@@ -736,10 +901,10 @@ struct Attempt {
     host: Box<HostLog>,
 }
 
-fn attempt(name: FmiString, fmu_type: i32, guid: FmiString, resources: FmiString) -> Attempt {
+fn attempt<S: Subject>(name: FmiString, fmu_type: i32, guid: FmiString, resources: FmiString) -> Attempt {
     let host = HostLog::new();
     let cb = host.callbacks();
-    let c = instantiate_raw::<PointMass>(name, fmu_type, guid, resources, &cb, true);
+    let c = instantiate_raw::<S>(name, fmu_type, guid, resources, &cb, true);
     Attempt { c, host }
 }
 
@@ -757,25 +922,24 @@ fn failed(a: Attempt, fragment: &str) {
 }
 
 /// Instantiation worked and the instance runs.
-fn works(a: Attempt) -> Inst<PointMass> {
+fn works<S: Subject>(a: Attempt) -> Inst<S> {
     assert!(!a.c.is_null(), "{:?}", a.host.records());
     let inst = Inst::adopt(a.c, a.host);
     inst.init(0.0, None);
-    assert_eq!(inst.step(0.0, 0.1), Status::Ok);
+    assert_eq!(inst.step(0.0, S::H), Status::Ok);
     inst
 }
 
-#[test]
-fn instantiate_arguments() {
+fn instantiate_arguments<S: Subject>() {
     let mut cases = 0;
     let mut case = || cases += 1;
     let name = CString::new(NAME).unwrap();
-    let g = guid::<PointMass>();
+    let g = guid::<S>();
     let n = name.as_ptr();
 
     case();
     failed(
-        attempt(
+        attempt::<S>(
             n,
             CO_SIMULATION,
             c"{00000000-0000-0000-0000-000000000000}".as_ptr(),
@@ -783,36 +947,45 @@ fn instantiate_arguments() {
         ),
         "wrong GUID",
     );
-    // The GUID of the same interface with another start value.
+    // The GUIDs of other interfaces (for the toy: also the same interface with another start
+    // value).
+    let others = S::other_guids();
+    assert!(!others.is_empty());
+    for other in &others {
+        assert_ne!(*other, g);
+        case();
+        failed(
+            attempt::<S>(n, CO_SIMULATION, other.as_ptr(), null()),
+            "wrong GUID",
+        );
+    }
+    case();
+    failed(attempt::<S>(n, CO_SIMULATION, null(), null()), "GUID");
+    case();
+    failed(attempt::<S>(n, CO_SIMULATION, c"".as_ptr(), null()), "wrong GUID");
     case();
     failed(
-        attempt(n, CO_SIMULATION, guid::<PointMassHeavy>().as_ptr(), null()),
-        "wrong GUID",
-    );
-    case();
-    failed(attempt(n, CO_SIMULATION, null(), null()), "GUID");
-    case();
-    failed(attempt(n, CO_SIMULATION, c"".as_ptr(), null()), "wrong GUID");
-    case();
-    failed(
-        attempt(n, MODEL_EXCHANGE, g.as_ptr(), null()),
+        attempt::<S>(n, MODEL_EXCHANGE, g.as_ptr(), null()),
         "fmi2ModelExchange",
     );
     case();
-    failed(attempt(n, 7, g.as_ptr(), null()), "(7)");
+    failed(attempt::<S>(n, 7, g.as_ptr(), null()), "(7)");
     case();
-    failed(attempt(n, -1, g.as_ptr(), null()), "(-1)");
-    case();
-    failed(attempt(null(), CO_SIMULATION, g.as_ptr(), null()), "instanceName");
+    failed(attempt::<S>(n, -1, g.as_ptr(), null()), "(-1)");
     case();
     failed(
-        attempt(c"".as_ptr(), CO_SIMULATION, g.as_ptr(), null()),
+        attempt::<S>(null(), CO_SIMULATION, g.as_ptr(), null()),
+        "instanceName",
+    );
+    case();
+    failed(
+        attempt::<S>(c"".as_ptr(), CO_SIMULATION, g.as_ptr(), null()),
         "instanceName",
     );
 
     // No callbacks at all: nothing to report through, NULL.
     case();
-    let c = instantiate_raw::<PointMass>(n, CO_SIMULATION, g.as_ptr(), null(), null(), true);
+    let c = instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), null(), true);
     assert!(c.is_null());
 
     // A NULL logger: works, silently, also when refusing calls.
@@ -824,18 +997,18 @@ fn instantiate_arguments() {
         step_finished: None,
         component_environment: null_mut(),
     };
-    let c = instantiate_raw::<PointMass>(n, CO_SIMULATION, g.as_ptr(), null(), &silent, true);
+    let c = instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), &silent, true);
     assert!(!c.is_null());
-    let inst = Inst::<PointMass>::adopt(c, HostLog::new());
+    let inst = Inst::<S>::adopt(c, HostLog::new());
     inst.init(0.0, None);
-    assert_eq!(inst.step(3.0, 0.1), Status::Error);
-    assert_eq!(inst.step(0.0, 0.1), Status::Ok);
+    assert_eq!(inst.step(3.0, S::H), Status::Error);
+    assert_eq!(inst.step(0.0, S::H), Status::Ok);
     drop(inst);
     case();
-    let c = instantiate_raw::<PointMass>(n, CO_SIMULATION, c"{bad}".as_ptr(), null(), &silent, true);
+    let c = instantiate_raw::<S>(n, CO_SIMULATION, c"{bad}".as_ptr(), null(), &silent, true);
     assert!(c.is_null());
 
-    // resourceLocation: the toy needs no resources, so any value is accepted.
+    // resourceLocation: no model needs resources, so any value is accepted.
     let garbage: [u8; 6] = [0xFF, 0xFE, b'%', b'z', 0x01, 0];
     for res in [
         null(),
@@ -847,9 +1020,9 @@ fn instantiate_arguments() {
         garbage.as_ptr().cast(),
     ] {
         case();
-        works(attempt(n, CO_SIMULATION, g.as_ptr(), res));
+        works::<S>(attempt::<S>(n, CO_SIMULATION, g.as_ptr(), res));
     }
-    let inst = works(attempt(
+    let inst = works::<S>(attempt::<S>(
         n,
         CO_SIMULATION,
         g.as_ptr(),
@@ -860,7 +1033,7 @@ fn instantiate_arguments() {
         "the decoded resource path is reported: {:?}",
         inst.records()
     );
-    println!("instantiate: {cases} cases");
+    println!("instantiate, {}: {cases} cases", S::LABEL);
 }
 
 /// The layer keeps its own copy of instanceName: hosts may free theirs right away.
@@ -879,60 +1052,53 @@ fn instance_name_is_copied() {
     assert!(r.iter().all(|r| r.instance == "first-name"), "{r:?}");
 }
 
-#[test]
-fn free_instance_null_is_harmless() {
-    unsafe { api::free_instance::<PointMass>(null_mut()) };
-    unsafe { api::free_instance::<OtherMass>(null_mut()) };
+fn free_instance_null_is_harmless<S: Subject>() {
+    unsafe { api::free_instance::<S>(null_mut()) };
+    unsafe { api::free_instance::<S::Foreign>(null_mut()) };
 }
 
 /// A NULL instance is refused by every function (there is nothing to log to).
-#[test]
-fn null_instance_is_refused() {
+fn null_instance_is_refused<S: Subject>() {
     let c = null_mut();
     unsafe {
-        assert_eq!(api::do_step::<PointMass>(c, 0.0, 0.1, TRUE), Status::Error);
-        assert_eq!(api::reset::<PointMass>(c), Status::Error);
-        assert_eq!(
-            api::get_real::<PointMass>(c, null(), 0, null_mut()),
-            Status::Error
-        );
-        assert_eq!(
-            api::set_debug_logging::<PointMass>(c, TRUE, 0, null()),
-            Status::Error
-        );
+        assert_eq!(api::do_step::<S>(c, 0.0, S::H, TRUE), Status::Error);
+        assert_eq!(api::reset::<S>(c), Status::Error);
+        assert_eq!(api::get_real::<S>(c, null(), 0, null_mut()), Status::Error);
+        assert_eq!(api::set_debug_logging::<S>(c, TRUE, 0, null()), Status::Error);
     }
 }
 
 /// An instance of another FMU handed to this FMU's functions: refused by the instance tag, and
 /// the other instance is untouched (not even freed).
-#[test]
-fn instance_of_another_model_is_refused() {
-    let other = Inst::<OtherMass>::new();
+fn instance_of_another_model_is_refused<S: Subject>() {
+    let other = Inst::<S::Foreign>::new();
     drive(&other, State::StepComplete);
     other.take();
     let before = other.peek();
     let c = other.c;
     let t = other.time();
+    let input = S::real_input().var.vr;
+    let out = S::real_outputs()[0].vr;
     unsafe {
-        assert_eq!(api::do_step::<PointMass>(c, t, 0.1, TRUE), Status::Error);
-        assert_eq!(api::reset::<PointMass>(c), Status::Error);
-        assert_eq!(api::terminate::<PointMass>(c), Status::Error);
+        assert_eq!(api::do_step::<S>(c, t, S::H, TRUE), Status::Error);
+        assert_eq!(api::reset::<S>(c), Status::Error);
+        assert_eq!(api::terminate::<S>(c), Status::Error);
         assert_eq!(
-            api::set_real::<PointMass>(c, [vr::F].as_ptr(), 1, [5.0].as_ptr()),
+            api::set_real::<S>(c, [input].as_ptr(), 1, [5.0].as_ptr()),
             Status::Error
         );
         let mut v = [0.0];
         assert_eq!(
-            api::get_real::<PointMass>(c, [vr::X].as_ptr(), 1, v.as_mut_ptr()),
+            api::get_real::<S>(c, [out].as_ptr(), 1, v.as_mut_ptr()),
             Status::Error
         );
         assert_eq!(v, [0.0]);
         let mut s = null_mut();
-        assert_eq!(api::get_fmu_state::<PointMass>(c, &mut s), Status::Error);
+        assert_eq!(api::get_fmu_state::<S>(c, &mut s), Status::Error);
         assert!(s.is_null());
-        api::free_instance::<PointMass>(c);
+        api::free_instance::<S>(c);
     }
     assert!(other.records().is_empty(), "{:?}", other.records());
     assert!(other.peek() == before);
-    assert_eq!(other.step(t, 0.1), Status::Ok);
+    assert_eq!(other.step(t, <S::Foreign as Subject>::H), Status::Ok);
 }

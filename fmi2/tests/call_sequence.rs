@@ -1,5 +1,7 @@
 //! The state machine of FMI 2.0.4 section 4.2.4 (Co-Simulation), checked call by call: every
-//! instance function in every state an instance can reach.
+//! instance function in every state an instance can reach, for the toy, the plant and the
+//! controller. The real FMUs reach neither Error nor Fatal (see `REAL_REACHABLE`): the toy
+//! covers those states.
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
 // #[test] functions, not in the helpers of an integration test).
@@ -99,14 +101,19 @@ fn layer_table_matches_the_standard() {
     }
 }
 
-#[test]
-fn every_function_in_every_reachable_state() {
+for_each_subject!(
+    every_function_in_every_reachable_state,
+    free_instance_works_in_every_reachable_state,
+    instantiate_is_independent_of_other_instances_states,
+);
+
+fn every_function_in_every_reachable_state<S: Subject>() {
     let mut cases = 0;
     let mut refused = 0;
-    for state in REACHABLE {
+    for &state in S::reachable() {
         for f in INSTANCE_FUNCTIONS {
             cases += 1;
-            let inst = Inst::<PointMass>::new();
+            let inst = Inst::<S>::new();
             let mut ctx = context(&inst);
             ctx.time = drive(&inst, state);
             let before = inst.fingerprint();
@@ -114,7 +121,7 @@ fn every_function_in_every_reachable_state() {
 
             let result = call_valid(&inst, f, &mut ctx);
             let records = inst.take();
-            let what = format!("{} in state {}", f.name(), state.name());
+            let what = format!("{}: {} in state {}", S::LABEL, f.name(), state.name());
 
             if allowed(f, state) {
                 assert!(
@@ -154,39 +161,48 @@ fn every_function_in_every_reachable_state() {
         }
     }
     println!(
-        "call sequence: {cases} (function, state) cases, {refused} refused, {} allowed",
+        "call sequence, {}: {cases} (function, state) cases, {refused} refused, {} allowed",
+        S::LABEL,
         cases - refused
     );
-    assert_eq!(cases, INSTANCE_FUNCTIONS.len() * REACHABLE.len());
+    assert_eq!(cases, INSTANCE_FUNCTIONS.len() * S::reachable().len());
+}
+
+/// The toy reaches every state but the two of asynchronous steps.
+#[test]
+fn the_toy_reaches_every_synchronous_state() {
+    let expected: Vec<State> = COLUMNS
+        .into_iter()
+        .filter(|s| !matches!(s, State::StepInProgress | State::StepCanceled))
+        .collect();
+    assert_eq!(PointMass::reachable(), &expected[..]);
 }
 
 /// After fmi2Fatal, fmi2FreeInstance still releases the instance (and other instances are
 /// untouched: see the panic tests).
-#[test]
-fn free_instance_works_in_every_reachable_state() {
-    for state in REACHABLE {
-        let inst = Inst::<PointMass>::new();
+fn free_instance_works_in_every_reachable_state<S: Subject>() {
+    for &state in S::reachable() {
+        let inst = Inst::<S>::new();
         drive(&inst, state);
         drop(inst);
     }
 }
 
 /// fmi2Instantiate needs no instance: it works while other instances are in every state.
-#[test]
-fn instantiate_is_independent_of_other_instances_states() {
-    let others: Vec<_> = REACHABLE
+fn instantiate_is_independent_of_other_instances_states<S: Subject>() {
+    let others: Vec<_> = S::reachable()
         .iter()
         .map(|&s| {
-            let inst = Inst::<PointMass>::new();
+            let inst = Inst::<S>::new();
             drive(&inst, s);
             inst
         })
         .collect();
-    let fresh = Inst::<PointMass>::new();
+    let fresh = Inst::<S>::new();
     assert_eq!(fresh.state(), State::Instantiated);
     fresh.init(0.0, None);
-    assert_eq!(fresh.step(0.0, 0.1), Status::Ok);
-    for (inst, &s) in others.iter().zip(REACHABLE.iter()) {
+    assert_eq!(fresh.step(0.0, S::H), Status::Ok);
+    for (inst, &s) in others.iter().zip(S::reachable().iter()) {
         assert_eq!(inst.state(), s);
     }
 }

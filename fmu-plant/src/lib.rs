@@ -167,6 +167,16 @@ pub struct Plant {
     mass_stepped: bool,
     arms: [Arm; 2],
     out: Outputs,
+    /// The poses of the angles in `x` with those angles, as last computed: the state a step
+    /// ends in is where its outputs and the next step's first RK4 stage are evaluated, so its
+    /// sines and cosines are computed once for both. Derived data, not part of the FMU state.
+    #[serde(skip)]
+    poses: Option<([f64; 4], [Pose; 2])>,
+}
+
+/// The trigonometry of both arms' joint angles in state `x`.
+fn poses_at(x: &[f64; STATES]) -> [Pose; 2] {
+    std::array::from_fn(|a| Pose::new(&Vector2::new(x[2 * a], x[2 * a + 1])))
 }
 
 static VARIABLES: LazyLock<Vec<Variable<Plant>>> = LazyLock::new(variables);
@@ -555,7 +565,14 @@ impl Plant {
     }
 
     /// The state derivative of Eqs. (3)-(6) with the filtered load acceleration.
+    #[cfg(test)]
     fn derivatives(&self, x: &[f64; STATES], seg: &Segment) -> [f64; STATES] {
+        self.derivatives_at(x, &poses_at(x), seg)
+    }
+
+    /// As `derivatives`, with the poses of `x`'s angles.
+    #[inline(always)]
+    fn derivatives_at(&self, x: &[f64; STATES], poses: &[Pose; 2], seg: &Segment) -> [f64; STATES] {
         let forces = self
             .grasped
             .then(|| ContactForces::new(seg.load_m, [x[8], x[9]], self.p.mu, self.p.g).on_tips());
@@ -563,23 +580,22 @@ impl Plant {
         let mut tip_acc = Vector2::zeros();
         for a in 0..2 {
             let (i, j) = (2 * a, 2 * a + 1);
-            let q = Vector2::new(x[i], x[j]);
             let qd = Vector2::new(x[4 + i], x[4 + j]);
             let arm = &self.arms[a];
-            let pose = Pose::new(&q);
-            let jac = arm.jacobian(&pose);
+            let pose = &poses[a];
+            let jac = arm.jacobian(pose);
             let mut tau = Vector2::new(seg.torque[i], seg.torque[j])
-                - arm.coriolis(&pose, &qd)
+                - arm.coriolis(pose, &qd)
                 - Vector2::new(self.p.friction[i] * qd[0], self.p.friction[j] * qd[1]);
             if let Some(f) = &forces {
                 tau += jac.transpose() * f[a];
             }
-            let qdd = solve_spd(&arm.mass_matrix(&pose), &tau);
+            let qdd = solve_spd(&arm.mass_matrix(pose), &tau);
             dx[i] = qd[0];
             dx[j] = qd[1];
             dx[4 + i] = qdd[0];
             dx[4 + j] = qdd[1];
-            tip_acc += jac * qdd + arm.jacobian_dot_qdot(&pose, &qd);
+            tip_acc += jac * qdd + arm.jacobian_dot_qdot(pose, &qd);
         }
         if self.grasped {
             let tau_f = self.p.load_t_f;
@@ -589,18 +605,34 @@ impl Plant {
         dx
     }
 
-    fn rk4(&self, x: &[f64; STATES], dt: f64, seg: &Segment) -> [f64; STATES] {
+    /// One RK4 step from `x`, whose poses are `poses`.
+    fn rk4(&self, x: &[f64; STATES], poses: &[Pose; 2], dt: f64, seg: &Segment) -> [f64; STATES] {
         let add = |a: &[f64; STATES], k: &[f64; STATES], s: f64| std::array::from_fn(|i| a[i] + s * k[i]);
-        let k1 = self.derivatives(x, seg);
-        let k2 = self.derivatives(&add(x, &k1, 0.5 * dt), seg);
-        let k3 = self.derivatives(&add(x, &k2, 0.5 * dt), seg);
-        let k4 = self.derivatives(&add(x, &k3, dt), seg);
+        let stage = |x: [f64; STATES]| self.derivatives_at(&x, &poses_at(&x), seg);
+        let k1 = self.derivatives_at(x, poses, seg);
+        let k2 = stage(add(x, &k1, 0.5 * dt));
+        let k3 = stage(add(x, &k2, 0.5 * dt));
+        let k4 = stage(add(x, &k3, dt));
         std::array::from_fn(|i| x[i] + dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
     }
 
     /// Tip positions of both arms for state `x`.
     fn tips(&self, x: &[f64; STATES]) -> [Vector2<f64>; 2] {
-        std::array::from_fn(|a| self.arms[a].tip(&Pose::new(&Vector2::new(x[2 * a], x[2 * a + 1]))))
+        let poses = poses_at(x);
+        std::array::from_fn(|a| self.arms[a].tip(&poses[a]))
+    }
+
+    /// The poses of the current angles, computed only if the cache does not hold them.
+    fn state_poses(&mut self) -> [Pose; 2] {
+        let q = [self.x[0], self.x[1], self.x[2], self.x[3]];
+        match self.poses {
+            Some((key, poses)) if key.map(f64::to_bits) == q.map(f64::to_bits) => poses,
+            _ => {
+                let poses = poses_at(&self.x);
+                self.poses = Some((q, poses));
+                poses
+            }
+        }
     }
 
     /// Load centre while grasped: the mean of the two estimates of Eqs. (7)-(8).
@@ -623,36 +655,43 @@ impl Plant {
             self.x[8] = 0.0;
             self.x[9] = 0.0;
             let gap = tips[0][0] - tips[1][0];
-            log.event(&format!(
-                "t = {t}: grasp closed, load at ({:.4}, {:.4}) m, tip gap {gap:.4} m for a load of width {} m",
-                self.held_load_position(&tips)[0],
-                self.held_load_position(&tips)[1],
-                self.p.d1
-            ));
-            if (gap - self.p.d1).abs() > 0.01 || (tips[0][1] - tips[1][1]).abs() > 0.01 {
-                log.warning(&format!(
-                    "t = {t}: grasp closed with the tips {gap:.4} m apart and {:.4} m offset in y; \
-                     the load (width {} m) is assumed held anyway",
-                    tips[0][1] - tips[1][1],
+            log.event_with(|| {
+                format!(
+                    "t = {t}: grasp closed, load at ({:.4}, {:.4}) m, tip gap {gap:.4} m for a load of width {} m",
+                    self.held_load_position(&tips)[0],
+                    self.held_load_position(&tips)[1],
                     self.p.d1
-                ));
+                )
+            });
+            if (gap - self.p.d1).abs() > 0.01 || (tips[0][1] - tips[1][1]).abs() > 0.01 {
+                log.warning_with(|| {
+                    format!(
+                        "t = {t}: grasp closed with the tips {gap:.4} m apart and {:.4} m offset in y; \
+                         the load (width {} m) is assumed held anyway",
+                        tips[0][1] - tips[1][1],
+                        self.p.d1
+                    )
+                });
             }
         } else {
             self.load_rest = self.held_load_position(&tips);
             self.grasped = false;
             self.x[8] = 0.0;
             self.x[9] = 0.0;
-            log.event(&format!(
-                "t = {t}: grasp opened, load left at ({:.4}, {:.4}) m",
-                self.load_rest[0], self.load_rest[1]
-            ));
+            log.event_with(|| {
+                format!(
+                    "t = {t}: grasp opened, load left at ({:.4}, {:.4}) m",
+                    self.load_rest[0], self.load_rest[1]
+                )
+            });
         }
     }
 
     /// Outputs for the state at time `t`.
     fn update_outputs(&mut self, t: f64) {
         self.refresh_noise(t);
-        let tips = self.tips(&self.x);
+        let poses = self.state_poses();
+        let tips: [Vector2<f64>; 2] = std::array::from_fn(|a| self.arms[a].tip(&poses[a]));
         self.out.tips = [tips[0][0], tips[0][1], tips[1][0], tips[1][1]];
         self.out.load_m = self.load_mass(t);
         if self.grasped {
@@ -669,7 +708,9 @@ impl Plant {
     /// The end of the integration segment that starts at `t`: the next time event or `t_end`.
     fn segment_end(&self, t: f64, t_end: f64) -> f64 {
         let mut end = t_end;
-        let boundary = self.noise_origin + (self.noise_index_at(t) + 1) as f64 * self.p.noise_period;
+        // Saturating: a restored state with an absurd time must not overflow the sample index.
+        let next = self.noise_index_at(t).saturating_add(1);
+        let boundary = self.noise_origin + next as f64 * self.p.noise_period;
         end = end.min(boundary);
         if t < self.p.load_t_mass - same_time_tolerance(self.p.load_t_mass) {
             end = end.min(self.p.load_t_mass);
@@ -756,6 +797,7 @@ impl Model for Plant {
             mass_stepped: false,
             arms: [arm, arm],
             out: Outputs::default(),
+            poses: None,
         }
     }
 
@@ -784,10 +826,12 @@ impl Model for Plant {
             let load_m = self.load_mass(now);
             if !self.mass_stepped && now >= self.p.load_t_mass - same_time_tolerance(self.p.load_t_mass) {
                 self.mass_stepped = true;
-                log.event(&format!(
-                    "t = {now}: load mass steps from {} kg to {} kg",
-                    self.p.load_m0, load_m
-                ));
+                log.event_with(|| {
+                    format!(
+                        "t = {now}: load mass steps from {} kg to {} kg",
+                        self.p.load_m0, load_m
+                    )
+                });
             }
             let seg = Segment {
                 load_m,
@@ -796,7 +840,8 @@ impl Model for Plant {
             let n = ((end - now) / self.p.h_max * (1.0 - 1e-12)).ceil().max(1.0);
             let dt = (end - now) / n;
             for i in 0..n as u64 {
-                let x = self.rk4(&self.x, dt, &seg);
+                let poses = self.state_poses();
+                let x = self.rk4(&self.x, &poses, dt, &seg);
                 if !x.iter().all(|v| v.is_finite()) {
                     let reached = now + i as f64 * dt;
                     self.update_outputs(reached);

@@ -1,9 +1,11 @@
-//! Shared by the test binaries: a toy model exported through the layer and a test host that
-//! calls the generic functions of `fmi2::api` (the code behind the C symbols of
+//! Shared by the test binaries: a toy model exported through the layer, the subjects of the
+//! shared suites (the toys and the two real FMUs, the plant and the controller) and a test host
+//! that calls the generic functions of `fmi2::api` (the code behind the C symbols of
 //! `export_fmu!`), with a logger that records every message per instance.
-#![allow(dead_code)]
+#![allow(dead_code, unused_macros)]
 
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
+use std::fmt;
 use std::marker::PhantomData;
 use std::ptr::{null, null_mut};
 use std::sync::{LazyLock, Mutex};
@@ -18,6 +20,8 @@ use fmi2::state::{Function, State};
 use fmi2::units::{Unit, KG, M, M_PER_S2, N};
 use fmi2::{Checks, EnumType, Fmu, Instance, Log, Model, ModelInfo, ParameterError, Status, StepFailure};
 use fmi2::{Table, Variable};
+use fmu_controller::Controller;
+use fmu_plant::Plant;
 use serde::{Deserialize, Serialize};
 
 // ---------------------------------------------------------------------------------------------
@@ -185,10 +189,9 @@ impl ToyState {
 }
 
 /// Access to the toy data of each toy type.
-pub trait Toy: Model {
+pub trait Toy: Subject {
     fn toy(&self) -> &ToyState;
     fn toy_mut(&mut self) -> &mut ToyState;
-    fn fmu() -> &'static Fmu<Self>;
 }
 
 fn toy_variables<T: Toy>(m_start: f64) -> Vec<Variable<T>> {
@@ -269,7 +272,7 @@ fn toy_variables<T: Toy>(m_start: f64) -> Vec<Variable<T>> {
 }
 
 macro_rules! toy_model {
-    ($name:ident, $id:literal, $m_start:expr) => {
+    ($name:ident, $id:literal, $m_start:expr, $foreign:ty) => {
         #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
         pub struct $name(pub ToyState);
 
@@ -311,19 +314,467 @@ macro_rules! toy_model {
             fn toy_mut(&mut self) -> &mut ToyState {
                 &mut self.0
             }
+        }
+
+        impl Subject for $name {
+            const LABEL: &'static str = stringify!($name);
+            const H: f64 = 0.1;
+            type Foreign = $foreign;
             fn fmu() -> &'static Fmu<Self> {
                 static FMU: Fmu<$name> = Fmu::new();
                 &FMU
+            }
+            fn reachable() -> &'static [State] {
+                &REACHABLE
+            }
+            fn real_input() -> Setting {
+                real::<Self>("F[1]", 2.0)
+            }
+            fn boolean_input() -> Option<Setting> {
+                Some(boolean::<Self>("fail", false))
+            }
+            fn fixed() -> Vec<Setting> {
+                vec![real::<Self>("x0", 0.25), integer::<Self>("method", 1)]
+            }
+            fn ranged() -> Vec<Ranged> {
+                vec![
+                    Ranged::new(real::<Self>("m", -1.0), "must be > 0", Value::Real(2.0)),
+                    Ranged::new(real::<Self>("c", -0.5), "must be >= 0", Value::Real(0.0)),
+                ]
+            }
+            fn tunable() -> Vec<Setting> {
+                vec![real::<Self>("gain", 2.5), integer::<Self>("substeps", 7)]
+            }
+            fn tunable_refused() -> Vec<(Setting, &'static str)> {
+                vec![
+                    (
+                        integer::<Self>("substeps", 0),
+                        "substeps = 0 is invalid: must be >= 1",
+                    ),
+                    (integer::<Self>("substeps", -3), "substeps = -3"),
+                ]
+            }
+            fn integer() -> Option<Var> {
+                Some(var::<Self>("substeps"))
+            }
+            fn enumeration() -> Option<Enumeration> {
+                Some(Enumeration {
+                    var: var::<Self>("method"),
+                    type_name: "Toy.Method",
+                    items: &[1, 2, 3],
+                    start: 2,
+                    tunable: false,
+                })
+            }
+            fn real_outputs() -> [Var; 3] {
+                [var::<Self>("x"), var::<Self>("v"), var::<Self>("energy")]
+            }
+            fn boolean_output() -> Option<Var> {
+                Some(var::<Self>("moving"))
+            }
+            fn break_step(inst: &Inst<Self>, t: f64, target: State) -> f64 {
+                toy_break_step(inst, t, target)
+            }
+            fn other_guids() -> Vec<CString> {
+                let own = guid::<Self>();
+                [
+                    guid::<PointMass>(),
+                    guid::<PointMassHeavy>(),
+                    guid::<OtherMass>(),
+                ]
+                .into_iter()
+                .filter(|g| *g != own)
+                .collect()
             }
         }
     };
 }
 
-toy_model!(PointMass, "PointMass", 1.0);
+// The foreign FMU of each toy has another model identifier, hence another instance tag.
+toy_model!(PointMass, "PointMass", 1.0, OtherMass);
 // The same interface with one start value changed: its GUID must differ.
-toy_model!(PointMassHeavy, "PointMass", 2.0);
+toy_model!(PointMassHeavy, "PointMass", 2.0, OtherMass);
 // Another FMU: its instances and states must be refused by PointMass's functions.
-toy_model!(OtherMass, "OtherMass", 1.0);
+toy_model!(OtherMass, "OtherMass", 1.0, PointMass);
+
+/// A toy step that ends in `target`: a force whose energy overflows (fmi2Discard), the `fail`
+/// input (fmi2Error), or the force at which the toy panics (fmi2Fatal).
+fn toy_break_step<M: Toy>(inst: &Inst<M>, t: f64, target: State) -> f64 {
+    let ok = |s: Status| assert_eq!(s, Status::Ok, "driving to {target:?}: {:?}", inst.records());
+    match target {
+        State::StepFailed => {
+            ok(inst.set_real(&[vr::F], &[HUGE_FORCE]));
+            assert_eq!(inst.step(t, M::H), Status::Discard);
+            t + 2.0 * (M::H / 4.0)
+        }
+        State::Error => {
+            ok(inst.set_boolean(&[vr::FAIL], &[true]));
+            assert_eq!(inst.step(t, M::H), Status::Error);
+            t
+        }
+        State::Fatal => {
+            ok(inst.set_real(&[vr::F], &[PANIC_FORCE]));
+            assert_eq!(inst.step(t, M::H), Status::Fatal);
+            t
+        }
+        other => unreachable!("no step ends in {other:?}"),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The subjects of the shared suites: each toy, the plant and the controller.
+
+/// A variable, found by its name in the model's table (its value reference is its position
+/// there, as in the modelDescription).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Var {
+    pub vr: ValueReference,
+    pub name: &'static str,
+}
+
+pub fn var<M: Model>(name: &'static str) -> Var {
+    let vr = M::variables()
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_else(|| panic!("{} has no variable {name}", M::INFO.model_identifier));
+    Var {
+        vr: vr as ValueReference,
+        name,
+    }
+}
+
+/// One past the last value reference: the first unknown one.
+pub fn unknown_vr<M: Model>() -> ValueReference {
+    M::variables().len() as ValueReference
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+impl Value {
+    /// The function that sets a value of this type.
+    pub fn setter(self) -> &'static str {
+        match self {
+            Value::Real(_) => "fmi2SetReal",
+            Value::Integer(_) => "fmi2SetInteger",
+            Value::Boolean(_) => "fmi2SetBoolean",
+        }
+    }
+}
+
+/// As the layer writes a value into its messages.
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Real(x) => write!(f, "{x}"),
+            Value::Integer(i) => write!(f, "{i}"),
+            Value::Boolean(b) => write!(f, "{b}"),
+        }
+    }
+}
+
+/// A variable and a value for it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setting {
+    pub var: Var,
+    pub value: Value,
+}
+
+impl Setting {
+    pub fn with(self, value: Value) -> Setting {
+        Setting { value, ..self }
+    }
+
+    pub fn with_var(self, var: Var) -> Setting {
+        Setting { var, ..self }
+    }
+}
+
+pub fn real<M: Model>(name: &'static str, value: f64) -> Setting {
+    Setting {
+        var: var::<M>(name),
+        value: Value::Real(value),
+    }
+}
+
+pub fn integer<M: Model>(name: &'static str, value: i32) -> Setting {
+    Setting {
+        var: var::<M>(name),
+        value: Value::Integer(value),
+    }
+}
+
+pub fn boolean<M: Model>(name: &'static str, value: bool) -> Setting {
+    Setting {
+        var: var::<M>(name),
+        value: Value::Boolean(value),
+    }
+}
+
+/// A fixed parameter with a range rule: a value the rule refuses at
+/// fmi2ExitInitializationMode, the rule's text, and a value it accepts.
+#[derive(Debug, Clone, Copy)]
+pub struct Ranged {
+    pub bad: Setting,
+    pub rule: &'static str,
+    pub good: Value,
+}
+
+impl Ranged {
+    pub fn new(bad: Setting, rule: &'static str, good: Value) -> Self {
+        Ranged { bad, rule, good }
+    }
+
+    /// The layer's message about the bad value.
+    pub fn fragment(&self) -> String {
+        format!(
+            "{} = {} is invalid: {}",
+            self.bad.var.name, self.bad.value, self.rule
+        )
+    }
+}
+
+/// An Enumeration variable and its declared items.
+#[derive(Debug, Clone, Copy)]
+pub struct Enumeration {
+    pub var: Var,
+    pub type_name: &'static str,
+    pub items: &'static [i32],
+    pub start: i32,
+    pub tunable: bool,
+}
+
+/// A model the shared suites (call sequence, bad arguments) run against, and what they need
+/// to know of it: variables of each kind with valid values, and how to reach each state.
+pub trait Subject: Model {
+    const LABEL: &'static str;
+    /// The communication step of the drivers, s.
+    const H: f64;
+    /// Another FMU (another model identifier): its instances and states must be refused.
+    type Foreign: Subject;
+    fn fmu() -> &'static Fmu<Self>;
+    /// The states `drive` reaches.
+    fn reachable() -> &'static [State];
+    /// A Real input and a value for it.
+    fn real_input() -> Setting;
+    fn boolean_input() -> Option<Setting>;
+    /// Fixed parameters with valid values, a Real one first.
+    fn fixed() -> Vec<Setting>;
+    /// Fixed Real parameters with range rules (at least one).
+    fn ranged() -> Vec<Ranged>;
+    /// Tunable parameters with valid values other than their start values.
+    fn tunable() -> Vec<Setting>;
+    /// Tunable values the model refuses after initialization, with the message fragment.
+    fn tunable_refused() -> Vec<(Setting, &'static str)>;
+    /// An Integer variable (not an Enumeration).
+    fn integer() -> Option<Var>;
+    fn enumeration() -> Option<Enumeration>;
+    fn real_outputs() -> [Var; 3];
+    fn boolean_output() -> Option<Var>;
+    /// Makes the step from `t` fail so that it ends in `target` (StepFailed, or where
+    /// reachable Error or Fatal). Returns the FMU's time after it.
+    fn break_step(inst: &Inst<Self>, t: f64, target: State) -> f64;
+    /// GUIDs of other interfaces, each refused by fmi2Instantiate.
+    fn other_guids() -> Vec<CString> {
+        vec![guid::<Self::Foreign>()]
+    }
+}
+
+/// The states an instance of a real FMU reaches. Error and Fatal are not among them: no model
+/// path returns `StepFailure::Error` (a step either completes or is discarded) and none
+/// panics; the toy covers those states.
+pub const REAL_REACHABLE: [State; 5] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+];
+
+impl Subject for Plant {
+    const LABEL: &'static str = "DualArmPlant";
+    const H: f64 = 1e-3;
+    type Foreign = Controller;
+    fn fmu() -> &'static Fmu<Self> {
+        static FMU: Fmu<Plant> = Fmu::new();
+        &FMU
+    }
+    fn reachable() -> &'static [State] {
+        &REAL_REACHABLE
+    }
+    fn real_input() -> Setting {
+        real::<Self>("u[1]", 2.0)
+    }
+    fn boolean_input() -> Option<Setting> {
+        Some(boolean::<Self>("grasp", false))
+    }
+    fn fixed() -> Vec<Setting> {
+        vec![real::<Self>("load.m0", 1.5), integer::<Self>("noise.seed", 7)]
+    }
+    fn ranged() -> Vec<Ranged> {
+        vec![
+            Ranged::new(real::<Self>("I[1]", -1.0), "must be > 0", Value::Real(0.09)),
+            Ranged::new(real::<Self>("b[2]", -0.5), "must be >= 0", Value::Real(50.0)),
+        ]
+    }
+    fn tunable() -> Vec<Setting> {
+        Vec::new()
+    }
+    fn tunable_refused() -> Vec<(Setting, &'static str)> {
+        Vec::new()
+    }
+    fn integer() -> Option<Var> {
+        Some(var::<Self>("noise.seed"))
+    }
+    fn enumeration() -> Option<Enumeration> {
+        None
+    }
+    fn real_outputs() -> [Var; 3] {
+        [var::<Self>("theta[1]"), var::<Self>("F1"), var::<Self>("w[4]")]
+    }
+    fn boolean_output() -> Option<Var> {
+        None
+    }
+    /// A torque so large that the first RK4 stage overflows: discarded where it started.
+    fn break_step(inst: &Inst<Self>, t: f64, target: State) -> f64 {
+        assert_eq!(target, State::StepFailed, "the plant cannot reach {target:?}");
+        assert_eq!(inst.set_real(&[var::<Self>("u[1]").vr], &[1e300]), Status::Ok);
+        assert_eq!(inst.step(t, Self::H), Status::Discard, "{:?}", inst.records());
+        t
+    }
+}
+
+impl Subject for Controller {
+    const LABEL: &'static str = "DualArmController";
+    const H: f64 = 1e-3;
+    type Foreign = Plant;
+    fn fmu() -> &'static Fmu<Self> {
+        static FMU: Fmu<Controller> = Fmu::new();
+        &FMU
+    }
+    fn reachable() -> &'static [State] {
+        &REAL_REACHABLE
+    }
+    fn real_input() -> Setting {
+        real::<Self>("theta[1]", 0.01)
+    }
+    fn boolean_input() -> Option<Setting> {
+        None
+    }
+    fn fixed() -> Vec<Setting> {
+        vec![real::<Self>("t_grasp", 2.5)]
+    }
+    fn ranged() -> Vec<Ranged> {
+        vec![
+            Ranged::new(real::<Self>("I[1]", -1.0), "must be > 0", Value::Real(0.09)),
+            Ranged::new(real::<Self>("m[2]", -0.5), "must be >= 0", Value::Real(1.2)),
+        ]
+    }
+    fn tunable() -> Vec<Setting> {
+        vec![real::<Self>("Kp[1]", 25000.0), integer::<Self>("law", 3)]
+    }
+    fn tunable_refused() -> Vec<(Setting, &'static str)> {
+        vec![
+            (real::<Self>("Kp[1]", -1.0), "Kp[1] = -1 is invalid: must be >= 0"),
+            (
+                real::<Self>("tau_i[2]", 0.0),
+                "tau_i[2] = 0 is invalid: must be > 0",
+            ),
+        ]
+    }
+    fn integer() -> Option<Var> {
+        None
+    }
+    fn enumeration() -> Option<Enumeration> {
+        Some(Enumeration {
+            var: var::<Self>("law"),
+            type_name: "ControlLaw",
+            items: &[1, 2, 3],
+            start: 2,
+            tunable: true,
+        })
+    }
+    fn real_outputs() -> [Var; 3] {
+        [
+            var::<Self>("u[1]"),
+            var::<Self>("theta_ref[2]"),
+            var::<Self>("ise_u[4]"),
+        ]
+    }
+    fn boolean_output() -> Option<Var> {
+        Some(var::<Self>("grasp"))
+    }
+    /// PID with a proportional gain so large that u^2 h overflows for the tracking error the
+    /// drivers leave (the measured theta[1] is off the reference): the step is refused at t.
+    fn break_step(inst: &Inst<Self>, t: f64, target: State) -> f64 {
+        assert_eq!(
+            target,
+            State::StepFailed,
+            "the controller cannot reach {target:?}"
+        );
+        assert_eq!(inst.set_integer(&[var::<Self>("law").vr], &[1]), Status::Ok);
+        assert_eq!(inst.set_real(&[var::<Self>("Kp[1]").vr], &[1e308]), Status::Ok);
+        assert_eq!(inst.step(t, Self::H), Status::Discard, "{:?}", inst.records());
+        t
+    }
+}
+
+/// One `#[test]` per subject for each generic test `fn name<S: Subject>()`: `name::toy`,
+/// `name::plant`, `name::controller`.
+macro_rules! for_each_subject {
+    ($($test:ident),+ $(,)?) => {$(
+        mod $test {
+            #[test]
+            fn toy() {
+                super::$test::<$crate::common::PointMass>()
+            }
+            #[test]
+            fn plant() {
+                super::$test::<::fmu_plant::Plant>()
+            }
+            #[test]
+            fn controller() {
+                super::$test::<::fmu_controller::Controller>()
+            }
+        }
+    )+};
+}
+// Not every test binary uses it.
+#[allow(unused_imports)]
+pub(crate) use for_each_subject;
+
+/// The Integer or Enumeration variable the suites read.
+pub fn integer_var<M: Subject>() -> Var {
+    M::integer()
+        .or(M::enumeration().map(|e| e.var))
+        .unwrap_or_else(|| panic!("{} has no Integer variable", M::LABEL))
+}
+
+/// A Boolean variable to read: an output if there is one.
+pub fn boolean_var<M: Subject>() -> Var {
+    M::boolean_output()
+        .or(M::boolean_input().map(|s| s.var))
+        .unwrap_or_else(|| panic!("{} has no Boolean variable", M::LABEL))
+}
+
+/// Whether a parameter setting is allowed in `state` (inputs always are).
+fn writable<M: Subject>(s: &Setting, state: State) -> bool {
+    M::tunable().iter().any(|t| t.var == s.var)
+        || matches!(state, State::Instantiated | State::InitializationMode)
+}
+
+/// The Integer settings the instance accepts in `state`.
+pub fn settable_integers<M: Subject>(state: State) -> Vec<Setting> {
+    M::tunable()
+        .into_iter()
+        .chain(M::fixed())
+        .filter(|s| matches!(s.value, Value::Integer(_)) && writable::<M>(s, state))
+        .collect()
+}
 
 // ---------------------------------------------------------------------------------------------
 // The test host.
@@ -443,7 +894,7 @@ pub fn logger() -> CallbackLogger {
 
 /// fmi2Instantiate with every argument under the test's control.
 #[allow(clippy::too_many_arguments)]
-pub fn instantiate_raw<M: Toy>(
+pub fn instantiate_raw<M: Subject>(
     name: FmiString,
     fmu_type: c_int,
     guid: FmiString,
@@ -466,20 +917,20 @@ pub fn instantiate_raw<M: Toy>(
     }
 }
 
-pub fn guid<M: Toy>() -> CString {
+pub fn guid<M: Subject>() -> CString {
     CString::new(M::fmu().guid().unwrap()).unwrap()
 }
 
 pub const NAME: &str = "toy1";
 
 /// One instance and its host log. Freed on drop.
-pub struct Inst<M: Toy> {
+pub struct Inst<M: Subject> {
     pub c: Component,
     pub host: Box<HostLog>,
     _model: PhantomData<M>,
 }
 
-impl<M: Toy> Inst<M> {
+impl<M: Subject> Inst<M> {
     pub fn new() -> Self {
         Self::with_logging(true)
     }
@@ -646,6 +1097,52 @@ impl<M: Toy> Inst<M> {
         (s, v)
     }
 
+    /// Sets the values of `settings`, all of one type, in one call.
+    pub fn set_all(&self, settings: &[Setting]) -> Status {
+        let vrs: Vec<ValueReference> = settings.iter().map(|s| s.var.vr).collect();
+        let mut reals = Vec::new();
+        let mut integers = Vec::new();
+        let mut booleans = Vec::new();
+        for s in settings {
+            match s.value {
+                Value::Real(x) => reals.push(x),
+                Value::Integer(i) => integers.push(i),
+                Value::Boolean(b) => booleans.push(b),
+            }
+        }
+        match settings.first().map(|s| s.value) {
+            Some(Value::Real(_)) if reals.len() == vrs.len() => self.set_real(&vrs, &reals),
+            Some(Value::Integer(_)) if integers.len() == vrs.len() => self.set_integer(&vrs, &integers),
+            Some(Value::Boolean(_)) if booleans.len() == vrs.len() => self.set_boolean(&vrs, &booleans),
+            _ => panic!("settings of mixed or no types: {settings:?}"),
+        }
+    }
+
+    pub fn set(&self, s: &Setting) -> Status {
+        self.set_all(std::slice::from_ref(s))
+    }
+
+    /// The value of `s`'s variable, read as `s`'s type; the call must succeed.
+    pub fn value(&self, s: &Setting) -> Value {
+        let vr = s.var.vr;
+        let (status, v) = match s.value {
+            Value::Real(_) => {
+                let (st, v) = self.get_real(&[vr]);
+                (st, Value::Real(v[0]))
+            }
+            Value::Integer(_) => {
+                let (st, v) = self.get_integer(&[vr]);
+                (st, Value::Integer(v[0]))
+            }
+            Value::Boolean(_) => {
+                let (st, v) = self.get_boolean(&[vr]);
+                (st, Value::Boolean(v[0] != FALSE))
+            }
+        };
+        assert_eq!(status, Status::Ok, "get {}: {:?}", s.var.name, self.records());
+        v
+    }
+
     /// fmi2GetReal that must succeed.
     pub fn real(&self, vr: ValueReference) -> f64 {
         let (s, v) = self.get_real(&[vr]);
@@ -727,7 +1224,7 @@ impl<M: Toy> Inst<M> {
     }
 }
 
-impl<M: Toy> Drop for Inst<M> {
+impl<M: Subject> Drop for Inst<M> {
     fn drop(&mut self) {
         unsafe { api::free_instance::<M>(self.c) }
     }
@@ -812,38 +1309,34 @@ pub const REACHABLE: [State; 7] = [
     State::Fatal,
 ];
 
-/// Drives a fresh instance into `target` through the API. Returns the FMU's time.
-pub fn drive<M: Toy>(inst: &Inst<M>, target: State) -> f64 {
+/// Drives a fresh instance into `target` through the API: a fixed parameter set in
+/// initialization mode, an input set and two steps, then what `target` needs. Returns the
+/// FMU's time.
+pub fn drive<M: Subject>(inst: &Inst<M>, target: State) -> f64 {
     assert_eq!(inst.state(), State::Instantiated);
+    assert!(
+        M::reachable().contains(&target),
+        "{} does not reach {target:?}",
+        M::LABEL
+    );
     let ok = |s: Status| assert_eq!(s, Status::Ok, "driving to {target:?}: {:?}", inst.records());
+    let h = M::H;
     let mut time = 0.0;
     if target != State::Instantiated {
         ok(inst.setup(0.0, None));
         ok(inst.enter());
-        ok(inst.set_real(&[vr::X0], &[0.25]));
+        ok(inst.set(&M::fixed()[0]));
     }
     if !matches!(target, State::Instantiated | State::InitializationMode) {
         ok(inst.exit());
-        ok(inst.set_real(&[vr::F], &[2.0]));
-        ok(inst.step(0.0, 0.1));
-        ok(inst.step(0.1, 0.1));
-        time = 0.1 + 0.1;
+        ok(inst.set(&M::real_input()));
+        ok(inst.step(0.0, h));
+        ok(inst.step(h, h));
+        time = h + h;
     }
     match target {
-        State::StepFailed => {
-            ok(inst.set_real(&[vr::F], &[HUGE_FORCE]));
-            assert_eq!(inst.step(time, 0.1), Status::Discard);
-            time += 2.0 * (0.1 / 4.0);
-        }
+        State::StepFailed | State::Error | State::Fatal => time = M::break_step(inst, time, target),
         State::Terminated => ok(inst.terminate()),
-        State::Error => {
-            ok(inst.set_boolean(&[vr::FAIL], &[true]));
-            assert_eq!(inst.step(time, 0.1), Status::Error);
-        }
-        State::Fatal => {
-            ok(inst.set_real(&[vr::F], &[PANIC_FORCE]));
-            assert_eq!(inst.step(time, 0.1), Status::Fatal);
-        }
         _ => {}
     }
     assert_eq!(inst.state(), target, "{:?}", inst.records());
@@ -902,8 +1395,9 @@ pub struct CallResult {
 }
 
 /// Calls `f` with valid arguments. FMU states the call creates are freed again.
-pub fn call_valid<M: Toy>(inst: &Inst<M>, f: Function, ctx: &mut CallContext) -> CallResult {
+pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext) -> CallResult {
     let c = inst.c;
+    let state = inst.state();
     let plain = |status| CallResult { status, wrote: None };
     let wrote = |status, w: bool| CallResult {
         status,
@@ -926,22 +1420,30 @@ pub fn call_valid<M: Toy>(inst: &Inst<M>, f: Function, ctx: &mut CallContext) ->
             Function::Terminate => plain(api::terminate::<M>(c)),
             Function::Reset => plain(api::reset::<M>(c)),
             Function::GetReal => {
-                let (s, v) = inst.get_real(&[vr::X]);
+                let (s, v) = inst.get_real(&[M::real_outputs()[0].vr]);
                 wrote(s, !v[0].is_nan())
             }
             Function::GetInteger => {
-                let (s, v) = inst.get_integer(&[vr::SUBSTEPS]);
+                let (s, v) = inst.get_integer(&[integer_var::<M>().vr]);
                 wrote(s, v[0] != i32::MIN)
             }
             Function::GetBoolean => {
-                let (s, v) = inst.get_boolean(&[vr::MOVING]);
+                let (s, v) = inst.get_boolean(&[boolean_var::<M>().vr]);
                 wrote(s, v[0] != -7)
             }
-            // The toy has no String variable: the valid call is the empty one.
+            // No model has a String variable: the valid call is the empty one.
             Function::GetString => plain(api::get_string::<M>(c, null(), 0, null_mut())),
-            Function::SetReal => plain(inst.set_real(&[vr::F], &[1.0])),
-            Function::SetInteger => plain(inst.set_integer(&[vr::SUBSTEPS], &[5])),
-            Function::SetBoolean => plain(inst.set_boolean(&[vr::FAIL], &[false])),
+            Function::SetReal => plain(inst.set(&M::real_input())),
+            // Where no variable of the type may be set in this state, the valid call is the
+            // empty one (the call sequence is checked all the same).
+            Function::SetInteger => plain(match settable_integers::<M>(state).first() {
+                Some(s) => inst.set(s),
+                None => api::set_integer::<M>(c, null(), 0, null()),
+            }),
+            Function::SetBoolean => plain(match M::boolean_input() {
+                Some(s) => inst.set(&s),
+                None => api::set_boolean::<M>(c, null(), 0, null()),
+            }),
             Function::SetString => plain(api::set_string::<M>(c, null(), 0, null())),
             Function::GetFmuState => {
                 let mut slot = null_mut();
@@ -978,7 +1480,7 @@ pub fn call_valid<M: Toy>(inst: &Inst<M>, f: Function, ctx: &mut CallContext) ->
             Function::GetDirectionalDerivative => plain(api::get_directional_derivative::<M>(c)),
             Function::SetRealInputDerivatives => plain(api::set_real_input_derivatives::<M>(c)),
             Function::GetRealOutputDerivatives => plain(api::get_real_output_derivatives::<M>(c)),
-            Function::DoStep => plain(api::do_step::<M>(c, ctx.time, 0.1, TRUE)),
+            Function::DoStep => plain(api::do_step::<M>(c, ctx.time, M::H, TRUE)),
             Function::CancelStep => plain(api::cancel_step::<M>(c)),
             Function::GetStatus => {
                 let mut v = Status::Pending;
@@ -1026,7 +1528,7 @@ pub fn succeeds_when_allowed(f: Function) -> bool {
 }
 
 /// A context for `call_valid`: an FMU state saved right after instantiation.
-pub fn context<M: Toy>(inst: &Inst<M>) -> CallContext {
+pub fn context<M: Subject>(inst: &Inst<M>) -> CallContext {
     assert_eq!(inst.state(), State::Instantiated);
     let mut saved = null_mut();
     assert_eq!(inst.get_state(&mut saved), Status::Ok);
@@ -1039,7 +1541,7 @@ pub fn context<M: Toy>(inst: &Inst<M>) -> CallContext {
 }
 
 /// Frees the context's state where the instance still allows it.
-pub fn release<M: Toy>(inst: &Inst<M>, ctx: &mut CallContext) {
+pub fn release<M: Subject>(inst: &Inst<M>, ctx: &mut CallContext) {
     if !ctx.saved.is_null() && inst.state() != State::Fatal {
         assert_eq!(inst.free_state(&mut ctx.saved), Status::Ok);
     }

@@ -75,6 +75,10 @@ impl From<String> for Failure {
 /// Result of an instance operation.
 pub type Outcome<T = ()> = Result<T, Failure>;
 
+/// A text that only libraries built with the `idle` feature contain: packaging looks for it, so
+/// that an idle library is never packaged as a normal FMU, nor a normal one as idle.
+pub const IDLE_MARKER: &str = "fmi2-idle-build: fmi2DoStep advances the time and computes nothing";
+
 /// The base type a get or set function handles (Enumerations go through Integer).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Base {
@@ -601,7 +605,11 @@ impl<M: Model> Instance<M> {
         let stepped = core.model.do_step(t, h, &self.log);
         // The benchmarks' idle build: the same checks and time keeping, no model work.
         #[cfg(feature = "idle")]
-        let stepped: Result<(), StepFailure> = Ok(());
+        let stepped: Result<(), StepFailure> = {
+            // Referenced so that the marker is in every idle library (see IDLE_MARKER).
+            std::hint::black_box(IDLE_MARKER.as_ptr());
+            Ok(())
+        };
         match stepped {
             Ok(()) => {
                 core.time = t + h;

@@ -140,14 +140,32 @@ impl Log {
         }
     }
 
+    /// As [`Log::message`], but builds the text only if it reaches the host: for messages of a
+    /// step, which must not format what nobody reads.
+    pub fn message_with(&self, status: Status, category: Category, message: impl FnOnce() -> String) {
+        if self.callback.is_some() && self.is_enabled(category) {
+            self.message(status, category, &message());
+        }
+    }
+
     /// A model event (category `logEvents`).
     pub fn event(&self, message: &str) {
         self.message(Status::Ok, Category::Events, message);
     }
 
+    /// A model event, formatted only if it reaches the host (see [`Log::message_with`]).
+    pub fn event_with(&self, message: impl FnOnce() -> String) {
+        self.message_with(Status::Ok, Category::Events, message);
+    }
+
     /// A warning (category `logStatusWarning`).
     pub fn warning(&self, message: &str) {
         self.message(Status::Warning, Category::Warning, message);
+    }
+
+    /// A warning, formatted only if it reaches the host (see [`Log::message_with`]).
+    pub fn warning_with(&self, message: impl FnOnce() -> String) {
+        self.message_with(Status::Warning, Category::Warning, message);
     }
 }
 

@@ -6,7 +6,13 @@
 //! This binary links the model crates (for their variable tables) but none of the `cdylib`
 //! export crates, so no `fmi2*` symbol is defined twice.
 //!
-//! Options: `--no-build` packages the libraries already built; `--out DIR` writes elsewhere.
+//! Options: `--no-build` packages the libraries already built; `--out DIR` writes elsewhere;
+//! `--idle` builds the benchmarks' idle FMUs instead (the export crates' `idle` feature: every
+//! FMI call as usual, but fmi2DoStep computes nothing) into a target directory of their own,
+//! `<target>/idle`, and writes them to `<target>/fmu-idle` (or `--out DIR`, never the normal
+//! FMU folder). Every library is checked for `fmi2::instance::IDLE_MARKER` before it is packaged,
+//! so an idle library never becomes a normal FMU (say, after a build with `--all-features` and
+//! `--no-build`), nor the other way round.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -56,12 +62,28 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-fn build(root: &Path, targets: &[Target]) -> Result<(), String> {
+/// Where the libraries of a build are: the normal build in the target directory, the idle
+/// build in `<target>/idle`.
+fn build_dir(root: &Path, idle: bool) -> PathBuf {
+    let target = target_dir(root);
+    if idle {
+        target.join("idle")
+    } else {
+        target
+    }
+}
+
+fn build(root: &Path, targets: &[Target], idle: bool) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
     cmd.current_dir(root).args(["build", "--release"]);
     for t in targets {
         cmd.args(["-p", t.package]);
+    }
+    if idle {
+        let features: Vec<String> = targets.iter().map(|t| format!("{}/idle", t.package)).collect();
+        cmd.arg("--features").arg(features.join(","));
+        cmd.arg("--target-dir").arg(build_dir(root, true));
     }
     let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
     if status.success() {
@@ -94,29 +116,57 @@ fn write_zip(path: &Path, entries: &[(String, &[u8], u32)]) -> Result<(), String
 fn run() -> Result<(), String> {
     let root = workspace_root();
     let mut build_first = true;
-    let mut out = target_dir(&root).join("fmu");
+    let mut idle = false;
+    let mut out = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--no-build" => build_first = false,
-            "--out" => out = args.next().map(PathBuf::from).ok_or("--out needs a directory")?,
+            "--idle" => idle = true,
+            "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
             "-h" | "--help" => {
-                println!("usage: packaging [--no-build] [--out DIR]");
+                println!("usage: packaging [--no-build] [--idle] [--out DIR]");
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
     }
+    let normal_out = target_dir(&root).join("fmu");
+    let out = out.unwrap_or_else(|| {
+        if idle {
+            target_dir(&root).join("fmu-idle")
+        } else {
+            normal_out.clone()
+        }
+    });
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    // Compared as canonical paths, so that no spelling of the normal folder slips through.
+    let canonical = |p: &Path| std::fs::canonicalize(p).ok();
+    if idle && canonical(&normal_out).is_some() && canonical(&out) == canonical(&normal_out) {
+        return Err(format!(
+            "--idle would overwrite the normal FMUs in {}: choose another --out",
+            normal_out.display()
+        ));
+    }
     let targets = targets();
     if build_first {
-        build(&root, &targets)?;
+        build(&root, &targets, idle)?;
     }
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let release = target_dir(&root).join("release");
+    let release = build_dir(&root, idle).join("release");
     for t in &targets {
         let lib_path = release.join(t.library);
         let library =
             std::fs::read(&lib_path).map_err(|e| format!("cannot read {}: {e}", lib_path.display()))?;
+        let marker = fmi2::instance::IDLE_MARKER.as_bytes();
+        let built_idle = library.windows(marker.len()).any(|w| w == marker);
+        if built_idle != idle {
+            let what = if built_idle {
+                "an idle build, not to be packaged as a normal FMU (build again, without --no-build)"
+            } else {
+                "not an idle build"
+            };
+            return Err(format!("{} is {what}", lib_path.display()));
+        }
         let xml = (t.xml)()?;
         let fmu = out.join(format!("{}.fmu", t.identifier));
         let documentation = (t.documentation)();
@@ -130,7 +180,12 @@ fn run() -> Result<(), String> {
         )?;
         println!("wrote {}", fmu.display());
     }
-    write_ssp(&out)
+    if idle {
+        // The idle FMUs are for timing a master only: no SSP archive of them.
+        Ok(())
+    } else {
+        write_ssp(&out)
+    }
 }
 
 /// `DualArm.ssp` from the FMUs just written.

@@ -9,8 +9,15 @@ FMI 2.0 call rules followed here: each FMU's outputs are read after its doStep a
 inputs are set again (never get-after-set without a step), every status is checked (fmpy raises
 on fmi2Error and worse), and every instance is terminated and freed, also on error.
 
-The per-step loop calls the ctypes functions directly with value-reference and value arrays
-built once, and wires the plant's angle/rate buffer straight into the controller's inputs.
+The per-step loop calls the FMUs' C functions directly (``calls="raw"``, the default): private
+ctypes function objects that convert no argument, every argument a ctypes object built once (the
+time and the two row pointers are updated in place), and the plant and controller writing their
+outputs straight into the rows of the recording arrays, which are also the next calls' inputs
+(the measurements and torques come first in each row). Every status is checked as fmpy checks
+it: anything above fmi2Warning raises FMICallException.
+``calls="fmpy"`` runs the same call sequence through fmpy's wrappers (two Python calls and a
+status check around each C call, plus a NumPy copy per recorded row): it is kept to measure
+the difference (benchmarks/fmpy_loop.py).
 """
 
 from __future__ import annotations
@@ -23,6 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2True
 
 PLANT = "DualArmPlant"
@@ -67,6 +75,32 @@ class Unpacked:
 
 def _array(ctype, values):
     return (ctype * len(values))(*values)
+
+
+# fmi2Warning: fmpy raises on any status above it, and so does the raw loop.
+_WARNING = 1
+RAW_FUNCTIONS = ("fmi2SetReal", "fmi2GetReal", "fmi2SetBoolean", "fmi2GetBoolean", "fmi2DoStep")
+
+
+def raw_functions(slave: FMU2Slave) -> tuple:
+    """fmi2SetReal, fmi2GetReal, fmi2SetBoolean, fmi2GetBoolean and fmi2DoStep of `slave`'s
+    library as private ctypes function objects (fmpy's own keep their types) without argtypes:
+    ctypes then skips converting each argument (about a third of a call's cost), so every
+    argument must already be a ctypes object of the C type: c_void_p for the instance and
+    pointers, c_size_t, c_double, c_int, or an array for a pointer to its elements."""
+    functions = []
+    for name in RAW_FUNCTIONS:
+        f = slave.dll[name]  # indexing gives a new object, unlike attribute access
+        f.restype = ctypes.c_int
+        functions.append(f)
+    return tuple(functions)
+
+
+def failed(function: str, status: int, instance: str):
+    """The exception fmpy raises for a failed call, naming the instance."""
+    e = FMICallException(function=function, status=status)
+    e.args = (f"{instance}: {e.args[0]}",)
+    return e
 
 
 class Instance:
@@ -144,16 +178,19 @@ class ClosedLoop:
         record_plant=(),
         record_controller=(),
         start_time: float = 0.0,
+        calls: str = "raw",
     ) -> Result:
         n_steps = int(round((stop_time - start_time) / step))
         if n_steps <= 0 or abs(start_time + n_steps * step - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
             raise ValueError(f"stop_time - start_time = {stop_time - start_time} is not a multiple of step = {step}")
+        if calls not in ("raw", "fmpy"):
+            raise ValueError(f"calls = {calls!r}: must be 'raw' or 'fmpy'")
         record_plant = list(record_plant)
         record_controller = list(record_controller)
         P, C = self.plant, self.controller
 
-        # Value references and buffers, built once. The plant's measurement buffer is the
-        # prefix of its recording buffer and is passed to the controller as its inputs.
+        # Value references and buffers, built once. The measurements lead the plant's outputs
+        # and the torques the controller's, so an output row is also the other FMU's inputs.
         plant_out_names = MEASUREMENTS + [n for n in record_plant if n not in MEASUREMENTS]
         ctrl_out_names = TORQUES + [n for n in record_controller if n not in TORQUES]
         p_out_vr = _array(ctypes.c_uint, [P.vr(n) for n in plant_out_names])
@@ -165,12 +202,9 @@ class ClosedLoop:
         c_grasp_vr = _array(ctypes.c_uint, [C.vr("grasp")])
         p_grasp_vr = _array(ctypes.c_uint, [P.vr("grasp")])
         grasp = (ctypes.c_int * 1)()
-        n_p, n_c, n_m, n_u = len(plant_out_names), len(ctrl_out_names), len(MEASUREMENTS), len(TORQUES)
 
-        rec_p = np.empty((n_steps + 1, n_p))
-        rec_c = np.empty((n_steps + 1, n_c))
-        view_p = np.ctypeslib.as_array(p_out)
-        view_c = np.ctypeslib.as_array(c_out)
+        rec_p = np.empty((n_steps + 1, len(plant_out_names)))
+        rec_c = np.empty((n_steps + 1, len(ctrl_out_names)))
 
         with ExitStack() as stack:
             plant = Instance(P, "plant")
@@ -183,32 +217,16 @@ class ClosedLoop:
                 if params:
                     inst.set(params)
             ps, cs = plant.slave, ctrl.slave
-            ps.exitInitializationMode()
-            plant.initialized = True
-            ps.fmi2GetReal(ps.component, p_out_vr, n_p, p_out)
-            cs.fmi2SetReal(cs.component, c_in_vr, n_m, p_out)
-            cs.exitInitializationMode()
-            ctrl.initialized = True
-            cs.fmi2GetReal(cs.component, c_out_vr, n_c, c_out)
-            cs.fmi2GetBoolean(cs.component, c_grasp_vr, 1, grasp)
-            rec_p[0] = view_p
-            rec_c[0] = view_c
-
-            p_get, p_set, p_setb, p_step = ps.fmi2GetReal, ps.fmi2SetReal, ps.fmi2SetBoolean, ps.fmi2DoStep
-            c_get, c_set, c_getb, c_step = cs.fmi2GetReal, cs.fmi2SetReal, cs.fmi2GetBoolean, cs.fmi2DoStep
-            pc, cc = ps.component, cs.component
-            for k in range(n_steps):
-                t = start_time + k * step
-                p_set(pc, p_u_vr, n_u, c_out)
-                p_setb(pc, p_grasp_vr, 1, grasp)
-                p_step(pc, t, step, fmi2True)
-                p_get(pc, p_out_vr, n_p, p_out)
-                c_set(cc, c_in_vr, n_m, p_out)
-                c_step(cc, t, step, fmi2True)
-                c_get(cc, c_out_vr, n_c, c_out)
-                c_getb(cc, c_grasp_vr, 1, grasp)
-                rec_p[k + 1] = view_p
-                rec_c[k + 1] = view_c
+            if calls == "raw":
+                self._loop_raw(
+                    ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                    p_out_vr, c_in_vr, c_out_vr, p_u_vr, c_grasp_vr, p_grasp_vr, grasp,
+                )
+            else:
+                self._loop_fmpy(
+                    ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                    p_out_vr, p_out, c_in_vr, c_out_vr, c_out, p_u_vr, c_grasp_vr, p_grasp_vr, grasp,
+                )
 
         time = start_time + step * np.arange(n_steps + 1)
         values = {}
@@ -217,6 +235,92 @@ class ClosedLoop:
         for i, n in enumerate(ctrl_out_names):
             values["ctrl." + n if n in values else n] = rec_c[:, i]
         return Result(time=time, values=values)
+
+    @staticmethod
+    def _loop_raw(ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                  p_out_vr, c_in_vr, c_out_vr, p_u_vr, c_grasp_vr, p_grasp_vr, grasp):
+        """Exit initialization and step, through the C functions; outputs land in their rows."""
+        p_setr, p_getr, p_setb, _, p_step = raw_functions(ps)
+        c_setr, c_getr, _, c_getb, c_step = raw_functions(cs)
+        ptr, size = ctypes.c_void_p, ctypes.c_size_t
+        pc, cc = ptr(ps.component), ptr(cs.component)
+        n_p, n_c, n_m, n_u = (size(len(a)) for a in (p_out_vr, c_out_vr, c_in_vr, p_u_vr))
+        one, h, yes = size(1), ctypes.c_double(step), ctypes.c_int(fmi2True)
+        # Row k of a C-contiguous array starts at base + k * stride. The measurements lead the
+        # plant's rows and the torques the controller's, so a row is also the next call's
+        # input array; u, y and t are updated in place each step.
+        rp, sp = rec_p.ctypes.data, rec_p.strides[0]
+        rc, sc = rec_c.ctypes.data, rec_c.strides[0]
+        u, y, t = ptr(rc), ptr(rp), ctypes.c_double(start_time)
+        W = _WARNING
+
+        ps.exitInitializationMode()
+        plant.initialized = True
+        if (s := p_getr(pc, p_out_vr, n_p, y)) > W:
+            raise failed("fmi2GetReal", s, "plant")
+        if (s := c_setr(cc, c_in_vr, n_m, y)) > W:
+            raise failed("fmi2SetReal", s, "controller")
+        cs.exitInitializationMode()
+        ctrl.initialized = True
+        if (s := c_getr(cc, c_out_vr, n_c, u)) > W:
+            raise failed("fmi2GetReal", s, "controller")
+        if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
+            raise failed("fmi2GetBoolean", s, "controller")
+
+        for k in range(n_steps):
+            t.value = start_time + k * step
+            y.value = rp + (k + 1) * sp
+            if (s := p_setr(pc, p_u_vr, n_u, u)) > W:
+                raise failed("fmi2SetReal", s, "plant")
+            if (s := p_setb(pc, p_grasp_vr, one, grasp)) > W:
+                raise failed("fmi2SetBoolean", s, "plant")
+            if (s := p_step(pc, t, h, yes)) > W:
+                raise failed("fmi2DoStep", s, "plant")
+            if (s := p_getr(pc, p_out_vr, n_p, y)) > W:
+                raise failed("fmi2GetReal", s, "plant")
+            if (s := c_setr(cc, c_in_vr, n_m, y)) > W:
+                raise failed("fmi2SetReal", s, "controller")
+            if (s := c_step(cc, t, h, yes)) > W:
+                raise failed("fmi2DoStep", s, "controller")
+            u.value = rc + (k + 1) * sc
+            if (s := c_getr(cc, c_out_vr, n_c, u)) > W:
+                raise failed("fmi2GetReal", s, "controller")
+            if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
+                raise failed("fmi2GetBoolean", s, "controller")
+
+    @staticmethod
+    def _loop_fmpy(ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                   p_out_vr, p_out, c_in_vr, c_out_vr, c_out, p_u_vr, c_grasp_vr, p_grasp_vr, grasp):
+        """The same calls through fmpy's wrappers, copying each row from the output buffers."""
+        n_p, n_c, n_m, n_u = len(p_out_vr), len(c_out_vr), len(c_in_vr), len(p_u_vr)
+        view_p = np.ctypeslib.as_array(p_out)
+        view_c = np.ctypeslib.as_array(c_out)
+        ps.exitInitializationMode()
+        plant.initialized = True
+        ps.fmi2GetReal(ps.component, p_out_vr, n_p, p_out)
+        cs.fmi2SetReal(cs.component, c_in_vr, n_m, p_out)
+        cs.exitInitializationMode()
+        ctrl.initialized = True
+        cs.fmi2GetReal(cs.component, c_out_vr, n_c, c_out)
+        cs.fmi2GetBoolean(cs.component, c_grasp_vr, 1, grasp)
+        rec_p[0] = view_p
+        rec_c[0] = view_c
+
+        p_get, p_set, p_setb, p_step = ps.fmi2GetReal, ps.fmi2SetReal, ps.fmi2SetBoolean, ps.fmi2DoStep
+        c_get, c_set, c_getb, c_step = cs.fmi2GetReal, cs.fmi2SetReal, cs.fmi2GetBoolean, cs.fmi2DoStep
+        pc, cc = ps.component, cs.component
+        for k in range(n_steps):
+            t = start_time + k * step
+            p_set(pc, p_u_vr, n_u, c_out)
+            p_setb(pc, p_grasp_vr, 1, grasp)
+            p_step(pc, t, step, fmi2True)
+            p_get(pc, p_out_vr, n_p, p_out)
+            c_set(cc, c_in_vr, n_m, p_out)
+            c_step(cc, t, step, fmi2True)
+            c_get(cc, c_out_vr, n_c, c_out)
+            c_getb(cc, c_grasp_vr, 1, grasp)
+            rec_p[k + 1] = view_p
+            rec_c[k + 1] = view_c
 
 
 def load_pair(directory: str | None = None) -> ClosedLoop:

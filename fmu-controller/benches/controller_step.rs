@@ -1,0 +1,62 @@
+//! One 1e-4 s controller step through the FMI layer (`fmi2::Instance::do_step`, the code behind
+//! fmi2DoStep) for each law, in the approach (from t = 1 s) and in the transport (from t = 3 s),
+//! with the paper's gains (Gamma = 70 for SMC_sign).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use fmi2::{Core, Fmu, Instance, Log, Model};
+use fmu_controller::{Controller, Law};
+use std::hint::black_box;
+
+static FMU: Fmu<Controller> = Fmu::new();
+
+fn vr(name: &str) -> u32 {
+    Controller::variables()
+        .iter()
+        .position(|v| v.name == name)
+        .unwrap_or_default() as u32
+}
+
+/// An instance initialized at `start`, with `law` set through the Instance API.
+fn instance(law: Law, start: f64) -> Instance<Controller> {
+    let guid = FMU.guid().unwrap_or_default();
+    let mut inst = Instance::<Controller>::new(guid, Log::silent());
+    let gamma: Vec<u32> = (1..=4).map(|j| vr(&format!("Gamma[{j}]"))).collect();
+    let gamma_value = if law == Law::SmcSign { 70.0 } else { 1000.0 };
+    let ok = inst.setup_experiment(None, start, None).is_ok()
+        && inst.enter_initialization_mode().is_ok()
+        && inst.set_integer(&[vr("law")], &[law as i32]).is_ok()
+        && inst.set_real(&gamma, &[gamma_value; 4]).is_ok()
+        && inst.exit_initialization_mode().is_ok();
+    assert!(ok, "initialization failed");
+    inst
+}
+
+fn bench(c: &mut Criterion) {
+    let h = 1e-4;
+    // Restored (a copy of plain data, no allocation) every so many steps, so that the run stays
+    // in the phase being measured.
+    const WINDOW: u64 = 2_000;
+    for (law, law_name) in [(Law::Pid, "PID"), (Law::Smc, "SMC"), (Law::SmcSign, "SMC_sign")] {
+        for (phase, start) in [("approach", 1.0), ("transport", 3.0)] {
+            let mut inst = instance(law, start);
+            let origin: Core<Controller> = inst.save();
+            let mut k = 0u64;
+            let name = format!("controller doStep 1e-4 s, {law_name}, {phase}");
+            c.bench_function(&name, |b| {
+                b.iter(|| {
+                    if k == WINDOW {
+                        inst.restore(&origin);
+                        k = 0;
+                    }
+                    let t = start + k as f64 * h;
+                    let r = inst.do_step(black_box(t), black_box(h));
+                    debug_assert!(r.is_ok());
+                    k += 1;
+                })
+            });
+        }
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -278,3 +278,50 @@ def two_link_jacobian(q, lengths=(1.0, 1.0)) -> np.ndarray:
     s1, c1 = np.sin(q[0]), np.cos(q[0])
     s12, c12 = np.sin(q[0] + q[1]), np.cos(q[0] + q[1])
     return np.array([[-l1 * s1 - l2 * s12, -l2 * s12], [l1 * c1 + l2 * c12, l2 * c12]])
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A short reference run for "the refused call changed nothing": drive an instance to a state
+    at t = 0 with `inputs` set once before initialization, optionally disturb it, finish the run
+    and compare with an undisturbed instance."""
+
+    inputs: Mapping[str, float]
+    outputs: Sequence[str]
+    steps: int
+    h: float
+
+    def drive(self, slave: FMU2Slave, md: ModelDescription, state: str) -> None:
+        set_values(slave, md, self.inputs)
+        if state == "Instantiated":
+            return
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+        if state == "InitializationMode":
+            return
+        slave.exitInitializationMode()
+        if state == "Terminated":
+            slave.terminate()
+
+    def finish(self, slave: FMU2Slave, md: ModelDescription, state: str) -> dict[str, np.ndarray]:
+        if state == "Terminated":
+            slave.reset()
+            set_values(slave, md, self.inputs)
+            state = "Instantiated"
+        if state == "Instantiated":
+            slave.setupExperiment(startTime=0.0)
+            slave.enterInitializationMode()
+            state = "InitializationMode"
+        if state == "InitializationMode":
+            slave.exitInitializationMode()
+        initial = slave.getReal(vr(md, *self.outputs))
+        rest = step(slave, md, 0, self.steps, h=self.h, outputs=self.outputs)
+        out = {n: np.concatenate([[initial[j]], rest[n]]) for j, n in enumerate(self.outputs)}
+        out["time"] = np.concatenate([[0.0], rest["time"]])
+        return out
+
+    def run(self, slave: FMU2Slave, md: ModelDescription, state: str = "StepComplete", disturb=None):
+        self.drive(slave, md, state)
+        if disturb is not None:
+            disturb(slave)
+        return self.finish(slave, md, state)

@@ -668,42 +668,8 @@ SCENARIO_INPUTS = dict(zip(INPUTS, [*np.add(PAPER_THETA, D_THETA), *D_OMEGA]))
 SCENARIO_STEPS = 200
 
 
-def drive(slave, md, state: str) -> None:
-    H.set_values(slave, md, SCENARIO_INPUTS)
-    if state == "Instantiated":
-        return
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    if state == "InitializationMode":
-        return
-    slave.exitInitializationMode()
-    if state == "Terminated":
-        slave.terminate()
-
-
-def finish(slave, md, state: str) -> dict[str, np.ndarray]:
-    if state == "Terminated":
-        slave.reset()
-        H.set_values(slave, md, SCENARIO_INPUTS)
-        state = "Instantiated"
-    if state == "Instantiated":
-        slave.setupExperiment(startTime=0.0)
-        slave.enterInitializationMode()
-        state = "InitializationMode"
-    if state == "InitializationMode":
-        slave.exitInitializationMode()
-    initial = slave.getReal(H.vr(md, *REAL_OUTPUTS))
-    rest = H.step(slave, md, 0, SCENARIO_STEPS, h=H_STEP, outputs=REAL_OUTPUTS)
-    out = {n: np.concatenate([[initial[j]], rest[n]]) for j, n in enumerate(REAL_OUTPUTS)}
-    out["time"] = np.concatenate([[0.0], rest["time"]])
-    return out
-
-
-def scenario(slave, md, state="StepComplete", disturb=None) -> dict[str, np.ndarray]:
-    drive(slave, md, state)
-    if disturb is not None:
-        disturb(slave)
-    return finish(slave, md, state)
+_SCENARIO = H.Scenario(SCENARIO_INPUTS, REAL_OUTPUTS, SCENARIO_STEPS, H_STEP)
+drive, finish, scenario = _SCENARIO.drive, _SCENARIO.finish, _SCENARIO.run
 
 
 def assert_same_run(a: dict, b: dict, names=None) -> None:

@@ -14,7 +14,11 @@
 //! true parameters, the controller uses it with nominal ones: both call this one implementation.
 //!
 //! Every quantity that needs the joint angles' sines and cosines takes a [`Pose`], which computes
-//! them once per evaluation.
+//! them once per evaluation: two `sincos` calls for a new configuration, none for the small move
+//! of an integration stage ([`Pose::moved`]) or for an inverse-kinematics solution
+//! ([`Arm::inverse_kinematics_posed`]). The trigonometric functions are the `libm` crate's,
+//! compiled into each FMU: the results do not depend on the C library of the host that loads
+//! it, and the calls are cheaper than glibc's (which save and restore the rounding mode).
 
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
@@ -122,20 +126,57 @@ pub struct Pose {
 }
 
 impl Pose {
-    /// The sines and cosines of q1, q2 and q1 + q2.
+    /// The sines and cosines of q1, q2 and q1 + q2 (those of q1 + q2 by the angle-addition
+    /// formulas, to rounding the same as computing them anew).
     pub fn new(q: &Vector2<f64>) -> Self {
-        let (s1, c1) = q[0].sin_cos();
-        let (s2, c2) = q[1].sin_cos();
-        let (s12, c12) = (q[0] + q[1]).sin_cos();
+        let (s1, c1) = libm::sincos(q[0]);
+        let (s2, c2) = libm::sincos(q[1]);
+        Self::from_trig(s1, c1, s2, c2)
+    }
+
+    fn from_trig(s1: f64, c1: f64, s2: f64, c2: f64) -> Self {
         Pose {
             s1,
             c1,
             s2,
             c2,
-            s12,
-            c12,
+            s12: s1 * c2 + c1 * s2,
+            c12: c1 * c2 - s1 * s2,
         }
     }
+
+    /// The pose at q + dq, from this pose at q, by the angle-addition formulas. For the small
+    /// moves of one integration stage this needs no trigonometric function at all (see
+    /// [`sin_cos_small`]), and it agrees with `Pose::new(&(q + dq))` to a few units in the last
+    /// place.
+    pub fn moved(&self, dq: &Vector2<f64>) -> Self {
+        let (sd1, cd1) = sin_cos_small(dq[0]);
+        let (sd2, cd2) = sin_cos_small(dq[1]);
+        Self::from_trig(
+            self.s1 * cd1 + self.c1 * sd1,
+            self.c1 * cd1 - self.s1 * sd1,
+            self.s2 * cd2 + self.c2 * sd2,
+            self.c2 * cd2 - self.s2 * sd2,
+        )
+    }
+}
+
+/// Largest |d| for which [`sin_cos_small`] uses its series: there the first omitted terms,
+/// d^7/7! and d^6/6!, are below 1e-17 relative to sin d and cos d, under rounding. An RK4 stage
+/// of 1e-4 s moves a joint by this much only at 39 rad/s.
+pub const SMALL_ANGLE: f64 = 1.0 / 256.0;
+
+/// sin d and cos d: by their Taylor series to d^5 and d^4 when |d| <= [`SMALL_ANGLE`] (exact to
+/// rounding there and several times cheaper than a library call), else by `libm::sincos`.
+#[inline]
+pub fn sin_cos_small(d: f64) -> (f64, f64) {
+    if d.abs() > SMALL_ANGLE {
+        return libm::sincos(d);
+    }
+    let d2 = d * d;
+    let sin = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
+    let cos = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0));
+    (sin, cos)
 }
 
 impl Arm {
@@ -165,8 +206,13 @@ impl Arm {
 
     /// Joint-space mass matrix M(q), the q'' coefficients of Eqs. (3)-(4).
     pub fn mass_matrix(&self, p: &Pose) -> Matrix2<f64> {
-        let off = self.a2 + self.a3 * p.c2;
-        Matrix2::new(self.a1 + self.a2 + 2.0 * self.a3 * p.c2, off, off, self.a2)
+        self.mass_matrix_of_elbow(p.c2)
+    }
+
+    /// M(q) from cos q2 alone: the mass matrix does not depend on q1.
+    pub fn mass_matrix_of_elbow(&self, cos_q2: f64) -> Matrix2<f64> {
+        let off = self.a2 + self.a3 * cos_q2;
+        Matrix2::new(self.a1 + self.a2 + 2.0 * self.a3 * cos_q2, off, off, self.a2)
     }
 
     /// Coriolis and centrifugal torques c(q, q') of Eqs. (3)-(4).
@@ -221,6 +267,17 @@ impl Arm {
         elbow: Elbow,
         near: &Vector2<f64>,
     ) -> Result<Vector2<f64>, IkError> {
+        self.inverse_kinematics_posed(target, elbow, near).map(|(q, _)| q)
+    }
+
+    /// As [`Arm::inverse_kinematics`], with the pose of the solution: the solution's sines and
+    /// cosines fall out of the solution itself, so they cost no trigonometric function.
+    pub fn inverse_kinematics_posed(
+        &self,
+        target: &Vector2<f64>,
+        elbow: Elbow,
+        near: &Vector2<f64>,
+    ) -> Result<(Vector2<f64>, Pose), IkError> {
         if !(target.iter().all(|v| v.is_finite()) && near.iter().all(|v| v.is_finite())) {
             return Err(IkError::NotFinite);
         }
@@ -238,20 +295,41 @@ impl Arm {
                 max: la + lb,
             });
         }
-        let cos_q2 = cos_q2.clamp(-1.0, 1.0);
-        let sin_abs = (1.0 - cos_q2 * cos_q2).sqrt();
-        let sin_q2 = match elbow {
+        let c2 = cos_q2.clamp(-1.0, 1.0);
+        let sin_abs = (1.0 - c2 * c2).sqrt();
+        let s2 = match elbow {
             Elbow::Positive => sin_abs,
             Elbow::Negative => -sin_abs,
         };
-        let q2 = sin_q2.atan2(cos_q2);
-        let q1 = ry.atan2(rx) - (lb * sin_q2).atan2(la + lb * cos_q2);
-        Ok(Vector2::new(unwrap_near(q1, near[0]), unwrap_near(q2, near[1])))
+        // Seen from the base, the tip is (L_a + L_b cos q2, L_b sin q2) turned by q1, so q1 is
+        // the angle from that vector to (rx, ry).
+        let (k1, k2) = (la + lb * c2, lb * s2);
+        let (x, y) = (rx * k1 + ry * k2, ry * k1 - rx * k2);
+        let q1 = libm::atan2(y, x);
+        let norm = (x * x + y * y).sqrt();
+        let (s1, c1) = if norm > 0.0 {
+            let inv = 1.0 / norm;
+            (y * inv, x * inv)
+        } else {
+            // Tip on the base (L_a = L_b, folded): q1 is arbitrary, atan2(0, 0) = 0.
+            (0.0, 1.0)
+        };
+        // acos(c2) is atan2(|s2|, c2), at half the cost.
+        let q2 = match elbow {
+            Elbow::Positive => libm::acos(c2),
+            Elbow::Negative => -libm::acos(c2),
+        };
+        let q = Vector2::new(unwrap_near(q1, near[0]), unwrap_near(q2, near[1]));
+        Ok((q, Pose::from_trig(s1, c1, s2, c2)))
     }
 }
 
 /// `angle` shifted by the multiple of 2 pi that brings it closest to `near`.
 pub fn unwrap_near(angle: f64, near: f64) -> f64 {
+    // Already within pi (the common case), the shift is zero: skip the rounding's library call.
+    if (near - angle).abs() < std::f64::consts::PI {
+        return angle;
+    }
     let tau = std::f64::consts::TAU;
     angle + tau * ((near - angle) / tau).round()
 }
@@ -415,6 +493,88 @@ mod tests {
         assert!(arm
             .inverse_kinematics(&Vector2::new(2.5, 0.0), Elbow::Positive, &near)
             .is_ok());
+    }
+
+    fn max_difference(a: &Pose, b: &Pose) -> f64 {
+        [
+            a.s1 - b.s1,
+            a.c1 - b.c1,
+            a.s2 - b.s2,
+            a.c2 - b.c2,
+            a.s12 - b.s12,
+            a.c12 - b.c12,
+        ]
+        .iter()
+        .fold(0.0, |m, d| m.max(d.abs()))
+    }
+
+    #[test]
+    fn small_angle_series_is_the_library_sine_and_cosine_to_rounding() {
+        let n = 20_000;
+        for i in -n..=n {
+            let d = SMALL_ANGLE * i as f64 / n as f64;
+            let (s, c) = sin_cos_small(d);
+            let (s_ref, c_ref) = d.sin_cos();
+            assert!(
+                (s - s_ref).abs() <= 2.0 * f64::EPSILON * s_ref.abs(),
+                "sin {d}: {s} vs {s_ref}"
+            );
+            assert!((c - c_ref).abs() <= f64::EPSILON, "cos {d}: {c} vs {c_ref}");
+        }
+        // Beyond the series' range the library answers.
+        for d in [SMALL_ANGLE * 1.0001, -0.5, 2.0, 100.0] {
+            assert_eq!(sin_cos_small(d), libm::sincos(d));
+        }
+    }
+
+    #[test]
+    fn pose_addition_formulas_agree_with_direct_trigonometry() {
+        for i in 0..500 {
+            let q = Vector2::new(-7.0 + 0.029 * i as f64, 5.0 - 0.023 * i as f64);
+            let p = Pose::new(&q);
+            let direct = {
+                let (s12, c12) = (q[0] + q[1]).sin_cos();
+                (s12, c12)
+            };
+            assert!((p.s12 - direct.0).abs() < 1e-15 && (p.c12 - direct.1).abs() < 1e-15);
+            // Stage-sized moves (series) and large ones (library).
+            for dq in [
+                Vector2::new(1e-4 * (i as f64 - 250.0), -3e-5 * i as f64),
+                Vector2::new(SMALL_ANGLE, -SMALL_ANGLE),
+                Vector2::new(0.7, -2.3 + 0.01 * i as f64),
+            ] {
+                let moved = p.moved(&dq);
+                let fresh = Pose::new(&(q + dq));
+                assert!(max_difference(&moved, &fresh) < 2e-15, "q = {q}, dq = {dq}");
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_kinematics_pose_is_the_pose_of_the_solution() {
+        for arm in [paper_arm(0.5), odd_arm()] {
+            for elbow in [Elbow::Positive, Elbow::Negative] {
+                for i in 0..300 {
+                    let q2 = 0.02 + 3.1 * (i as f64) / 300.0;
+                    let q = Vector2::new(
+                        -3.1 + 0.021 * i as f64,
+                        if elbow == Elbow::Positive { q2 } else { -q2 },
+                    );
+                    let target = arm.tip(&Pose::new(&q));
+                    let (sol, pose) = arm
+                        .inverse_kinematics_posed(&target, elbow, &q)
+                        .unwrap_or_else(|e| unreachable!("reachable target refused: {e}"));
+                    let d = max_difference(&pose, &Pose::new(&sol));
+                    assert!(d < 2e-15, "q = {q}: pose off by {d}");
+                }
+            }
+        }
+        // The folded arm whose tip sits on its base: q1 is arbitrary and taken as 0.
+        let (q, pose) = paper_arm(0.0)
+            .inverse_kinematics_posed(&Vector2::zeros(), Elbow::Positive, &Vector2::zeros())
+            .unwrap_or_else(|e| unreachable!("{e}"));
+        assert_eq!(q[0], 0.0);
+        assert!(max_difference(&pose, &Pose::new(&q)) < 1e-15);
     }
 
     #[test]

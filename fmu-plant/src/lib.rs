@@ -148,6 +148,8 @@ impl ContactForces {
 struct Segment {
     load_m: f64,
     torque: [f64; 4],
+    /// 1 / load.T_f, so that the stages multiply rather than divide.
+    filter_rate: f64,
 }
 
 /// The DualArmPlant model: parameters, inputs, states and outputs in one value.
@@ -531,7 +533,9 @@ impl Plant {
 
     /// Index of the disturbance sample in effect at `t`.
     fn noise_index_at(&self, t: f64) -> u64 {
-        let k = ((t - self.noise_origin) / self.p.noise_period + EVENT_SLACK).floor();
+        let k = (t - self.noise_origin) / self.p.noise_period + EVENT_SLACK;
+        // The conversion truncates, which is the floor for k > 0 (and saturates), without the
+        // library call that floor is on the baseline x86-64 target.
         if k > 0.0 {
             k as u64
         } else {
@@ -571,7 +575,7 @@ impl Plant {
     }
 
     /// As `derivatives`, with the poses of `x`'s angles.
-    #[inline(always)]
+    #[inline(never)]
     fn derivatives_at(&self, x: &[f64; STATES], poses: &[Pose; 2], seg: &Segment) -> [f64; STATES] {
         let forces = self
             .grasped
@@ -598,9 +602,8 @@ impl Plant {
             tip_acc += jac * qdd + arm.jacobian_dot_qdot(pose, &qd);
         }
         if self.grasped {
-            let tau_f = self.p.load_t_f;
-            dx[8] = (0.5 * tip_acc[0] - x[8]) / tau_f;
-            dx[9] = (0.5 * tip_acc[1] - x[9]) / tau_f;
+            dx[8] = (0.5 * tip_acc[0] - x[8]) * seg.filter_rate;
+            dx[9] = (0.5 * tip_acc[1] - x[9]) * seg.filter_rate;
         }
         dx
     }
@@ -608,7 +611,17 @@ impl Plant {
     /// One RK4 step from `x`, whose poses are `poses`.
     fn rk4(&self, x: &[f64; STATES], poses: &[Pose; 2], dt: f64, seg: &Segment) -> [f64; STATES] {
         let add = |a: &[f64; STATES], k: &[f64; STATES], s: f64| std::array::from_fn(|i| a[i] + s * k[i]);
-        let stage = |x: [f64; STATES]| self.derivatives_at(&x, &poses_at(&x), seg);
+        // Each stage's poses are the step's own moved by the stage's angle change, which needs
+        // no trigonometric call for the small moves of a stage. The change is taken as the
+        // difference of the rounded angles, so the poses are those of the angles the stage
+        // evaluates (exactly, by Fast2Sum, whenever the change is smaller than the angle).
+        let stage = |xs: [f64; STATES]| {
+            let moved = std::array::from_fn(|a| {
+                let (i, j) = (2 * a, 2 * a + 1);
+                poses[a].moved(&Vector2::new(xs[i] - x[i], xs[j] - x[j]))
+            });
+            self.derivatives_at(&xs, &moved, seg)
+        };
         let k1 = self.derivatives_at(x, poses, seg);
         let k2 = stage(add(x, &k1, 0.5 * dt));
         let k3 = stage(add(x, &k2, 0.5 * dt));
@@ -705,6 +718,22 @@ impl Plant {
         self.out.w = std::array::from_fn(|i| self.noise[i] + self.input.w_ext[i]);
     }
 
+    /// The refusal of a step whose next RK4 step from `reached` would leave the finite numbers;
+    /// out of line, so that the step's hot path stays small.
+    #[cold]
+    #[inline(never)]
+    fn diverged(&mut self, reached: f64, dt: f64) -> StepFailure {
+        self.update_outputs(reached);
+        StepFailure::Discard {
+            reached,
+            message: format!(
+                "t = {reached}: the state would become non-finite in the next {dt} s \
+                 (torques u = {:?} N m); the plant keeps its state at t = {reached}",
+                self.input.u
+            ),
+        }
+    }
+
     /// The end of the integration segment that starts at `t`: the next time event or `t_end`.
     fn segment_end(&self, t: f64, t_end: f64) -> f64 {
         let mut end = t_end;
@@ -727,10 +756,11 @@ impl Plant {
 /// Solves M x = b for a symmetric positive definite 2x2 M.
 fn solve_spd(m: &Matrix2<f64>, b: &Vector2<f64>) -> Vector2<f64> {
     let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    // One division: a division costs several multiplications.
     Vector2::new(
         m[(1, 1)] * b[0] - m[(0, 1)] * b[1],
         m[(0, 0)] * b[1] - m[(1, 0)] * b[0],
-    ) / det
+    ) * (1.0 / det)
 }
 
 impl Model for Plant {
@@ -836,6 +866,7 @@ impl Model for Plant {
             let seg = Segment {
                 load_m,
                 torque: std::array::from_fn(|i| self.input.u[i] + self.noise[i] + self.input.w_ext[i]),
+                filter_rate: 1.0 / self.p.load_t_f,
             };
             let n = ((end - now) / self.p.h_max * (1.0 - 1e-12)).ceil().max(1.0);
             let dt = (end - now) / n;
@@ -843,16 +874,7 @@ impl Model for Plant {
                 let poses = self.state_poses();
                 let x = self.rk4(&self.x, &poses, dt, &seg);
                 if !x.iter().all(|v| v.is_finite()) {
-                    let reached = now + i as f64 * dt;
-                    self.update_outputs(reached);
-                    return Err(StepFailure::Discard {
-                        reached,
-                        message: format!(
-                            "t = {reached}: the state would become non-finite in the next {dt} s \
-                             (torques u = {:?} N m); the plant keeps its state at t = {reached}",
-                            self.input.u
-                        ),
-                    });
+                    return Err(self.diverged(now + i as f64 * dt, dt));
                 }
                 self.x = x;
             }

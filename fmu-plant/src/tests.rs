@@ -925,6 +925,7 @@ fn stiffness_behind_the_chosen_steps() {
         let seg = Segment {
             load_m: 1.0,
             torque: [0.0; 4],
+            filter_rate: 1.0 / plant.p.load_t_f,
         };
         let mut jac = SMatrix::<f64, STATES, STATES>::zeros();
         for j in 0..STATES {

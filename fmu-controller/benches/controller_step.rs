@@ -1,6 +1,7 @@
 //! One 1e-4 s controller step through the FMI layer (`fmi2::Instance::do_step`, the code behind
 //! fmi2DoStep) for each law, in the approach (from t = 1 s) and in the transport (from t = 3 s),
-//! with the paper's gains (Gamma = 70 for SMC_sign).
+//! with the paper's gains (Gamma = 70 for SMC_sign), fed measured angles and rates that follow
+//! the reference a little behind, as the closed loop's do.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi2::{Core, Fmu, Instance, Log, Model};
@@ -31,13 +32,47 @@ fn instance(law: Law, start: f64) -> Instance<Controller> {
     inst
 }
 
+/// The reference angles and rates (theta_ref, omega_ref) of the `steps` samples after `start`.
+fn reference(law: Law, start: f64, h: f64, steps: u64) -> Vec<[f64; 8]> {
+    let mut probe = instance(law, start);
+    let outputs: Vec<u32> = ["theta_ref", "omega_ref"]
+        .iter()
+        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
+        .collect();
+    let inputs: Vec<u32> = ["theta", "omega"]
+        .iter()
+        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
+        .collect();
+    (0..steps)
+        .map(|k| {
+            let mut r = [0.0; 8];
+            let ok = probe.do_step(start + k as f64 * h, h).is_ok()
+                && probe.get_real(&outputs, &mut r).is_ok()
+                && probe.set_real(&inputs, &r).is_ok();
+            assert!(ok, "probe run failed");
+            r
+        })
+        .collect()
+}
+
 fn bench(c: &mut Criterion) {
     let h = 1e-4;
     // Restored (a copy of plain data, no allocation) every so many steps, so that the run stays
     // in the phase being measured.
     const WINDOW: u64 = 2_000;
+    // The measured angles lag the reference by about what the closed loop's do (its largest
+    // errors are a few mrad), so the law sees the errors it works with.
+    const LAG: f64 = 2e-3;
+    let inputs: Vec<u32> = ["theta", "omega"]
+        .iter()
+        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
+        .collect();
     for (law, law_name) in [(Law::Pid, "PID"), (Law::Smc, "SMC"), (Law::SmcSign, "SMC_sign")] {
         for (phase, start) in [("approach", 1.0), ("transport", 3.0)] {
+            let measured: Vec<[f64; 8]> = reference(law, start, h, WINDOW)
+                .iter()
+                .map(|r| r.map(|v| v - LAG))
+                .collect();
             let mut inst = instance(law, start);
             let origin: Core<Controller> = inst.save();
             let mut k = 0u64;
@@ -48,9 +83,11 @@ fn bench(c: &mut Criterion) {
                         inst.restore(&origin);
                         k = 0;
                     }
+                    // Set as a master sets them, then the step (the set is a few ns of it).
+                    let ok = inst.set_real(&inputs, &measured[k as usize]).is_ok();
                     let t = start + k as f64 * h;
                     let r = inst.do_step(black_box(t), black_box(h));
-                    debug_assert!(r.is_ok());
+                    debug_assert!(ok && r.is_ok());
                     k += 1;
                 })
             });

@@ -186,6 +186,38 @@ pub struct Controller {
     pub input: Inputs,
     s: Sample,
     arms: [Arm; 2],
+    #[serde(skip)]
+    weights: FilterWeights,
+}
+
+/// The filter weights alpha_j = 1 - exp(-h / tau_j) of the last step and the (h, tau) they are
+/// for, kept so that a run of equal steps computes them once. Derived data: not part of the FMU
+/// state, and any two compare equal.
+#[derive(Debug, Clone, Copy, Default)]
+struct FilterWeights {
+    key: Option<(u64, [u64; 4])>,
+    alpha: [f64; 4],
+}
+
+impl PartialEq for FilterWeights {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl FilterWeights {
+    /// The weights for a step `h` with time constants `tau`: these if they are for them.
+    fn for_step(&self, h: f64, tau: &[f64; 4]) -> FilterWeights {
+        let key = Some((h.to_bits(), tau.map(f64::to_bits)));
+        if self.key == key {
+            *self
+        } else {
+            FilterWeights {
+                key,
+                alpha: std::array::from_fn(|j| filter_weight(h, tau[j])),
+            }
+        }
+    }
 }
 
 /// The signum function with sign(0) = 0, so that a zero sliding variable asks for no torque.
@@ -202,16 +234,28 @@ pub fn sign(x: f64) -> f64 {
 /// The filter of Eq. (35), tau duhat/dt + uhat = u, discretized exactly for u held over a step h:
 /// uhat_k = uhat_{k-1} + alpha (u_{k-1} - uhat_{k-1}), alpha = 1 - exp(-h / tau).
 pub fn filter_step(u_eq: f64, u_prev: f64, h: f64, tau: f64) -> f64 {
-    let alpha = -(-h / tau).exp_m1();
+    filter_update(u_eq, u_prev, filter_weight(h, tau))
+}
+
+/// The weight alpha = 1 - exp(-h / tau) of [`filter_step`].
+pub fn filter_weight(h: f64, tau: f64) -> f64 {
+    -(-h / tau).exp_m1()
+}
+
+fn filter_update(u_eq: f64, u_prev: f64, alpha: f64) -> f64 {
     u_eq + alpha * (u_prev - u_eq)
 }
 
-/// The torques of one sample, from the errors and the discrete state already updated to t_k.
+/// The torques of one sample, from the errors and the discrete state already updated to t_k;
+/// `poses` are the nominal arms' poses at the reference angles.
 ///
 /// - PID, Eq. (37): u = Kp (e + tau_d edot + I / tau_i).
 /// - SMC, Eq. (36): u = uhat + M_nom(theta) Gamma sigma, per arm with its 2x2 mass matrix.
 /// - SMC_sign, Eq. (39): u = uhat + M_nom(theta) Gamma sign(sigma).
-pub fn torque(law: Law, g: &Gains, arms: &[Arm; 2], theta: &[f64; 4], s: &Sample) -> [f64; 4] {
+///
+/// M_nom is taken at the measured angles theta = theta_ref - e, reached from the reference's
+/// poses by a move of -e (no trigonometric call while the error is small).
+pub fn torque(law: Law, g: &Gains, arms: &[Arm; 2], poses: &[Pose; 2], s: &Sample) -> [f64; 4] {
     match law {
         Law::Pid => {
             std::array::from_fn(|j| g.kp[j] * (s.e[j] + g.tau_d[j] * s.edot[j] + s.integral[j] / g.tau_i[j]))
@@ -228,7 +272,8 @@ pub fn torque(law: Law, g: &Gains, arms: &[Arm; 2], theta: &[f64; 4], s: &Sample
             let mut u = [0.0; 4];
             for (a, arm) in arms.iter().enumerate() {
                 let (i, j) = (2 * a, 2 * a + 1);
-                let m = arm.mass_matrix(&Pose::new(&Vector2::new(theta[i], theta[j])));
+                let measured = poses[a].moved(&Vector2::new(-s.e[i], -s.e[j]));
+                let m = arm.mass_matrix(&measured);
                 let reach = m * Vector2::new(drive(i), drive(j));
                 u[i] = s.u_eq[i] + reach[0];
                 u[j] = s.u_eq[j] + reach[1];
@@ -659,9 +704,11 @@ impl Controller {
         &self.s
     }
 
-    /// The sample at time `t`: the first one (k = 0) when `h` is `None`, else the one a step of
-    /// `h` after the current sample. Computed aside, so a failure changes nothing.
-    fn compute(&self, t: f64, h: Option<f64>) -> Result<Sample, String> {
+    /// The sample at time `t`: the first one (k = 0) when `step` is `None`, else the one a step
+    /// of `h` after the current sample, with the filter weights for `h`. Computed aside, so a
+    /// failure changes nothing.
+    fn compute(&self, t: f64, step: Option<(f64, &FilterWeights)>) -> Result<Sample, String> {
+        let h = step.map(|(h, _)| h);
         let law =
             Law::from_item(self.p.law).ok_or_else(|| format!("law = {} is not a ControlLaw", self.p.law))?;
         let g = &self.p.gains;
@@ -701,11 +748,11 @@ impl Controller {
         };
         s.sigma = std::array::from_fn(|j| g.lambda[j] * s.e[j] + s.edot[j]);
         let prev = &self.s;
-        if let Some(h) = h {
+        if let Some((h, w)) = step {
             s.integral = std::array::from_fn(|j| prev.integral[j] + s.e[j] * h);
-            s.u_eq = std::array::from_fn(|j| filter_step(prev.u_eq[j], prev.u[j], h, g.tau[j]));
+            s.u_eq = std::array::from_fn(|j| filter_update(prev.u_eq[j], prev.u[j], w.alpha[j]));
         }
-        s.u = torque(law, g, &self.arms, theta, &s);
+        s.u = torque(law, g, &self.arms, &r.poses, &s);
         if let Some(h) = h {
             s.ise_e = std::array::from_fn(|j| prev.ise_e[j] + s.e[j] * s.e[j] * h);
             s.ise_u = std::array::from_fn(|j| prev.ise_u[j] + s.u[j] * s.u[j] * h);
@@ -791,6 +838,7 @@ impl Model for Controller {
             },
             s: Sample::default(),
             arms: nominal.arms(),
+            weights: FilterWeights::default(),
         }
     }
 
@@ -836,9 +884,11 @@ impl Model for Controller {
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Log) -> Result<(), StepFailure> {
-        match self.compute(t + h, Some(h)) {
+        let weights = self.weights.for_step(h, &self.p.gains.tau);
+        match self.compute(t + h, Some((h, &weights))) {
             Ok(s) => {
                 self.s = s;
+                self.weights = weights;
                 Ok(())
             }
             Err(message) => Err(StepFailure::Discard {

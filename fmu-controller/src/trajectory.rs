@@ -36,7 +36,12 @@ impl Motion {
     /// The blended motion from `start` to `end`, `t` after the blend began: p = end + (start -
     /// end) s(t), Eqs. (40)-(45).
     pub fn blended(start: [f64; 2], end: [f64; 2], t: f64) -> Self {
-        let [s, ds, dds] = blend(t);
+        Self::blended_by(start, end, blend(t))
+    }
+
+    /// As [`Motion::blended`] for the blend values `[s, s', s'']` of [`blend`], so that paths
+    /// blended at the same time share one evaluation.
+    pub fn blended_by(start: [f64; 2], end: [f64; 2], [s, ds, dds]: [f64; 3]) -> Self {
         let from = Vector2::from(start);
         let to = Vector2::from(end);
         let span = from - to;
@@ -127,7 +132,8 @@ impl Plan {
     fn approach_tips(&self, t: f64) -> [Motion; 2] {
         let (s1, e1) = ends(&self.tip1);
         let (s2, e2) = ends(&self.tip2);
-        [Motion::blended(s1, e1, t), Motion::blended(s2, e2, t)]
+        let b = blend(t);
+        [Motion::blended_by(s1, e1, b), Motion::blended_by(s2, e2, b)]
     }
 
     /// The load path of the transport, Eqs. (44)-(45).
@@ -169,6 +175,8 @@ pub struct JointReference {
     pub qd: [f64; 4],
     /// J^-1 (xdd - J'qd), rad/s^2.
     pub qdd: [f64; 4],
+    /// The nominal arms' poses at `q`.
+    pub poses: [Pose; 2],
 }
 
 /// Why the joint reference does not exist.
@@ -224,22 +232,21 @@ impl std::fmt::Display for ReferenceError {
 
 /// The reference of one arm (`arm`: 0 or 1) whose tip follows `tip`: inverse kinematics on the
 /// arm's branch of [`ELBOWS`], each angle within pi of `near`, then qd = J^-1 xd and
-/// qdd = J^-1 (xdd - J'qd). Returns (q, qd, qdd).
+/// qdd = J^-1 (xdd - J'qd). Returns (q, qd, qdd) and the pose at q.
 pub fn arm_reference(
     arm: usize,
     model: &Arm,
     tip: &Motion,
     near: &Vector2<f64>,
-) -> Result<[Vector2<f64>; 3], ReferenceError> {
+) -> Result<([Vector2<f64>; 3], Pose), ReferenceError> {
     let elbow = if arm == 0 { ELBOWS[0] } else { ELBOWS[1] };
-    let q = model
-        .inverse_kinematics(&tip.p, elbow, near)
+    let (q, pose) = model
+        .inverse_kinematics_posed(&tip.p, elbow, near)
         .map_err(|cause| ReferenceError::OutOfReach {
             arm,
             target: tip.p,
             cause,
         })?;
-    let pose = Pose::new(&q);
     let jac = model.jacobian(&pose);
     let det = jac[(0, 0)] * jac[(1, 1)] - jac[(0, 1)] * jac[(1, 0)];
     let [la, lb] = model.links().length;
@@ -251,10 +258,10 @@ pub fn arm_reference(
             det,
         });
     }
-    let inverse = Matrix2::new(jac[(1, 1)], -jac[(0, 1)], -jac[(1, 0)], jac[(0, 0)]) / det;
+    let inverse = Matrix2::new(jac[(1, 1)], -jac[(0, 1)], -jac[(1, 0)], jac[(0, 0)]) * (1.0 / det);
     let qd = inverse * tip.v;
     let qdd = inverse * (tip.a - model.jacobian_dot_qdot(&pose, &qd));
-    Ok([q, qd, qdd])
+    Ok(([q, qd, qdd], pose))
 }
 
 /// The joint reference that puts both nominal arms' tips on `tips`, each angle within pi of
@@ -269,10 +276,12 @@ pub fn joint_reference(
         q: [0.0; 4],
         qd: [0.0; 4],
         qdd: [0.0; 4],
+        poses: [Pose::new(&Vector2::zeros()); 2],
     };
     for (a, (model, tip)) in arms.iter().zip(tips).enumerate() {
         let (i, j) = (2 * a, 2 * a + 1);
-        let [q, qd, qdd] = arm_reference(a, model, tip, &Vector2::new(near[i], near[j]))?;
+        let ([q, qd, qdd], pose) = arm_reference(a, model, tip, &Vector2::new(near[i], near[j]))?;
+        r.poses[a] = pose;
         (r.q[i], r.q[j]) = (q[0], q[1]);
         (r.qd[i], r.qd[j]) = (qd[0], qd[1]);
         (r.qdd[i], r.qdd[j]) = (qdd[0], qdd[1]);

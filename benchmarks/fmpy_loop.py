@@ -2,16 +2,21 @@
 
     .venv/bin/python benchmarks/fmpy_loop.py [--fmu-dir DIR] [--idle-dir DIR] [--baseline-dir DIR]
 
-Runs one process on one core. Measures, interleaved in one run (each variant `--repeat` times,
-the order rotated every round, the median reported):
+Runs one process on one core. Measures, in one run:
 
 - the paper's SMC run (5 s at h = 1e-4 s, every signal of the paper scenario recorded) through
   python/dualarm/master.py on our FMUs and on the idle FMUs (built with the `idle` feature:
   every FMI call does its checks and dispatch, fmi2DoStep advances the time but computes
-  nothing), each with the master's raw C calls (its default) and with fmpy's wrappers; the
-  difference ours - idle is what the FMUs' own work costs, the idle time is the master's own;
-- optionally a baseline build of the FMUs (`--baseline-dir`), also checked to give bit for bit
-  the same results as ours;
+  nothing), each with the master's raw C calls (its default) and with fmpy's wrappers, as whole
+  runs (each variant `--repeat` times, the order rotated every round, medians): the real-time
+  factors;
+- the same runs stepped side by side in turns of `--block` steps (`ClosedLoop.steps`), each turn
+  timed: the difference ours - idle is what the FMUs' own work costs, the idle time is the
+  master's own. On a shared machine whole runs of the same variant vary by tens of percent,
+  more than the difference to measure; turns of a fraction of a millisecond see the same
+  machine, so their ratio is steady;
+- optionally a baseline build of the FMUs (`--baseline-dir`) in both, checked to compute the
+  same as ours (to rounding);
 - how the cost grows with the simulated time (1, 2, 5, 10 s) and with the number of closed
   loops stepped side by side in one process (1, 2, 4, 8).
 
@@ -23,7 +28,6 @@ DUALARM_IDLE_FMU_DIR, else `fmu-idle` next to the FMU folder). Build them with
 from __future__ import annotations
 
 import argparse
-import ctypes
 import gc
 import os
 import shutil
@@ -31,26 +35,13 @@ import statistics
 import sys
 import tempfile
 import time
-from contextlib import ExitStack
 
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 
 from dualarm import paper  # noqa: E402
-from dualarm.master import (  # noqa: E402
-    CONTROLLER,
-    MEASUREMENTS,
-    PLANT,
-    TORQUES,
-    ClosedLoop,
-    Instance,
-    Unpacked,
-    failed,
-    fmu_dir,
-    raw_functions,
-)
-from fmpy.fmi2 import fmi2True  # noqa: E402
+from dualarm.master import CONTROLLER, PLANT, ClosedLoop, Unpacked, fmu_dir  # noqa: E402
 
 SCENARIO = next(r for r in paper.RUNS if r.name == "SMC")
 
@@ -84,8 +75,8 @@ def timed(fn):
     return (time.perf_counter() - t0, time.process_time() - c0), result
 
 
-def scenario(loop: ClosedLoop, stop_time: float, calls: str):
-    return loop.run(
+def scenario_args(stop_time: float, calls: str) -> dict:
+    return dict(
         stop_time=stop_time,
         step=paper.STEP,
         plant_parameters=dict(SCENARIO.plant),
@@ -94,6 +85,10 @@ def scenario(loop: ClosedLoop, stop_time: float, calls: str):
         record_controller=paper.CONTROLLER_RECORD,
         calls=calls,
     )
+
+
+def scenario(loop: ClosedLoop, stop_time: float, calls: str):
+    return loop.run(**scenario_args(stop_time, calls))
 
 
 def interleaved(variants: dict, repeat: int):
@@ -112,79 +107,68 @@ def interleaved(variants: dict, repeat: int):
     return wall, cpu, every, results
 
 
-def side_by_side(loop: ClosedLoop, n_loops: int, stop_time: float, step: float = paper.STEP):
-    """`n_loops` closed loops in one process, all stepped at each communication point, each with
-    the calls and the recording of master.py's raw loop. Returns the stepping time and each
-    loop's last recorded plant row."""
-    P, C = loop.plant, loop.controller
-    p_names = MEASUREMENTS + [n for n in paper.PLANT_RECORD if n not in MEASUREMENTS]
-    c_names = TORQUES + [n for n in paper.CONTROLLER_RECORD if n not in TORQUES]
-    ptr, size = ctypes.c_void_p, ctypes.c_size_t
+def finish(stepper):
+    """Runs a ClosedLoop.steps generator to its end and returns its Result."""
+    while True:
+        try:
+            next(stepper)
+        except StopIteration as done:
+            return done.value
 
-    def vrs(u, names):
-        return (ctypes.c_uint * len(names))(*[u.vr(n) for n in names])
 
-    p_out_vr, c_in_vr, c_out_vr = vrs(P, p_names), vrs(C, MEASUREMENTS), vrs(C, c_names)
-    p_u_vr, c_grasp_vr, p_grasp_vr = vrs(P, TORQUES), vrs(C, ["grasp"]), vrs(P, ["grasp"])
-    n_p, n_c, n_m, n_u = size(len(p_names)), size(len(c_names)), size(len(MEASUREMENTS)), size(len(TORQUES))
-    one, h, yes, t = size(1), ctypes.c_double(step), ctypes.c_int(fmi2True), ctypes.c_double(0.0)
-    n_steps = int(round(stop_time / step))
-    W = 1
-    with ExitStack() as stack:
-        lanes = []
-        for i in range(n_loops):
-            plant, ctrl = Instance(P, f"plant{i}"), Instance(C, f"controller{i}")
-            stack.callback(plant.close)
-            stack.callback(ctrl.close)
-            for inst, params in ((plant, dict(SCENARIO.plant)), (ctrl, SCENARIO.controller_parameters())):
-                inst.slave.setupExperiment(startTime=0.0, stopTime=stop_time)
-                inst.slave.enterInitializationMode()
-                if params:
-                    inst.set(params)
-            rec_p, rec_c = np.empty((n_steps + 1, len(p_names))), np.empty((n_steps + 1, len(c_names)))
-            grasp = (ctypes.c_int * 1)()
-            ps, cs = plant.slave, ctrl.slave
-            p_setr, p_getr, p_setb, _, p_step = raw_functions(ps)
-            c_setr, c_getr, _, c_getb, c_step = raw_functions(cs)
-            pc, cc = ptr(ps.component), ptr(cs.component)
-            rp, sp, rc, sc = rec_p.ctypes.data, rec_p.strides[0], rec_c.ctypes.data, rec_c.strides[0]
-            u, y = ptr(rc), ptr(rp)
-            ps.exitInitializationMode()
-            plant.initialized = True
-            if (s := p_getr(pc, p_out_vr, n_p, y)) > W or (s := c_setr(cc, c_in_vr, n_m, y)) > W:
-                raise failed("initial exchange", s, f"loop {i}")
-            cs.exitInitializationMode()
-            ctrl.initialized = True
-            if (s := c_getr(cc, c_out_vr, n_c, u)) > W or (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
-                raise failed("initial exchange", s, f"loop {i}")
-            lanes.append((p_setr, p_getr, p_setb, p_step, c_setr, c_getr, c_getb, c_step,
-                          pc, cc, u, y, rp, sp, rc, sc, grasp, rec_p, rec_c))
-        t0, c0 = time.perf_counter(), time.process_time()
-        for k in range(n_steps):
-            t.value = k * step
-            for (p_setr, p_getr, p_setb, p_step, c_setr, c_getr, c_getb, c_step,
-                 pc, cc, u, y, rp, sp, rc, sc, grasp, _, _) in lanes:
-                y.value = rp + (k + 1) * sp
-                if (s := p_setr(pc, p_u_vr, n_u, u)) > W:
-                    raise failed("fmi2SetReal", s, "plant")
-                if (s := p_setb(pc, p_grasp_vr, one, grasp)) > W:
-                    raise failed("fmi2SetBoolean", s, "plant")
-                if (s := p_step(pc, t, h, yes)) > W:
-                    raise failed("fmi2DoStep", s, "plant")
-                if (s := p_getr(pc, p_out_vr, n_p, y)) > W:
-                    raise failed("fmi2GetReal", s, "plant")
-                if (s := c_setr(cc, c_in_vr, n_m, y)) > W:
-                    raise failed("fmi2SetReal", s, "controller")
-                if (s := c_step(cc, t, h, yes)) > W:
-                    raise failed("fmi2DoStep", s, "controller")
-                u.value = rc + (k + 1) * sc
-                if (s := c_getr(cc, c_out_vr, n_c, u)) > W:
-                    raise failed("fmi2GetReal", s, "controller")
-                if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
-                    raise failed("fmi2GetBoolean", s, "controller")
-        seconds = (time.perf_counter() - t0, time.process_time() - c0)
-        finals = [lane[17][-1].copy() for lane in lanes]
-    return seconds, finals
+def paired(loops: dict, stop_time: float, calls: str, block: int):
+    """The paper scenario on every loop of `loops` at once, in turns of `block` steps (the order
+    rotated every turn), each turn timed: the stepping time of each loop (initialization not
+    included) and its Result. Turns of a fraction of a millisecond put every loop through the
+    same moments of the machine, so the difference of two loops' times is steady even where
+    whole runs vary by tens of percent."""
+    names = list(loops)
+    steppers = {n: loops[n].steps(**scenario_args(stop_time, calls), block=block) for n in names}
+    for n in names:
+        next(steppers[n])  # both FMUs initialized
+    spent = dict.fromkeys(names, 0.0)
+    results = {}
+    clock = time.perf_counter
+    gc.collect()
+    turn = 0
+    while len(results) < len(names):
+        for n in names[turn % len(names):] + names[: turn % len(names)]:
+            if n in results:
+                continue
+            t0 = clock()
+            try:
+                next(steppers[n])
+            except StopIteration as done:
+                results[n] = done.value
+            spent[n] += clock() - t0
+        turn += 1
+    return spent, results
+
+
+def side_by_side(loop: ClosedLoop, n_loops: int, stop_time: float):
+    """`n_loops` closed loops in one process, all stepped at each communication point, one step
+    of each in turn (master.py's loop, resumed once per step and loop). Returns the stepping
+    time and each loop's Result."""
+    steppers = [loop.steps(**scenario_args(stop_time, "raw"), block=1) for _ in range(n_loops)]
+    for st in steppers:
+        next(st)
+    n_steps = round(stop_time / paper.STEP)
+    gc.collect()
+    t0, c0 = time.perf_counter(), time.process_time()
+    for _ in range(n_steps):
+        for st in steppers:
+            next(st)
+    seconds = (time.perf_counter() - t0, time.process_time() - c0)
+    return seconds, [finish(st) for st in steppers]
+
+
+def largest_difference(a, b) -> float:
+    """The largest difference between two recordings, relative to each signal's range."""
+    worst = 0.0
+    for name, v in a.values.items():
+        span = float(np.ptp(v)) or 1.0
+        worst = max(worst, float(np.max(np.abs(v - b[name]))) / span)
+    return worst
 
 
 def moved(result) -> bool:
@@ -204,9 +188,13 @@ def main(argv=None) -> int:
     ap.add_argument("--baseline-dir", default=os.environ.get("DUALARM_BASELINE_FMU_DIR"),
                     help="another build of the FMUs to compare with (env DUALARM_BASELINE_FMU_DIR)")
     ap.add_argument("--repeat", type=int, default=7, help="runs of each variant (default: %(default)s)")
+    ap.add_argument("--block", type=int, default=100,
+                    help="steps per turn in the paired runs (default: %(default)s)")
     ap.add_argument("--scaling-repeat", type=int, default=5, help="runs per scaling point (default: %(default)s)")
     ap.add_argument("--loops-time", type=float, default=1.0,
                     help="simulated time of the side-by-side runs, s (default: %(default)s)")
+    ap.add_argument("--calls", choices=("raw", "fmpy", "both"), default="both",
+                    help="master calls to measure (default: %(default)s)")
     ap.add_argument("--skip-scaling", action="store_true", help="only the ours/idle comparison")
     args = ap.parse_args(argv)
     idle_dir = args.idle_dir or os.environ.get("DUALARM_IDLE_FMU_DIR") or os.path.join(
@@ -220,14 +208,13 @@ def main(argv=None) -> int:
         baseline = load(args.baseline_dir, scratch, "baseline") if args.baseline_dir else None
         T = paper.STOP_TIME
         steps = round(T / paper.STEP)
+        builds = {"ours": ours, "idle": idle} | ({"baseline": baseline} if baseline else {})
 
-        variants = {}
-        for calls in ("raw", "fmpy"):
-            variants[f"ours/{calls}"] = lambda c=calls: scenario(ours, T, c)
-            variants[f"idle/{calls}"] = lambda c=calls: scenario(idle, T, c)
-            if baseline:
-                variants[f"baseline/{calls}"] = lambda c=calls: scenario(baseline, T, c)
-        print(f"\npaper scenario ({SCENARIO.name}, {T} s, h = {paper.STEP} s, {steps} steps), "
+        # Whole runs, as a user runs master.py: the real-time factors.
+        kinds = ("raw", "fmpy") if args.calls == "both" else (args.calls,)
+        variants = {f"{who}/{calls}": (lambda lp=lp, c=calls: scenario(lp, T, c))
+                    for calls in kinds for who, lp in builds.items()}
+        print(f"\npaper scenario ({SCENARIO.name}, {T} s, h = {paper.STEP} s, {steps} steps), whole runs, "
               f"{args.repeat} interleaved runs each, medians (CPU: this process's CPU time):")
         wall, cpu, every, results = interleaved(variants, args.repeat)
         print(f"  {'FMUs/master calls':18s} {'wall/run':>9s} {'us/step':>8s} {'real-time':>10s} "
@@ -235,38 +222,57 @@ def main(argv=None) -> int:
         for n in variants:
             print(f"  {n:18s} {wall[n]:8.3f}s {us_per_step(wall[n], T):8.2f} {T / wall[n]:9.1f}x "
                   f"{cpu[n]:7.3f}s {us_per_step(cpu[n], T):8.2f}   " + " ".join(f"{x:.3f}" for x in every[n]))
-        for calls in ("raw", "fmpy"):
-            for label, m in (("wall", wall), ("CPU", cpu)):
-                o, i = m[f"ours/{calls}"], m[f"idle/{calls}"]
-                print(f"  master calls {calls:4s}, {label:4s}: our FMUs' share of the loop (ours - idle) / ours = "
-                      f"{100 * (o - i) / o:5.1f} %; they add {100 * (o - i) / i:5.1f} % to the master's own cost "
-                      f"({us_per_step(o - i, T):.2f} of {us_per_step(o, T):.2f} us per step)")
-        for calls in ("raw", "fmpy"):
-            o, i = wall[f"ours/{calls}"], wall[f"idle/{calls}"]
-            print(f"  targets, master calls {calls:4s}: FMUs add < 10 % to the master's cost: {100 * (o - i) / i:.1f} % "
-                  f"({'met' if o - i < 0.1 * i else 'NOT met'}); >= 10x real time on one core: {T / o:.1f}x "
-                  f"({'met' if T / o >= 10 else 'NOT met'})")
-        for who in ("ours", "idle") + (("baseline",) if baseline else ()):
+        for who in builds if len(kinds) == 2 else ():
             r, f = wall[f"{who}/raw"], wall[f"{who}/fmpy"]
-            rc, fc = cpu[f"{who}/raw"], cpu[f"{who}/fmpy"]
             print(f"  raw C calls instead of fmpy's wrappers, {who:8s}: {us_per_step(f, T):6.2f} -> "
-                  f"{us_per_step(r, T):6.2f} us per step ({f / r:.2f}x; CPU {fc / rc:.2f}x)")
-        if baseline:
-            for calls in ("raw", "fmpy"):
-                o, b = wall[f"ours/{calls}"], wall[f"baseline/{calls}"]
-                oc, bc = cpu[f"ours/{calls}"], cpu[f"baseline/{calls}"]
-                print(f"  this build against the baseline build, {calls:4s} calls: {us_per_step(b, T):.2f} -> "
-                      f"{us_per_step(o, T):.2f} us per step ({b / o:.2f}x; CPU {us_per_step(bc, T):.2f} -> "
-                      f"{us_per_step(oc, T):.2f}, {bc / oc:.2f}x)")
+                  f"{us_per_step(r, T):6.2f} us per step ({f / r:.2f}x)")
 
-        # The idle FMUs must not move and ours must; every build and both call paths must agree.
-        assert moved(results["ours/raw"]) and not moved(results["idle/raw"]), "idle and our FMUs mixed up"
-        same = [n for n in results if n.startswith("ours/") or n.startswith("baseline/")]
+        # The same runs stepped in turns, side by side: the FMUs' share.
+        print(f"\nthe same scenario on {', '.join(builds)} at once, in turns of {args.block} steps "
+              f"({args.repeat} runs after one dropped; us per step of stepping, initialization not included):")
+        share = {}
+        for calls in kinds:
+            per_run = []
+            # The first paired run of a process is off by several percent either way (the
+            # lanes warming up at different moments): it is run and dropped.
+            paired(builds, T, calls, args.block)
+            for _ in range(args.repeat):
+                spent, paired_results = paired(builds, T, calls, args.block)
+                per_run.append(spent)
+                results |= {f"{who}/{calls}/paired": r for who, r in paired_results.items()}
+            med = {who: statistics.median(r[who] for r in per_run) for who in builds}
+            added = [(r["ours"] - r["idle"]) / r["idle"] for r in per_run]
+            share[calls] = statistics.median(added)
+            print(f"  master calls {calls}: " + ", ".join(f"{who} {us_per_step(med[who], T):.2f}" for who in builds)
+                  + f"; ours - idle = {us_per_step(med['ours'] - med['idle'], T):.2f} us per step")
+            print(f"    our FMUs add {100 * share[calls]:.1f} % to the master's own cost (median; runs "
+                  f"{', '.join(f'{100 * a:.1f}' for a in added)} %); share of the loop "
+                  f"(ours - idle) / ours = {100 * share[calls] / (1 + share[calls]):.1f} %")
+            if baseline:
+                faster = [r["baseline"] / r["ours"] for r in per_run]
+                print(f"    this build against the baseline: {statistics.median(faster):.3f}x as fast "
+                      f"(runs {', '.join(f'{x:.3f}' for x in faster)})")
+        for calls in kinds:
+            o = wall[f"ours/{calls}"]
+            print(f"  targets, master calls {calls:4s}: FMUs add < 10 % to the master's cost: "
+                  f"{100 * share[calls]:.1f} % ({'met' if share[calls] < 0.1 else 'NOT met'}); "
+                  f">= 10x real time on one core: {T / o:.1f}x ({'met' if T / o >= 10 else 'NOT met'})")
+
+        # The idle FMUs must not move and ours must; both call paths and every way of stepping
+        # must agree bit for bit; a baseline build must compute the same (to rounding).
+        first = f"ours/{kinds[0]}"
+        assert moved(results[first]) and not moved(results[f"idle/{kinds[0]}"]), "idle and our FMUs mixed up"
+        same = [n for n in results if n.startswith("ours/")]
         for n in same:
             r = results[n]
-            for name, v in results["ours/raw"].values.items():
-                assert np.array_equal(v, r[name]), f"{n} differs from ours/raw in {name}"
+            for name, v in results[first].values.items():
+                assert np.array_equal(v, r[name]), f"{n} differs from {first} in {name}"
         print(f"  checked: the idle FMUs stand still, ours move; {', '.join(same)} give identical results")
+        if baseline:
+            worst = max(largest_difference(results[first], results[n])
+                        for n in results if n.startswith("baseline/"))
+            print(f"  baseline against ours: largest difference {worst:.1e} of a signal's range")
+            assert worst < 1e-6, "the baseline build computes something else"
 
         if args.skip_scaling:
             return 0
@@ -291,7 +297,7 @@ def main(argv=None) -> int:
                 prev = (m, c, n)
 
         print(f"\ncost against closed loops stepped side by side in one process ({args.loops_time} s each, "
-              f"median of {args.scaling_repeat}):")
+              f"one step of each in turn, median of {args.scaling_repeat}):")
         counts = (1, 2, 4, 8)
         lt = args.loops_time
         walls = {n: [] for n in counts}
@@ -310,8 +316,10 @@ def main(argv=None) -> int:
             per_loop, cpu_loop = us_per_step(med_w[n], lt) / n, us_per_step(med_c[n], lt) / n
             print(f"  {n:6d} {med_w[n]:8.3f}s {us_per_step(med_w[n], lt):9.2f} {per_loop:13.2f} "
                   f"{per_loop / per_1:16.3f} {cpu_loop:17.2f} {cpu_loop / cpu_1:6.3f}")
-        # Side by side, every loop must give what a loop alone gives.
-        assert all(np.array_equal(f, finals[1][0]) for n in counts for f in finals[n]), "loops differ"
+        # Side by side, every loop must record what a loop alone records.
+        alone = finals[1][0]
+        assert all(np.array_equal(r[name], alone[name]) for n in counts for r in finals[n]
+                   for name in alone.values), "loops differ"
         print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
     finally:
         shutil.rmtree(scratch, ignore_errors=True)

@@ -180,11 +180,41 @@ class ClosedLoop:
         start_time: float = 0.0,
         calls: str = "raw",
     ) -> Result:
+        """Runs the closed loop from `start_time` to `stop_time` at `step` and returns what it
+        recorded: the plant's `record_plant` and the controller's `record_controller` outputs
+        (plus the measurements and torques) at every communication point."""
+        stepper = self.steps(stop_time, step, plant_parameters, controller_parameters, record_plant,
+                             record_controller, start_time, calls)
+        while True:
+            try:
+                next(stepper)
+            except StopIteration as done:
+                return done.value
+
+    def steps(
+        self,
+        stop_time: float = 5.0,
+        step: float = 1e-4,
+        plant_parameters: dict | None = None,
+        controller_parameters: dict | None = None,
+        record_plant=(),
+        record_controller=(),
+        start_time: float = 0.0,
+        calls: str = "raw",
+        block: int | None = None,
+    ):
+        """`run` as a generator, to step several closed loops in turns: yields the number of
+        steps taken, 0 once both FMUs are initialized and then after every `block` steps
+        (default: all of them at once), and returns the Result. Closing it early frees the
+        instances."""
         n_steps = int(round((stop_time - start_time) / step))
         if n_steps <= 0 or abs(start_time + n_steps * step - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
             raise ValueError(f"stop_time - start_time = {stop_time - start_time} is not a multiple of step = {step}")
         if calls not in ("raw", "fmpy"):
             raise ValueError(f"calls = {calls!r}: must be 'raw' or 'fmpy'")
+        block = n_steps if block is None else block
+        if block < 1:
+            raise ValueError(f"block = {block}: must be at least 1")
         record_plant = list(record_plant)
         record_controller = list(record_controller)
         P, C = self.plant, self.controller
@@ -218,13 +248,13 @@ class ClosedLoop:
                     inst.set(params)
             ps, cs = plant.slave, ctrl.slave
             if calls == "raw":
-                self._loop_raw(
-                    ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                yield from self._loop_raw(
+                    ps, cs, plant, ctrl, n_steps, block, start_time, step, rec_p, rec_c,
                     p_out_vr, c_in_vr, c_out_vr, p_u_vr, c_grasp_vr, p_grasp_vr, grasp,
                 )
             else:
-                self._loop_fmpy(
-                    ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+                yield from self._loop_fmpy(
+                    ps, cs, plant, ctrl, n_steps, block, start_time, step, rec_p, rec_c,
                     p_out_vr, p_out, c_in_vr, c_out_vr, c_out, p_u_vr, c_grasp_vr, p_grasp_vr, grasp,
                 )
 
@@ -237,9 +267,10 @@ class ClosedLoop:
         return Result(time=time, values=values)
 
     @staticmethod
-    def _loop_raw(ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+    def _loop_raw(ps, cs, plant, ctrl, n_steps, block, start_time, step, rec_p, rec_c,
                   p_out_vr, c_in_vr, c_out_vr, p_u_vr, c_grasp_vr, p_grasp_vr, grasp):
-        """Exit initialization and step, through the C functions; outputs land in their rows."""
+        """Exit initialization and step, through the C functions; outputs land in their rows.
+        Yields the steps taken after the initialization and every `block` steps."""
         p_setr, p_getr, p_setb, _, p_step = raw_functions(ps)
         c_setr, c_getr, _, c_getb, c_step = raw_functions(cs)
         ptr, size = ctypes.c_void_p, ctypes.c_size_t
@@ -266,30 +297,33 @@ class ClosedLoop:
             raise failed("fmi2GetReal", s, "controller")
         if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
             raise failed("fmi2GetBoolean", s, "controller")
+        yield 0
 
-        for k in range(n_steps):
-            t.value = start_time + k * step
-            y.value = rp + (k + 1) * sp
-            if (s := p_setr(pc, p_u_vr, n_u, u)) > W:
-                raise failed("fmi2SetReal", s, "plant")
-            if (s := p_setb(pc, p_grasp_vr, one, grasp)) > W:
-                raise failed("fmi2SetBoolean", s, "plant")
-            if (s := p_step(pc, t, h, yes)) > W:
-                raise failed("fmi2DoStep", s, "plant")
-            if (s := p_getr(pc, p_out_vr, n_p, y)) > W:
-                raise failed("fmi2GetReal", s, "plant")
-            if (s := c_setr(cc, c_in_vr, n_m, y)) > W:
-                raise failed("fmi2SetReal", s, "controller")
-            if (s := c_step(cc, t, h, yes)) > W:
-                raise failed("fmi2DoStep", s, "controller")
-            u.value = rc + (k + 1) * sc
-            if (s := c_getr(cc, c_out_vr, n_c, u)) > W:
-                raise failed("fmi2GetReal", s, "controller")
-            if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
-                raise failed("fmi2GetBoolean", s, "controller")
+        for k0 in range(0, n_steps, block):
+            for k in range(k0, min(k0 + block, n_steps)):
+                t.value = start_time + k * step
+                y.value = rp + (k + 1) * sp
+                if (s := p_setr(pc, p_u_vr, n_u, u)) > W:
+                    raise failed("fmi2SetReal", s, "plant")
+                if (s := p_setb(pc, p_grasp_vr, one, grasp)) > W:
+                    raise failed("fmi2SetBoolean", s, "plant")
+                if (s := p_step(pc, t, h, yes)) > W:
+                    raise failed("fmi2DoStep", s, "plant")
+                if (s := p_getr(pc, p_out_vr, n_p, y)) > W:
+                    raise failed("fmi2GetReal", s, "plant")
+                if (s := c_setr(cc, c_in_vr, n_m, y)) > W:
+                    raise failed("fmi2SetReal", s, "controller")
+                if (s := c_step(cc, t, h, yes)) > W:
+                    raise failed("fmi2DoStep", s, "controller")
+                u.value = rc + (k + 1) * sc
+                if (s := c_getr(cc, c_out_vr, n_c, u)) > W:
+                    raise failed("fmi2GetReal", s, "controller")
+                if (s := c_getb(cc, c_grasp_vr, one, grasp)) > W:
+                    raise failed("fmi2GetBoolean", s, "controller")
+            yield min(k0 + block, n_steps)
 
     @staticmethod
-    def _loop_fmpy(ps, cs, plant, ctrl, n_steps, start_time, step, rec_p, rec_c,
+    def _loop_fmpy(ps, cs, plant, ctrl, n_steps, block, start_time, step, rec_p, rec_c,
                    p_out_vr, p_out, c_in_vr, c_out_vr, c_out, p_u_vr, c_grasp_vr, p_grasp_vr, grasp):
         """The same calls through fmpy's wrappers, copying each row from the output buffers."""
         n_p, n_c, n_m, n_u = len(p_out_vr), len(c_out_vr), len(c_in_vr), len(p_u_vr)
@@ -309,18 +343,21 @@ class ClosedLoop:
         p_get, p_set, p_setb, p_step = ps.fmi2GetReal, ps.fmi2SetReal, ps.fmi2SetBoolean, ps.fmi2DoStep
         c_get, c_set, c_getb, c_step = cs.fmi2GetReal, cs.fmi2SetReal, cs.fmi2GetBoolean, cs.fmi2DoStep
         pc, cc = ps.component, cs.component
-        for k in range(n_steps):
-            t = start_time + k * step
-            p_set(pc, p_u_vr, n_u, c_out)
-            p_setb(pc, p_grasp_vr, 1, grasp)
-            p_step(pc, t, step, fmi2True)
-            p_get(pc, p_out_vr, n_p, p_out)
-            c_set(cc, c_in_vr, n_m, p_out)
-            c_step(cc, t, step, fmi2True)
-            c_get(cc, c_out_vr, n_c, c_out)
-            c_getb(cc, c_grasp_vr, 1, grasp)
-            rec_p[k + 1] = view_p
-            rec_c[k + 1] = view_c
+        yield 0
+        for k0 in range(0, n_steps, block):
+            for k in range(k0, min(k0 + block, n_steps)):
+                t = start_time + k * step
+                p_set(pc, p_u_vr, n_u, c_out)
+                p_setb(pc, p_grasp_vr, 1, grasp)
+                p_step(pc, t, step, fmi2True)
+                p_get(pc, p_out_vr, n_p, p_out)
+                c_set(cc, c_in_vr, n_m, p_out)
+                c_step(cc, t, step, fmi2True)
+                c_get(cc, c_out_vr, n_c, c_out)
+                c_getb(cc, c_grasp_vr, 1, grasp)
+                rec_p[k + 1] = view_p
+                rec_c[k + 1] = view_c
+            yield min(k0 + block, n_steps)
 
 
 def load_pair(directory: str | None = None) -> ClosedLoop:

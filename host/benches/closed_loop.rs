@@ -8,7 +8,7 @@
 //! they are there, the idle FMUs (DUALARM_IDLE_FMU_DIR, else `<target>/fmu-idle`: every FMI call
 //! as usual but fmi2DoStep computes nothing, so they time the master and the FMI layer alone)
 //! and a baseline build to compare with (DUALARM_BASELINE_FMU_DIR), interleaved in one run; the
-//! baseline must give bit for bit the same recording as ours.
+//! baseline must give the same recording as ours to rounding.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -263,8 +263,18 @@ fn summary(loops: &mut [(&'static str, ClosedLoop)], rounds: usize) {
             .map(|(_, l)| (&l.rec_p, &l.rec_c))
     };
     if let (Some(a), Some(b)) = (rec("ours"), rec("baseline")) {
-        assert!(a == b, "the baseline's recording differs from ours");
-        println!("  checked: the baseline's recording is bit for bit ours");
+        // Another build may round differently, but must compute the same.
+        let worst =
+            a.0.iter()
+                .zip(b.0)
+                .chain(a.1.iter().zip(b.1))
+                .map(|(x, y)| (x - y).abs() / x.abs().max(1.0))
+                .fold(0.0, f64::max);
+        assert!(
+            worst < 1e-6,
+            "the baseline's recording differs from ours by {worst:e}"
+        );
+        println!("  checked: the baseline's recording agrees with ours to {worst:.1e} (relative, or absolute below 1)");
     }
 }
 

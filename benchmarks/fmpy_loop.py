@@ -145,17 +145,22 @@ def paired(loops: dict, stop_time: float, calls: str, block: int):
     return spent, results
 
 
+# Steps of each loop per turn in the side-by-side runs: few enough that the loops advance
+# together, enough that resuming master.py's loop costs nothing next to the steps.
+TURN = 10
+
+
 def side_by_side(loop: ClosedLoop, n_loops: int, stop_time: float):
-    """`n_loops` closed loops in one process, all stepped at each communication point, one step
-    of each in turn (master.py's loop, resumed once per step and loop). Returns the stepping
-    time and each loop's Result."""
-    steppers = [loop.steps(**scenario_args(stop_time, "raw"), block=1) for _ in range(n_loops)]
+    """`n_loops` closed loops in one process advancing together, `TURN` steps of each in turn
+    (master.py's loop, resumed every `TURN` steps). Returns the stepping time and each loop's
+    Result."""
+    steppers = [loop.steps(**scenario_args(stop_time, "raw"), block=TURN) for _ in range(n_loops)]
     for st in steppers:
         next(st)
     n_steps = round(stop_time / paper.STEP)
     gc.collect()
     t0, c0 = time.perf_counter(), time.process_time()
-    for _ in range(n_steps):
+    for _ in range(0, n_steps, TURN):
         for st in steppers:
             next(st)
     seconds = (time.perf_counter() - t0, time.process_time() - c0)
@@ -191,7 +196,7 @@ def main(argv=None) -> int:
     ap.add_argument("--block", type=int, default=100,
                     help="steps per turn in the paired runs (default: %(default)s)")
     ap.add_argument("--scaling-repeat", type=int, default=5, help="runs per scaling point (default: %(default)s)")
-    ap.add_argument("--loops-time", type=float, default=1.0,
+    ap.add_argument("--loops-time", type=float, default=2.0,
                     help="simulated time of the side-by-side runs, s (default: %(default)s)")
     ap.add_argument("--calls", choices=("raw", "fmpy", "both"), default="both",
                     help="master calls to measure (default: %(default)s)")
@@ -297,7 +302,7 @@ def main(argv=None) -> int:
                 prev = (m, c, n)
 
         print(f"\ncost against closed loops stepped side by side in one process ({args.loops_time} s each, "
-              f"one step of each in turn, median of {args.scaling_repeat}):")
+              f"{TURN} steps of each in turn, median of {args.scaling_repeat}):")
         counts = (1, 2, 4, 8)
         lt = args.loops_time
         walls = {n: [] for n in counts}

@@ -691,6 +691,24 @@ fn law_and_gains_are_tunable_between_steps() {
     assert!(try_set(&mut inst, "m[1]", 2.0).is_err());
     assert!(try_set(&mut inst, "t_grasp", 1.0).is_err());
     step(&mut inst, t, h);
+    t += h;
+    // A new tau, then a new step size, take effect at the next step: the filter weights kept
+    // from the last step are recomputed, not reused.
+    for (tau2, h) in [(0.004, h), (0.004, 5e-4)] {
+        set(&mut inst, "tau[2]", tau2);
+        let (u_prev, uhat_prev) = (get4(&mut inst, "u"), get4(&mut inst, "u_eq"));
+        step(&mut inst, t, h);
+        t += h;
+        let taus = [0.001, tau2, 0.001, 0.001];
+        let uhat: [f64; 4] =
+            std::array::from_fn(|j| uhat_prev[j] + (1.0 - (-h / taus[j]).exp()) * (u_prev[j] - uhat_prev[j]));
+        assert_close4(
+            &format!("u_eq with tau[2] = {tau2}, h = {h}"),
+            get4(&mut inst, "u_eq"),
+            uhat,
+            1e-12,
+        );
+    }
 }
 
 fn model(inst: &Instance<Controller>) -> &Controller {

@@ -1,5 +1,4 @@
-//! `cargo run --release -p packaging`: builds the FMUs' shared libraries (profile `dist`: release
-//! with one codegen unit and fat LTO, in `<target>/dist`) and
+//! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode and
 //! writes `target/fmu/<modelIdentifier>.fmu` for each, with its modelDescription.xml (generated
 //! from the model's variable table), `binaries/linux64/<modelIdentifier>.so` and
 //! `documentation/index.html`, and `target/fmu/DualArm.ssp` with the two wired together.
@@ -57,9 +56,6 @@ fn workspace_root() -> PathBuf {
     here.parent().unwrap_or(here).to_path_buf()
 }
 
-/// The cargo profile the packaged libraries are built with (Cargo.toml).
-const PROFILE: &str = "dist";
-
 fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
@@ -80,7 +76,7 @@ fn build_dir(root: &Path, idle: bool) -> PathBuf {
 fn build(root: &Path, targets: &[Target], idle: bool) -> Result<(), String> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--profile", PROFILE]);
+    cmd.current_dir(root).args(["build", "--release"]);
     for t in targets {
         cmd.args(["-p", t.package]);
     }
@@ -156,7 +152,7 @@ fn run() -> Result<(), String> {
     if build_first {
         build(&root, &targets, idle)?;
     }
-    let release = build_dir(&root, idle).join(PROFILE);
+    let release = build_dir(&root, idle).join("release");
     for t in &targets {
         let lib_path = release.join(t.library);
         let library =

@@ -5,7 +5,8 @@
 #
 #   fuzz/run.sh 60
 #
-# The corpus grows in fuzz/corpus/<target>, crashing inputs land in fuzz/artifacts/<target>.
+# The corpus grows in fuzz/corpus/<target>, crashing inputs land in fuzz/artifacts/<target>;
+# inputs that once failed are kept in fuzz/regressions/<target> and run first.
 set -euo pipefail
 
 duration="${1:-60}"
@@ -41,6 +42,17 @@ log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 failed=0
 for target in call_sequence deserialize; do
+    # Inputs that once failed, kept in regressions/<target>: each is run once first.
+    regressions=(regressions/"$target"/*)
+    if [ -e "${regressions[0]}" ]; then
+        echo "==> $target on its ${#regressions[@]} regression input(s)"
+        if ! cargo "${toolchain[@]}" fuzz run "${target_dir[@]}" "$target" "${regressions[@]}" -- \
+            -timeout=10 >"$log" 2>&1; then
+            echo "$target: a regression input FAILED"
+            grep -v '^#[0-9]' "$log" | tail -n 60
+            failed=1
+        fi
+    fi
     echo "==> fuzzing $target for $duration s"
     if cargo "${toolchain[@]}" fuzz run "${target_dir[@]}" "$target" -- \
         -max_total_time="$duration" -timeout=10 -print_final_stats=1 >"$log" 2>&1; then

@@ -53,6 +53,9 @@ in initialization mode.</li>
 <li>If the state would become non-finite (for example under absurd torques), fmi2DoStep returns
 fmi2Discard with the state kept at the last good time, which fmi2GetRealStatus(fmi2LastSuccessfulTime)
 reports.</li>
+<li>One fmi2DoStep takes at most a million internal RK4 steps (a fraction of a second): a
+communication step that <code>solver.h_max</code> or <code>noise.period</code> would make longer is
+refused at once with fmi2Discard, naming both, and the state unchanged.</li>
 <li>FMU state: get/set and serialization are supported; a restored state continues bit for bit.</li>
 </ul>
 "#;

@@ -461,6 +461,11 @@ fn variables() -> Vec<Variable<Plant>> {
     t.build()
 }
 
+/// The most internal RK4 steps one doStep takes (a fraction of a second of work): a communication
+/// step that would need more (a tiny `solver.h_max` or `noise.period` next to the step) is
+/// refused rather than left to run for hours inside the host's call.
+pub const MAX_INTERNAL_STEPS: f64 = 1e6;
+
 /// A disturbance time within this fraction of a sample period of a boundary is on it.
 const EVENT_SLACK: f64 = 1e-7;
 
@@ -734,6 +739,23 @@ impl Plant {
         }
     }
 
+    /// The refusal of a communication step that would take more than [`MAX_INTERNAL_STEPS`],
+    /// the plant having reached `reached`.
+    #[cold]
+    #[inline(never)]
+    fn too_many_steps(&self, reached: f64, h: f64, needed: f64) -> StepFailure {
+        StepFailure::Discard {
+            reached,
+            message: format!(
+                "t = {reached}: a communication step of {h} s would take at least {needed:e} internal \
+                 steps (solver.h_max = {} s, noise.period = {} s), more than the {MAX_INTERNAL_STEPS:e} \
+                 one doStep takes: raise solver.h_max or noise.period, or take shorter communication \
+                 steps; the plant keeps its state at t = {reached}",
+                self.p.h_max, self.p.noise_period
+            ),
+        }
+    }
+
     /// The end of the integration segment that starts at `t`: the next time event or `t_end`.
     fn segment_end(&self, t: f64, t_end: f64) -> f64 {
         let mut end = t_end;
@@ -847,9 +869,18 @@ impl Model for Plant {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Log) -> Result<(), StepFailure> {
+        // At least one RK4 step per h_max and per disturbance sample, plus a mass step.
+        let needed = (h / self.p.h_max).ceil() + (h / self.p.noise_period).ceil() + 2.0;
+        if needed.is_nan() || needed > MAX_INTERNAL_STEPS {
+            return Err(self.too_many_steps(t, h, needed));
+        }
         let t_end = t + h;
         self.apply_grasp(t, log);
         let mut now = t;
+        // The estimate above bounds the work for any state the plant reaches itself; a restored
+        // state can hold times where rounding makes the segments make no progress, so the steps
+        // are also counted.
+        let mut taken = 0.0;
         while t_end - now > same_time_tolerance(t_end) {
             let end = self.segment_end(now, t_end);
             self.refresh_noise(now);
@@ -869,6 +900,11 @@ impl Model for Plant {
                 filter_rate: 1.0 / self.p.load_t_f,
             };
             let n = ((end - now) / self.p.h_max * (1.0 - 1e-12)).ceil().max(1.0);
+            taken += n;
+            if taken > MAX_INTERNAL_STEPS {
+                self.update_outputs(now);
+                return Err(self.too_many_steps(now, h, taken));
+            }
             let dt = (end - now) / n;
             for i in 0..n as u64 {
                 let poses = self.state_poses();

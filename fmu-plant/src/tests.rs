@@ -837,6 +837,26 @@ fn absurd_torques_discard_the_step_and_keep_every_output_finite() {
 }
 
 #[test]
+fn a_step_that_would_take_too_many_internal_steps_is_refused_at_once() {
+    // Positive, so accepted as parameters, but a 1e-3 s step would take 1e9 internal steps.
+    for (name, value) in [("solver.h_max", 1e-12), ("noise.period", 1e-12)] {
+        let mut inst = initialized(0.0, &named(&[(name, value)]));
+        let before = model(&inst).state().to_owned();
+        let failure = inst
+            .do_step(0.0, 1e-3)
+            .err()
+            .unwrap_or_else(|| panic!("{name} = {value}: the step was taken"));
+        assert_eq!(failure.status, Status::Discard, "{}", failure.message);
+        assert!(failure.message.contains(name), "{}", failure.message);
+        assert_eq!(inst.core().time(), 0.0);
+        assert_eq!(model(&inst).state(), &before);
+    }
+    // At the limit's side of reasonable: 1e5 internal steps are taken.
+    let mut inst = initialized(0.0, &named(&[("solver.h_max", 1e-8)]));
+    step(&mut inst, 0.0, 1e-3);
+}
+
+#[test]
 fn a_failure_inside_a_step_reports_the_time_reached() {
     // 1e20 N m survives the first internal RK4 step (the Coriolis terms grow like the eighth
     // power of u over its stages) and overflows in the next: the plant keeps the last finite

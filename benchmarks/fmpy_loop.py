@@ -36,7 +36,11 @@ import sys
 import tempfile
 import time
 
-import numpy as np
+# One core: NumPy's OpenBLAS would otherwise keep worker threads spinning on the other core
+# after any BLAS call, competing with the process being measured.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 

@@ -206,13 +206,8 @@ impl Arm {
 
     /// Joint-space mass matrix M(q), the q'' coefficients of Eqs. (3)-(4).
     pub fn mass_matrix(&self, p: &Pose) -> Matrix2<f64> {
-        self.mass_matrix_of_elbow(p.c2)
-    }
-
-    /// M(q) from cos q2 alone: the mass matrix does not depend on q1.
-    pub fn mass_matrix_of_elbow(&self, cos_q2: f64) -> Matrix2<f64> {
-        let off = self.a2 + self.a3 * cos_q2;
-        Matrix2::new(self.a1 + self.a2 + 2.0 * self.a3 * cos_q2, off, off, self.a2)
+        let off = self.a2 + self.a3 * p.c2;
+        Matrix2::new(self.a1 + self.a2 + 2.0 * self.a3 * p.c2, off, off, self.a2)
     }
 
     /// Coriolis and centrifugal torques c(q, q') of Eqs. (3)-(4).

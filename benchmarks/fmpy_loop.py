@@ -45,7 +45,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 
 from dualarm import paper  # noqa: E402
-from dualarm.master import CONTROLLER, PLANT, ClosedLoop, Unpacked, fmu_dir  # noqa: E402
+from dualarm.master import CONTROLLER, PLANT, ClosedLoop, Unpacked, drain, fmu_dir  # noqa: E402
 
 SCENARIO = next(r for r in paper.RUNS if r.name == "SMC")
 
@@ -111,15 +111,6 @@ def interleaved(variants: dict, repeat: int):
     return wall, cpu, every, results
 
 
-def finish(stepper):
-    """Runs a ClosedLoop.steps generator to its end and returns its Result."""
-    while True:
-        try:
-            next(stepper)
-        except StopIteration as done:
-            return done.value
-
-
 def paired(loops: dict, stop_time: float, calls: str, block: int):
     """The paper scenario on every loop of `loops` at once, in turns of `block` steps (the order
     rotated every turn), each turn timed: the stepping time of each loop (initialization not
@@ -168,7 +159,7 @@ def side_by_side(loop: ClosedLoop, n_loops: int, stop_time: float):
         for st in steppers:
             next(st)
     seconds = (time.perf_counter() - t0, time.process_time() - c0)
-    return seconds, [finish(st) for st in steppers]
+    return seconds, [drain(st) for st in steppers]
 
 
 def largest_difference(a, b) -> float:

@@ -162,6 +162,15 @@ class Result:
         return self.values[name]
 
 
+def drain(stepper):
+    """Runs a `ClosedLoop.steps` generator to its end and returns its Result."""
+    while True:
+        try:
+            next(stepper)
+        except StopIteration as done:
+            return done.value
+
+
 class ClosedLoop:
     """The plant and the controller wired in a loop, stepped Gauss-Seidel at a fixed step."""
 
@@ -183,13 +192,8 @@ class ClosedLoop:
         """Runs the closed loop from `start_time` to `stop_time` at `step` and returns what it
         recorded: the plant's `record_plant` and the controller's `record_controller` outputs
         (plus the measurements and torques) at every communication point."""
-        stepper = self.steps(stop_time, step, plant_parameters, controller_parameters, record_plant,
-                             record_controller, start_time, calls)
-        while True:
-            try:
-                next(stepper)
-            except StopIteration as done:
-                return done.value
+        return drain(self.steps(stop_time, step, plant_parameters, controller_parameters, record_plant,
+                                record_controller, start_time, calls))
 
     def steps(
         self,
@@ -373,4 +377,4 @@ def cleanup(loop: ClosedLoop):
         shutil.rmtree(u.dir, ignore_errors=True)
 
 
-__all__ = ["ClosedLoop", "Instance", "Result", "Unpacked", "load_pair", "cleanup", "fmu_path"]
+__all__ = ["ClosedLoop", "Instance", "Result", "Unpacked", "drain", "load_pair", "cleanup", "fmu_path"]

@@ -17,11 +17,19 @@ fn vr(name: &str) -> u32 {
         .unwrap_or_default() as u32
 }
 
+/// The value references of the four-element arrays `names`, in order.
+fn arrays(names: &[&str]) -> Vec<u32> {
+    names
+        .iter()
+        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
+        .collect()
+}
+
 /// An instance initialized at `start`, with `law` set through the Instance API.
 fn instance(law: Law, start: f64) -> Instance<Controller> {
     let guid = FMU.guid().unwrap_or_default();
     let mut inst = Instance::<Controller>::new(guid, Log::silent());
-    let gamma: Vec<u32> = (1..=4).map(|j| vr(&format!("Gamma[{j}]"))).collect();
+    let gamma = arrays(&["Gamma"]);
     let gamma_value = if law == Law::SmcSign { 70.0 } else { 1000.0 };
     let ok = inst.setup_experiment(None, start, None).is_ok()
         && inst.enter_initialization_mode().is_ok()
@@ -35,14 +43,8 @@ fn instance(law: Law, start: f64) -> Instance<Controller> {
 /// The reference angles and rates (theta_ref, omega_ref) of the `steps` samples after `start`.
 fn reference(law: Law, start: f64, h: f64, steps: u64) -> Vec<[f64; 8]> {
     let mut probe = instance(law, start);
-    let outputs: Vec<u32> = ["theta_ref", "omega_ref"]
-        .iter()
-        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
-        .collect();
-    let inputs: Vec<u32> = ["theta", "omega"]
-        .iter()
-        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
-        .collect();
+    let outputs = arrays(&["theta_ref", "omega_ref"]);
+    let inputs = arrays(&["theta", "omega"]);
     (0..steps)
         .map(|k| {
             let mut r = [0.0; 8];
@@ -63,10 +65,7 @@ fn bench(c: &mut Criterion) {
     // The measured angles lag the reference by about what the closed loop's do (its largest
     // errors are a few mrad), so the law sees the errors it works with.
     const LAG: f64 = 2e-3;
-    let inputs: Vec<u32> = ["theta", "omega"]
-        .iter()
-        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
-        .collect();
+    let inputs = arrays(&["theta", "omega"]);
     for (law, law_name) in [(Law::Pid, "PID"), (Law::Smc, "SMC"), (Law::SmcSign, "SMC_sign")] {
         for (phase, start) in [("approach", 1.0), ("transport", 3.0)] {
             let measured: Vec<[f64; 8]> = reference(law, start, h, WINDOW)

@@ -29,13 +29,19 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         .collect();
     // The knowns an output depends on in initialization mode, in index order.
     let knowns = |deps: InitialDependencies| -> Vec<u32> {
+        // The variant is resolved into plain values before the loop. Matching on it inside the
+        // loop let the optimizer (fat LTO) test the slice of `ParametersAnd` ahead of the tag,
+        // whatever the variant: harmless, as the result is the same either way, but a branch
+        // on an undefined value to valgrind's memcheck.
+        let (every_input, named): (bool, &[&str]) = match deps {
+            InitialDependencies::Parameters => (false, &[]),
+            InitialDependencies::ParametersAndInputs => (true, &[]),
+            InitialDependencies::ParametersAnd(names) => (false, names),
+        };
         (0..vars.len())
-            .filter(|&i| match (vars[i].causality, deps) {
-                (Causality::Parameter, _) => true,
-                (Causality::Input, InitialDependencies::ParametersAndInputs) => true,
-                (Causality::Input, InitialDependencies::ParametersAnd(names)) => {
-                    names.contains(&vars[i].name.as_str())
-                }
+            .filter(|&i| match vars[i].causality {
+                Causality::Parameter => true,
+                Causality::Input => every_input || named.contains(&vars[i].name.as_str()),
                 _ => false,
             })
             .map(index)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# All tests: formatting and lints, the FMUs built, the Rust tests, valgrind memcheck and the
-# 1000-instance check on both FMUs, a short fuzzing run, `fmpy validate`, and the pytest suite
-# that drives the FMUs through fmpy.
+# All tests: formatting and lints, the FMUs built, the Rust tests, valgrind memcheck (instance
+# life cycles, library loads and unloads) and the 1000-instance check on both FMUs, a short
+# fuzzing run, `fmpy validate`, and the pytest suite that drives the FMUs through fmpy.
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 ensure_libclang
@@ -21,6 +21,9 @@ for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmControl
     step "valgrind memcheck: 1000 instance life cycles of $(basename "$fmu")"
     valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
         "$HOST_BIN/fmu-cycles" "$fmu"
+    step "valgrind memcheck: 20 loads and unloads of $(basename "$fmu")'s library, one cycle each"
+    valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
+        "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
     step "1000 instances of $(basename "$fmu") alive in one process"
     "$HOST_BIN/fmu-instances" "$fmu"
 done

@@ -201,6 +201,11 @@ pub unsafe fn instantiate<M: Model>(
                 M::INFO.model_identifier
             ));
         }
+        // Held by the instance until it is freed: the library's destructor leaves the GUID and
+        // the variable table alone while it is held.
+        let Some(fmu_use) = fmu.enter() else {
+            return fail("the FMU's shared library is being unloaded".into());
+        };
         let expected = match fmu.guid() {
             Ok(g) => g,
             Err(e) => return fail(format!("cannot build the model description: {e}")),
@@ -235,10 +240,22 @@ pub unsafe fn instantiate<M: Model>(
                 .as_ref()
                 .map_or("none".into(), |p| p.display().to_string())
         ));
-        let inst = Box::new(Instance::<M>::new(expected, log));
+        let inst = Box::new(Instance::<M>::holding(expected, log, fmu_use));
         Box::into_raw(inst) as Component
     }));
     result.unwrap_or(std::ptr::null_mut())
+}
+
+/// The library's destructor (see [`crate::export_fmu!`]): frees the GUID and the variable table
+/// unless an instance still uses them ([`Fmu::unload`]).
+///
+/// # Safety
+/// Only for the destructor of the library that exports `fmu`, which runs once nothing of the
+/// library can be called any more, or at process exit.
+pub unsafe fn unload<M: Model>(fmu: &'static Fmu<M>) {
+    // A destructor must not unwind into the dynamic loader.
+    // SAFETY: the caller's contract is `Fmu::unload`'s.
+    let _ = catch_unwind(|| unsafe { fmu.unload() });
 }
 
 /// `fmi2FreeInstance`: allowed in every state.

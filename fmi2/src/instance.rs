@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 use std::marker::PhantomData;
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use model_description::{Causality, Variability};
 use serde::{Deserialize, Serialize};
@@ -11,12 +11,19 @@ use serde::{Deserialize, Serialize};
 use crate::ffi::{Boolean, Status};
 use crate::logging::Log;
 use crate::model::{Kind, Model, StepFailure, Variable};
+use crate::per_load::PerLoad;
 use crate::state::{Function, State};
 
-/// Per-FMU constants computed once per process: the GUID (a hash of the generated
-/// modelDescription). Immutable after its first use, so it is no shared mutable state.
+/// Per-FMU constants computed once per load of the library: the GUID (a hash of the generated
+/// modelDescription); and the count of what uses them and the variable table, so that the
+/// library's destructor frees them only when nothing does. Immutable while used, so it is no
+/// shared mutable state.
 pub struct Fmu<M> {
-    guid: OnceLock<Result<String, String>>,
+    guid: PerLoad<Result<String, String>>,
+    /// Live instances made by fmi2Instantiate, plus the calls of it in progress.
+    users: AtomicUsize,
+    /// Set by [`Fmu::unload`]: fmi2Instantiate refuses from then on.
+    unloading: AtomicBool,
     _model: PhantomData<fn() -> M>,
 }
 
@@ -24,7 +31,9 @@ impl<M: Model> Fmu<M> {
     /// For a `static` in the exporting crate.
     pub const fn new() -> Self {
         Fmu {
-            guid: OnceLock::new(),
+            guid: PerLoad::new(),
+            users: AtomicUsize::new(0),
+            unloading: AtomicBool::new(false),
             _model: PhantomData,
         }
     }
@@ -39,11 +48,56 @@ impl<M: Model> Fmu<M> {
             .as_deref()
             .map_err(Clone::clone)
     }
+
+    /// A use of the GUID and the variable table, held by an fmi2Instantiate call and then by the
+    /// instance it makes; `None` once the library is being unloaded.
+    pub(crate) fn enter(&'static self) -> Option<FmuUse> {
+        // SeqCst on both sides (here and in `unload`): either `unload` sees this use, or this
+        // sees `unloading`.
+        self.users.fetch_add(1, Ordering::SeqCst);
+        let user = FmuUse(&self.users);
+        (!self.unloading.load(Ordering::SeqCst)).then_some(user)
+    }
+
+    /// Frees the GUID and the variable table if no instance is alive and no fmi2Instantiate is
+    /// running; refuses fmi2Instantiate from then on. Called by the destructor that
+    /// [`crate::export_fmu!`] registers, which runs when the library is unloaded (`dlclose`) or
+    /// the process exits. At exit, live instances (a host that did not free them, or other
+    /// threads still running) keep both, so nothing in use is freed.
+    ///
+    /// # Safety
+    /// No reference to the variable table or the GUID obtained outside an instance or an
+    /// fmi2Instantiate call may be used afterwards.
+    pub unsafe fn unload(&self) {
+        self.unloading.store(true, Ordering::SeqCst);
+        if self.users.load(Ordering::SeqCst) == 0 {
+            // SAFETY: nothing uses them (no instance, no fmi2Instantiate, and none can start),
+            // and the caller's contract covers any other holder.
+            unsafe {
+                self.guid.release();
+                M::variable_table().release();
+            }
+        }
+    }
+
+    /// Whether the GUID has been computed (and not freed since).
+    pub fn is_loaded(&self) -> bool {
+        self.guid.is_built()
+    }
 }
 
 impl<M: Model> Default for Fmu<M> {
     fn default() -> Self {
         Self::new()
+    }
+}
+
+/// One use of an [`Fmu`]'s per-load data, given back when dropped.
+pub(crate) struct FmuUse(&'static AtomicUsize);
+
+impl Drop for FmuUse {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -233,6 +287,8 @@ pub struct Instance<M: Model> {
     guid: &'static str,
     pub(crate) log: Log,
     pub(crate) core: Core<M>,
+    /// For an instance made by fmi2Instantiate: its use of the library's per-load data.
+    fmu_use: Option<FmuUse>,
 }
 
 /// Two times closer than this, relative to their size, are the same communication point.
@@ -250,6 +306,15 @@ impl<M: Model> Instance<M> {
             guid,
             log,
             core: Core::fresh(),
+            fmu_use: None,
+        }
+    }
+
+    /// As `new`, holding `fmu_use` until the instance is dropped.
+    pub(crate) fn holding(guid: &'static str, log: Log, fmu_use: FmuUse) -> Self {
+        Instance {
+            fmu_use: Some(fmu_use),
+            ..Self::new(guid, log)
         }
     }
 

@@ -8,7 +8,8 @@
 //! the variable table ([`description`]).
 //!
 //! Nothing here is global and mutable: every instance owns its data, so instances are
-//! independent, also across threads.
+//! independent, also across threads. What a library computes once (its variable table and
+//! GUID) is immutable while any instance lives, and freed when the library is unloaded.
 
 pub mod api;
 pub mod description;
@@ -16,6 +17,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod per_load;
 pub mod snapshot;
 pub mod state;
 pub mod units;
@@ -26,7 +28,9 @@ pub use instance::{Core, Fmu, Instance};
 pub use logging::Log;
 pub use model::{
     Checks, EnumType, Kind, Model, ModelInfo, ParameterError, Rule, StepFailure, Table, Variable,
+    VariableTable,
 };
+pub use per_load::PerLoad;
 
 /// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Invoke it once, in the
 /// `cdylib` crate of the FMU, and nowhere else: two sets of exports cannot share a binary.
@@ -34,6 +38,22 @@ pub use model::{
 macro_rules! export_fmu {
     ($model:ty) => {
         static FMU: $crate::Fmu<$model> = $crate::Fmu::new();
+
+        /// The library's destructor, run by the dynamic loader when the library is unloaded
+        /// (`dlclose`) and at process exit: frees the GUID and the variable table, which a
+        /// `static` would otherwise keep for good, so a master that loads the FMU for every run
+        /// loses nothing per load.
+        #[cfg(target_os = "linux")]
+        #[used]
+        #[link_section = ".fini_array"]
+        static FMI2_UNLOAD: extern "C" fn() = {
+            extern "C" fn unload() {
+                // SAFETY: at dlclose nothing of the library can be called any more; at exit,
+                // `Fmu::unload` keeps what a live instance or a running fmi2Instantiate uses.
+                unsafe { $crate::api::unload::<$model>(&FMU) }
+            }
+            unload
+        };
 
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]

@@ -8,6 +8,7 @@ use model_description::{Causality, Variability};
 use serde::{de::DeserializeOwned, Serialize};
 
 use crate::logging::Log;
+use crate::per_load::PerLoad;
 use crate::units::Unit;
 
 /// Identity and capabilities of a model, written into its modelDescription.xml.
@@ -528,6 +529,42 @@ pub enum StepFailure {
     },
 }
 
+/// A model's variable table: built by its function on first use, freed when the FMU's library is
+/// unloaded ([`crate::Fmu::unload`]).
+pub struct VariableTable<M> {
+    build: fn() -> Vec<Variable<M>>,
+    table: PerLoad<Vec<Variable<M>>>,
+}
+
+impl<M> VariableTable<M> {
+    /// For a `static`: the table that `build` returns.
+    pub const fn new(build: fn() -> Vec<Variable<M>>) -> Self {
+        VariableTable {
+            build,
+            table: PerLoad::new(),
+        }
+    }
+
+    /// The variables, built on first use.
+    pub fn get(&self) -> &[Variable<M>] {
+        self.table.get_or_init(self.build)
+    }
+
+    /// Whether the table has been built (and not released since).
+    pub fn is_built(&self) -> bool {
+        self.table.is_built()
+    }
+
+    /// Frees the table.
+    ///
+    /// # Safety
+    /// As [`PerLoad::release`]: nothing may use the table during or after the call.
+    pub unsafe fn release(&self) {
+        // SAFETY: the caller's contract.
+        unsafe { self.table.release() }
+    }
+}
+
 /// A model that the layer can export as an FMI 2.0 Co-Simulation FMU.
 ///
 /// The whole model, parameters, inputs, outputs and internal state, is one plain value: the layer
@@ -536,9 +573,14 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// Identity, capabilities and documentation.
     const INFO: ModelInfo;
 
-    /// The variable table. A variable's value reference is its position in this table, so new
+    /// The model's variable table, a `static` of its crate.
+    fn variable_table() -> &'static VariableTable<Self>;
+
+    /// The variables. A variable's value reference is its position in this table, so new
     /// variables are appended, never inserted.
-    fn variables() -> &'static [Variable<Self>];
+    fn variables() -> &'static [Variable<Self>] {
+        Self::variable_table().get()
+    }
 
     /// A model whose values the layer will then set to the start values of the table.
     fn new() -> Self;

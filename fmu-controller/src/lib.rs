@@ -7,10 +7,10 @@
 //! torques for t + h. The law is chosen by the Enumeration parameter `law`: PID (Eq. 37), the
 //! chattering-free SMC (Eqs. 22, 35, 36) or the SMC with sign(sigma) (Eqs. 38, 39).
 
-use std::sync::LazyLock;
-
 use fmi2::units::{KG, KG_M2, M, N2_M2_S, N_M, N_M_PER_RAD, PER_S, RAD, RAD2_S, RAD_PER_S, RAD_PER_S2, S};
-use fmi2::{Checks, EnumType, Log, Model, ModelInfo, ParameterError, StepFailure, Table, Variable};
+use fmi2::{
+    Checks, EnumType, Log, Model, ModelInfo, ParameterError, StepFailure, Table, Variable, VariableTable,
+};
 use nalgebra::Vector2;
 use planar_arm::{Arm, Links, Pose};
 use serde::{Deserialize, Serialize};
@@ -283,7 +283,7 @@ pub fn torque(law: Law, g: &Gains, arms: &[Arm; 2], poses: &[Pose; 2], s: &Sampl
     }
 }
 
-static VARIABLES: LazyLock<Vec<Variable<Controller>>> = LazyLock::new(variables);
+static VARIABLES: VariableTable<Controller> = VariableTable::new(variables);
 
 /// A Real parameter for one coordinate of a trajectory point, `plan.$path[$i]`.
 macro_rules! point_parameter {
@@ -799,7 +799,7 @@ impl Model for Controller {
         documentation: doc::HTML,
     };
 
-    fn variables() -> &'static [Variable<Self>] {
+    fn variable_table() -> &'static VariableTable<Self> {
         &VARIABLES
     }
 

@@ -10,10 +10,8 @@
 //! otherwise (the force law of Eqs. (13)-(16) has a kink at a_x = 0, which a fixed-step integrator
 //! does not locate, so moving the grid moves the error there).
 
-use std::sync::LazyLock;
-
 use fmi2::units::{KG, KG_M2, M, M_PER_S2, N, N_M, N_M_S, RAD, RAD_PER_S, S};
-use fmi2::{Log, Model, ModelInfo, StepFailure, Table, Variable};
+use fmi2::{Log, Model, ModelInfo, StepFailure, Table, Variable, VariableTable};
 use nalgebra::{Matrix2, Vector2};
 use planar_arm::{Arm, Links, Pose};
 use rand_chacha::rand_core::SeedableRng;
@@ -181,7 +179,7 @@ fn poses_at(x: &[f64; STATES]) -> [Pose; 2] {
     std::array::from_fn(|a| Pose::new(&Vector2::new(x[2 * a], x[2 * a + 1])))
 }
 
-static VARIABLES: LazyLock<Vec<Variable<Plant>>> = LazyLock::new(variables);
+static VARIABLES: VariableTable<Plant> = VariableTable::new(variables);
 
 fn variables() -> Vec<Variable<Plant>> {
     let mut t = Table::<Plant>::new();
@@ -798,7 +796,7 @@ impl Model for Plant {
         documentation: doc::HTML,
     };
 
-    fn variables() -> &'static [Variable<Self>] {
+    fn variable_table() -> &'static VariableTable<Self> {
         &VARIABLES
     }
 

@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::fmt;
 use std::marker::PhantomData;
 use std::ptr::{null, null_mut};
-use std::sync::{LazyLock, Mutex};
+use std::sync::Mutex;
 
 use fmi2::api;
 use fmi2::ffi::{
@@ -19,7 +19,7 @@ use fmi2::logging::Category;
 use fmi2::state::{Function, State};
 use fmi2::units::{Unit, KG, M, M_PER_S2, N};
 use fmi2::{Checks, EnumType, Fmu, Instance, Log, Model, ModelInfo, ParameterError, Status, StepFailure};
-use fmi2::{Table, Variable};
+use fmi2::{Table, Variable, VariableTable};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use serde::{Deserialize, Serialize};
@@ -288,9 +288,9 @@ macro_rules! toy_model {
                 step_size: 0.01,
                 documentation: "<p>m x'' = gain F - c x'</p>",
             };
-            fn variables() -> &'static [Variable<Self>] {
-                static VARIABLES: LazyLock<Vec<Variable<$name>>> =
-                    LazyLock::new(|| toy_variables::<$name>($m_start));
+            fn variable_table() -> &'static VariableTable<Self> {
+                static VARIABLES: VariableTable<$name> =
+                    VariableTable::new(|| toy_variables::<$name>($m_start));
                 &VARIABLES
             }
             fn new() -> Self {
@@ -396,6 +396,9 @@ toy_model!(PointMass, "PointMass", 1.0, OtherMass);
 toy_model!(PointMassHeavy, "PointMass", 2.0, OtherMass);
 // Another FMU: its instances and states must be refused by PointMass's functions.
 toy_model!(OtherMass, "OtherMass", 1.0, PointMass);
+// For tests/unload.rs only: unloading frees their tables and refuses fmi2Instantiate for good.
+toy_model!(UnloadedIdle, "UnloadedIdle", 1.0, PointMass);
+toy_model!(UnloadedBusy, "UnloadedBusy", 1.0, PointMass);
 
 /// A toy step that ends in `target`: a force whose energy overflows (fmi2Discard), the `fail`
 /// input (fmi2Error), or the force at which the toy panics (fmi2Fatal).

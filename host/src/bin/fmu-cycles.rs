@@ -7,11 +7,10 @@
 //! logging on, and each cycle makes a few refused calls, so the logging and error paths are in
 //! the load too.
 //!
-//! The library is loaded once and kept mapped until exit (`RTLD_NODELETE`): the FMU's one-time
-//! statics (its variable table, its GUID) then show as "still reachable" instead of "lost" when
-//! the process ends, and valgrind can still name the FMU's functions in its report. With
-//! `--reload`, each cycle loads and unloads the FMU as a fresh library instead, as fmpy's
-//! `simulate_fmu` does, which shows what one load-unload costs.
+//! The library is loaded once and kept mapped until exit (`RTLD_NODELETE`), so that valgrind can
+//! still name the FMU's functions in its report. With `--reload`, each cycle loads and unloads
+//! the FMU as a fresh library instead, as fmpy's `simulate_fmu` does: its destructor must free
+//! what the library built once (its variable table, its GUID), or each cycle loses it.
 
 use std::error::Error;
 

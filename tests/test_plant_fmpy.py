@@ -4,6 +4,7 @@ Co-Simulation rules as a master exercises them, and the physics a control engine
 from __future__ import annotations
 
 import math
+import os
 import re
 import subprocess
 import sys
@@ -691,26 +692,42 @@ def test_instantiate_free_cycles(make_plant, plant_md, report):
     assert texts(slave) == []
 
 
+def resident_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
 def test_library_load_unload_cycles(plant_md, plant_dir, report):
-    # fmpy's freeInstance also unloads the library: loading it again must work.
-    cycles = 50
+    # fmpy's freeInstance also unloads the library: loading it again must work, and cost no
+    # memory for good (the library's destructor frees its variable table and GUID; before it
+    # did, each cycle kept about 25 KB).
+    def cycles(n: int, first: int) -> None:
+        for i in range(first, first + n):
+            slave = FMU2Slave(guid=plant_md.guid, unzipDirectory=str(plant_dir),
+                              modelIdentifier="DualArmPlant", instanceName=f"load{i}")
+            callbacks, messages = H.recording_callbacks()
+            try:
+                slave.instantiate(callbacks=callbacks)
+                slave.setupExperiment(startTime=0.0)
+                slave.enterInitializationMode()
+                slave.exitInitializationMode()
+                slave.doStep(0.0, H_STEP)
+                slave.terminate()
+            finally:
+                slave.freeInstance()
+                H.forget_callbacks(callbacks)
+            assert messages == []
+
+    warm_up, measured = 50, 500
     start = time.perf_counter()
-    for i in range(cycles):
-        slave = FMU2Slave(guid=plant_md.guid, unzipDirectory=str(plant_dir),
-                          modelIdentifier="DualArmPlant", instanceName=f"load{i}")
-        callbacks, messages = H.recording_callbacks()
-        try:
-            slave.instantiate(callbacks=callbacks)
-            slave.setupExperiment(startTime=0.0)
-            slave.enterInitializationMode()
-            slave.exitInitializationMode()
-            slave.doStep(0.0, H_STEP)
-            slave.terminate()
-        finally:
-            slave.freeInstance()
-            H.forget_callbacks(callbacks)
-        assert messages == []
-    report("load/instantiate/free/unload", f"{cycles} cycles in {time.perf_counter() - start:.3f} s")
+    cycles(warm_up, 0)
+    before = resident_bytes()
+    cycles(measured, warm_up)
+    growth = (resident_bytes() - before) / measured
+    report("load/instantiate/free/unload",
+           f"{warm_up + measured} cycles in {time.perf_counter() - start:.3f} s, "
+           f"{growth:.0f} bytes more resident memory per cycle")
+    assert growth < 4096
 
 
 def test_instances_in_threads_give_identical_results(make_plant, plant_md, report):

@@ -15,9 +15,9 @@ use crate::per_load::PerLoad;
 use crate::state::{Function, State};
 
 /// Per-FMU constants computed once per load of the library: the GUID (a hash of the generated
-/// modelDescription); and the count of what uses them and the variable table, so that the
-/// library's destructor frees them only when nothing does. Immutable while used, so it is no
-/// shared mutable state.
+/// modelDescription); and a count of what uses it and the variable table, so that the library's
+/// destructor frees both only when nothing does. The constants are immutable while used; the
+/// count is all that instances share, and nothing they compute depends on it.
 pub struct Fmu<M> {
     guid: PerLoad<Result<String, String>>,
     /// Live instances made by fmi2Instantiate, plus the calls of it in progress.

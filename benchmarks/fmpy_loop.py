@@ -15,6 +15,8 @@ Runs one process on one core. Measures, in one run:
   master's own. On a shared machine whole runs of the same variant vary by tens of percent,
   more than the difference to measure; turns of a fraction of a millisecond see the same
   machine, so their ratio is steady;
+- in the same turns, our plant with the idle controller and the idle plant with our controller:
+  what each FMU's own work costs in the loop;
 - optionally a baseline build of the FMUs (`--baseline-dir`) in both, checked to compute the
   same as ours (to rounding);
 - how the cost grows with the simulated time (1, 2, 5, 10 s) and with the number of closed
@@ -227,27 +229,37 @@ def main(argv=None) -> int:
             print(f"  raw C calls instead of fmpy's wrappers, {who:8s}: {us_per_step(f, T):6.2f} -> "
                   f"{us_per_step(r, T):6.2f} us per step ({f / r:.2f}x)")
 
-        # The same runs stepped in turns, side by side: the FMUs' share.
-        print(f"\nthe same scenario on {', '.join(builds)} at once, in turns of {args.block} steps "
-              f"({args.repeat} runs after one dropped; us per step of stepping, initialization not included):")
+        # The same runs stepped in turns, side by side: the FMUs' share, and each FMU's part of it
+        # (one of ours beside the other's idle build; the libraries are the ones the other lanes
+        # load).
+        lanes = builds | {"plant only": ClosedLoop(ours.plant, idle.controller),
+                          "controller only": ClosedLoop(idle.plant, ours.controller)}
+        print(f"\nthe same scenario on {', '.join(lanes)} at once, in turns of {args.block} steps "
+              f"({args.repeat} runs after one dropped; us per step of stepping, initialization not included;"
+              f" plant only: our plant with the idle controller, controller only: the other way round):")
         share = {}
         for calls in kinds:
             per_run = []
             # The first paired run of a process is off by several percent either way (the
             # lanes warming up at different moments): it is run and dropped.
-            paired(builds, T, calls, args.block)
+            paired(lanes, T, calls, args.block)
             for _ in range(args.repeat):
-                spent, paired_results = paired(builds, T, calls, args.block)
+                spent, paired_results = paired(lanes, T, calls, args.block)
                 per_run.append(spent)
                 results |= {f"{who}/{calls}/paired": r for who, r in paired_results.items()}
-            med = {who: statistics.median(r[who] for r in per_run) for who in builds}
+            med = {who: statistics.median(r[who] for r in per_run) for who in lanes}
             added = [(r["ours"] - r["idle"]) / r["idle"] for r in per_run]
             share[calls] = statistics.median(added)
-            print(f"  master calls {calls}: " + ", ".join(f"{who} {us_per_step(med[who], T):.2f}" for who in builds)
+            own = {fmu: statistics.median(r[f"{fmu} only"] - r["idle"] for r in per_run)
+                   for fmu in ("plant", "controller")}
+            print(f"  master calls {calls}: " + ", ".join(f"{who} {us_per_step(med[who], T):.2f}" for who in lanes)
                   + f"; ours - idle = {us_per_step(med['ours'] - med['idle'], T):.2f} us per step")
             print(f"    our FMUs add {100 * share[calls]:.1f} % to the master's own cost (median; runs "
                   f"{', '.join(f'{100 * a:.1f}' for a in added)} %); share of the loop "
                   f"(ours - idle) / ours = {100 * share[calls] / (1 + share[calls]):.1f} %")
+            print(f"    each FMU's own work (its lane - idle, median): plant {us_per_step(own['plant'], T):.2f}, "
+                  f"controller {us_per_step(own['controller'], T):.2f}, together "
+                  f"{us_per_step(own['plant'] + own['controller'], T):.2f} us per step")
             if baseline:
                 faster = [r["baseline"] / r["ours"] for r in per_run]
                 print(f"    this build against the baseline: {statistics.median(faster):.3f}x as fast "
@@ -262,12 +274,15 @@ def main(argv=None) -> int:
         # must agree bit for bit; a baseline build must compute the same (to rounding).
         first = f"ours/{kinds[0]}"
         assert moved(results[first]) and not moved(results[f"idle/{kinds[0]}"]), "idle and our FMUs mixed up"
+        assert moved(results[f"plant only/{kinds[0]}/paired"]), "the plant-only lane's plant stands still"
+        assert not moved(results[f"controller only/{kinds[0]}/paired"]), "the controller-only lane's plant moves"
         same = [n for n in results if n.startswith("ours/")]
         for n in same:
             r = results[n]
             for name, v in results[first].values.items():
                 assert np.array_equal(v, r[name]), f"{n} differs from {first} in {name}"
-        print(f"  checked: the idle FMUs stand still, ours move; {', '.join(same)} give identical results")
+        print(f"  checked: the idle FMUs stand still, ours move (our plant also beside the idle controller); "
+              f"{', '.join(same)} give identical results")
         if baseline:
             worst = max(largest_difference(results[first], results[n])
                         for n in results if n.startswith("baseline/"))

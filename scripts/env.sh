@@ -42,7 +42,10 @@ ensure_libclang() {
         || $sudo apt-get install -y -qq libclang-dev >/dev/null
 }
 
+# Packaging links the libraries with cargo-zigbuild from the virtual environment, so Python
+# comes first.
 build_fmus() {
+    setup_python
     step "building the FMUs (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)
 }

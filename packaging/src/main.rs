@@ -13,6 +13,15 @@
 //! FMU folder). Every library is checked for `fmi2::instance::IDLE_MARKER` before it is packaged,
 //! so an idle library never becomes a normal FMU (say, after a build with `--all-features` and
 //! `--no-build`), nor the other way round.
+//!
+//! The libraries are linked against the symbol versions of glibc 2.17 (those of manylinux2014,
+//! and the oldest glibc Rust supports), so that the FMUs load on any x86-64 Linux with glibc 2.17
+//! or newer, not only on systems as new as the build machine: a plain `cargo build` binds to the
+//! build machine's glibc (2.33 and up for Rust's std here), and the FMU would fail to load on,
+//! say, RHEL 8 or Ubuntu 20.04. The link goes through `cargo zigbuild` (cargo-zigbuild and the
+//! zig toolchain, both from PyPI, which `scripts/env.sh` installs into `.venv`); packaging looks
+//! for `cargo-zigbuild` in `$CARGO_ZIGBUILD`, on `PATH` and in the project's virtual environment.
+//! `--host-glibc` links with the build machine's glibc instead (the FMUs then need that glibc).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -62,8 +71,47 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
-/// Where the libraries of a build are: the normal build in the target directory, the idle
-/// build in `<target>/idle`.
+/// The target whose libraries are packaged: x86-64 Linux, glibc 2.17's symbol versions.
+const TRIPLE: &str = "x86_64-unknown-linux-gnu";
+const GLIBC: &str = "2.17";
+
+/// How the libraries are linked.
+#[derive(Clone, Copy)]
+enum Link {
+    /// Through `cargo zigbuild`, against glibc [`GLIBC`].
+    Glibc217,
+    /// With the build machine's linker and glibc.
+    Host,
+}
+
+/// `cargo-zigbuild`: `$CARGO_ZIGBUILD`, else on `PATH`, else in the project's virtual
+/// environment (`$DUALARM_VENV`, default `.venv`), as the scripts create it.
+fn find_zigbuild(root: &Path) -> Result<PathBuf, String> {
+    if let Some(path) = std::env::var_os("CARGO_ZIGBUILD") {
+        return Ok(PathBuf::from(path));
+    }
+    let venv = std::env::var_os("DUALARM_VENV")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join(".venv"));
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    std::env::split_paths(&path)
+        .chain([venv.join("bin")])
+        .map(|dir| dir.join("cargo-zigbuild"))
+        .find(|candidate| candidate.is_file())
+        .ok_or_else(|| {
+            format!(
+                "cargo-zigbuild not found (on PATH, in $CARGO_ZIGBUILD or in {}): it links the FMU \
+                 libraries against glibc {GLIBC} so that they load on older Linux systems too. \
+                 Install it with `{}/bin/pip install -r requirements.txt` (scripts/run.sh and \
+                 scripts/test.sh do), or pass --host-glibc to link against this machine's glibc",
+                venv.display(),
+                venv.display()
+            )
+        })
+}
+
+/// The target directory of a build: the normal build's is the workspace's, the idle build's
+/// `<target>/idle`.
 fn build_dir(root: &Path, idle: bool) -> PathBuf {
     let target = target_dir(root);
     if idle {
@@ -73,10 +121,39 @@ fn build_dir(root: &Path, idle: bool) -> PathBuf {
     }
 }
 
-fn build(root: &Path, targets: &[Target], idle: bool) -> Result<(), String> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(root).args(["build", "--release"]);
+/// Where the libraries of a build are: `release` in its target directory, below the target
+/// triple's folder for the glibc 2.17 build.
+fn release_dir(root: &Path, idle: bool, link: Link) -> PathBuf {
+    match link {
+        Link::Glibc217 => build_dir(root, idle).join(TRIPLE).join("release"),
+        Link::Host => build_dir(root, idle).join("release"),
+    }
+}
+
+fn build(root: &Path, targets: &[Target], idle: bool, link: Link) -> Result<(), String> {
+    let mut cmd = match link {
+        Link::Glibc217 => {
+            let zigbuild = find_zigbuild(root)?;
+            let mut cmd = Command::new(&zigbuild);
+            cmd.args(["zigbuild", "--release", "--target", &format!("{TRIPLE}.{GLIBC}")]);
+            // cargo-zigbuild runs zig as `python3 -m ziglang` when zig itself is not on PATH:
+            // the directory it is installed in (a virtual environment's bin) comes first.
+            if let Some(dir) = zigbuild.parent() {
+                let path = std::env::var_os("PATH").unwrap_or_default();
+                let dirs = std::iter::once(dir.to_path_buf()).chain(std::env::split_paths(&path));
+                let joined = std::env::join_paths(dirs).map_err(|e| format!("cannot set PATH: {e}"))?;
+                cmd.env("PATH", joined);
+            }
+            cmd
+        }
+        Link::Host => {
+            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+            let mut cmd = Command::new(cargo);
+            cmd.args(["build", "--release"]);
+            cmd
+        }
+    };
+    cmd.current_dir(root);
     for t in targets {
         cmd.args(["-p", t.package]);
     }
@@ -85,11 +162,13 @@ fn build(root: &Path, targets: &[Target], idle: bool) -> Result<(), String> {
         cmd.arg("--features").arg(features.join(","));
         cmd.arg("--target-dir").arg(build_dir(root, true));
     }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("cargo build failed ({status})"))
+        Err(format!("the build failed ({status})"))
     }
 }
 
@@ -117,15 +196,17 @@ fn run() -> Result<(), String> {
     let root = workspace_root();
     let mut build_first = true;
     let mut idle = false;
+    let mut host_glibc = false;
     let mut out = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--no-build" => build_first = false,
             "--idle" => idle = true,
+            "--host-glibc" => host_glibc = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
             "-h" | "--help" => {
-                println!("usage: packaging [--no-build] [--idle] [--out DIR]");
+                println!("usage: packaging [--no-build] [--idle] [--host-glibc] [--out DIR]");
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
@@ -149,10 +230,11 @@ fn run() -> Result<(), String> {
         ));
     }
     let targets = targets();
+    let link = if host_glibc { Link::Host } else { Link::Glibc217 };
     if build_first {
-        build(&root, &targets, idle)?;
+        build(&root, &targets, idle, link)?;
     }
-    let release = build_dir(&root, idle).join("release");
+    let release = release_dir(&root, idle, link);
     for t in &targets {
         let lib_path = release.join(t.library);
         let library =

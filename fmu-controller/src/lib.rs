@@ -237,9 +237,10 @@ pub fn filter_step(u_eq: f64, u_prev: f64, h: f64, tau: f64) -> f64 {
     filter_update(u_eq, u_prev, filter_weight(h, tau))
 }
 
-/// The weight alpha = 1 - exp(-h / tau) of [`filter_step`].
+/// The weight alpha = 1 - exp(-h / tau) of [`filter_step`] (as -expm1(-h / tau), accurate
+/// also for small h / tau, where 1 - exp would cancel).
 pub fn filter_weight(h: f64, tau: f64) -> f64 {
-    -(-h / tau).exp_m1()
+    -libm::expm1(-h / tau)
 }
 
 fn filter_update(u_eq: f64, u_prev: f64, alpha: f64) -> f64 {

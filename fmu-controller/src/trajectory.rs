@@ -16,7 +16,10 @@ pub fn blend(t: f64) -> [f64; 3] {
     if t <= 0.0 {
         return [1.0, 0.0, 0.0];
     }
-    let s = (-50.0 * t * t * t).exp();
+    // The libm crate's exp, compiled into the FMU like the arms' trigonometry, so that the
+    // reference is the same whatever C library the host has (glibc's exp differs from it in the
+    // last bit for a few per cent of arguments, and has changed between glibc versions).
+    let s = libm::exp(-50.0 * t * t * t);
     let t2 = t * t;
     [s, -150.0 * t2 * s, (22500.0 * t2 * t2 - 300.0 * t) * s]
 }

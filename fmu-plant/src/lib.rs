@@ -474,7 +474,11 @@ fn same_time_tolerance(t: f64) -> f64 {
 
 /// Disturbance sample `k` for all four joints, N(0, 1) each: a pure function of the seed and
 /// the sample index (ChaCha8 with the index as stream), so any step size, any restart and any
-/// platform see the same sequence.
+/// platform see the same sequence. One caveat, to the last bit: rand_distr's ziggurat takes `exp`
+/// and `log` from the host's C library in its slow paths; `exp` only decides between two
+/// candidates against a uniform draw (a rounding difference cannot change the outcome but with
+/// a probability of order 1e-16), `log` gives the value of a tail draw (about 6 of the 20,000
+/// draws of a 5 s run), which a C library that rounds `log` differently changes in the last bit.
 pub fn standard_noise(seed: i32, k: u64) -> [f64; 4] {
     let mut rng = ChaCha8Rng::seed_from_u64(seed as i64 as u64);
     rng.set_stream(k);

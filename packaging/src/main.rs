@@ -17,8 +17,8 @@
 //! The libraries are linked against the symbol versions of glibc 2.17 (those of manylinux2014,
 //! and the oldest glibc Rust supports), so that the FMUs load on any x86-64 Linux with glibc 2.17
 //! or newer, not only on systems as new as the build machine: a plain `cargo build` binds to the
-//! build machine's glibc (2.33 and up for Rust's std here), and the FMU would fail to load on,
-//! say, RHEL 8 or Ubuntu 20.04. The link goes through `cargo zigbuild` (cargo-zigbuild and the
+//! build machine's glibc (on glibc 2.33 or newer, Rust's std then needs GLIBC_2.33), and the FMU
+//! would fail to load on, say, RHEL 8 or Ubuntu 20.04. The link goes through `cargo zigbuild` (cargo-zigbuild and the
 //! zig toolchain, both from PyPI, which `scripts/env.sh` installs into `.venv`); packaging looks
 //! for `cargo-zigbuild` in `$CARGO_ZIGBUILD`, on `PATH` and in the project's virtual environment.
 //! `--host-glibc` links with the build machine's glibc instead (the FMUs then need that glibc).

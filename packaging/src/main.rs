@@ -79,7 +79,7 @@ const GLIBC: &str = "2.17";
 #[derive(Clone, Copy)]
 enum Link {
     /// Through `cargo zigbuild`, against glibc [`GLIBC`].
-    Glibc217,
+    Zig,
     /// With the build machine's linker and glibc.
     Host,
 }
@@ -122,17 +122,17 @@ fn build_dir(root: &Path, idle: bool) -> PathBuf {
 }
 
 /// Where the libraries of a build are: `release` in its target directory, below the target
-/// triple's folder for the glibc 2.17 build.
+/// triple's folder for the build through `cargo zigbuild`.
 fn release_dir(root: &Path, idle: bool, link: Link) -> PathBuf {
     match link {
-        Link::Glibc217 => build_dir(root, idle).join(TRIPLE).join("release"),
+        Link::Zig => build_dir(root, idle).join(TRIPLE).join("release"),
         Link::Host => build_dir(root, idle).join("release"),
     }
 }
 
 fn build(root: &Path, targets: &[Target], idle: bool, link: Link) -> Result<(), String> {
     let mut cmd = match link {
-        Link::Glibc217 => {
+        Link::Zig => {
             let zigbuild = find_zigbuild(root)?;
             let mut cmd = Command::new(&zigbuild);
             cmd.args(["zigbuild", "--release", "--target", &format!("{TRIPLE}.{GLIBC}")]);
@@ -230,7 +230,7 @@ fn run() -> Result<(), String> {
         ));
     }
     let targets = targets();
-    let link = if host_glibc { Link::Host } else { Link::Glibc217 };
+    let link = if host_glibc { Link::Host } else { Link::Zig };
     if build_first {
         build(&root, &targets, idle, link)?;
     }

@@ -17,13 +17,15 @@ cargo test --workspace --release
 cargo build --release --quiet -p fmu-host --bins
 HOST_BIN="${CARGO_TARGET_DIR:-$ROOT/target}/release"
 command -v valgrind >/dev/null || { apt-get update -qq && apt-get install -y -qq valgrind >/dev/null; }
+# Memcheck that fails the run on any error or on memory lost for good.
+memcheck() {
+    valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 "$@"
+}
 for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmController.fmu; do
     step "valgrind memcheck: 1000 instance life cycles of $(basename "$fmu")"
-    valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
-        "$HOST_BIN/fmu-cycles" "$fmu"
+    memcheck "$HOST_BIN/fmu-cycles" "$fmu"
     step "valgrind memcheck: 20 loads and unloads of $(basename "$fmu")'s library, one cycle each"
-    valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 \
-        "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
+    memcheck "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
     step "1000 instances of $(basename "$fmu") alive in one process"
     "$HOST_BIN/fmu-instances" "$fmu"
 done

@@ -46,7 +46,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 
-from dualarm import paper  # noqa: E402
+from dualarm import facts, paper  # noqa: E402
 from dualarm.master import CONTROLLER, PLANT, ClosedLoop, Unpacked, drain, fmu_dir  # noqa: E402
 
 SCENARIO = next(r for r in paper.RUNS if r.name == "SMC")
@@ -199,8 +199,7 @@ def main(argv=None) -> int:
                     help="master calls to measure (default: %(default)s)")
     ap.add_argument("--skip-scaling", action="store_true", help="only the ours/idle comparison")
     args = ap.parse_args(argv)
-    idle_dir = args.idle_dir or os.environ.get("DUALARM_IDLE_FMU_DIR") or os.path.join(
-        os.path.dirname(os.path.abspath(args.fmu_dir)), "fmu-idle")
+    idle_dir = args.idle_dir or str(facts.fmu_idle_dir())
 
     print(f"machine: {machine()}; load average {os.getloadavg()[0]:.2f} at the start")
     scratch = tempfile.mkdtemp(prefix="dualarm-bench-")

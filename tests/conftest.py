@@ -3,7 +3,6 @@ and instances with a recording logger that are always freed."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import fmpy
@@ -12,6 +11,7 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 import fmi_host
+from dualarm import facts
 
 REPO = Path(__file__).resolve().parent.parent
 _REPORT = pytest.StashKey[dict]()
@@ -19,7 +19,7 @@ BUILD_HINT = "build it with `cargo run --release -p packaging` (writes target/fm
 
 
 def fmu_dir() -> Path:
-    return Path(os.environ.get("DUALARM_FMU_DIR", REPO / "target" / "fmu"))
+    return facts.fmu_dir()
 
 
 def locate(model_identifier: str) -> Path:

@@ -291,11 +291,6 @@ pub struct Instance<M: Model> {
     fmu_use: Option<FmuUse>,
 }
 
-/// Two times closer than this, relative to their size, are the same communication point.
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
-
 impl<M: Model> Instance<M> {
     pub(crate) const TAG: u64 = fnv1a(M::INFO.model_identifier.as_bytes());
 
@@ -652,14 +647,14 @@ impl<M: Model> Instance<M> {
                 "communicationStepSize = {h} is invalid: must be a finite number > 0"
             )));
         }
-        if (t - core.time).abs() > time_tolerance(core.time) {
+        if (t - core.time).abs() > facts::same_instant_tolerance(core.time) {
             return Err(Failure::refused(format!(
                 "currentCommunicationPoint = {t} does not match the FMU's time {}",
                 core.time
             )));
         }
         if let Some(stop) = core.stop_time {
-            if t + h > stop + time_tolerance(stop) {
+            if t + h > stop + facts::same_instant_tolerance(stop) {
                 return Err(Failure::refused(format!(
                     "a step to t = {} goes past stopTime = {stop}",
                     t + h

@@ -104,11 +104,11 @@ fn ends(path: &[f64; 4]) -> ([f64; 2], [f64; 2]) {
 }
 
 impl Plan {
-    /// Whether `t` is in the transport phase: t >= t_grasp, where a time within 1e-9 (relative)
-    /// of t_grasp counts as t_grasp, so that a time summed from communication steps does not
-    /// miss the grasp by a rounding error.
+    /// Whether `t` is in the transport phase: t >= t_grasp, where a time within the same instant
+    /// as t_grasp ([`facts::reached`]) counts as t_grasp, so that a time summed from
+    /// communication steps does not miss the grasp by a rounding error.
     pub fn grasp_at(&self, t: f64) -> bool {
-        t >= self.t_grasp - 1e-9 * self.t_grasp.abs().max(1.0)
+        facts::reached(t, self.t_grasp)
     }
 
     /// The reference at time `t` for a load of width `d1`. Approach: each tip on its own path,

@@ -467,10 +467,7 @@ pub const MAX_INTERNAL_STEPS: f64 = 1e6;
 /// A disturbance time within this fraction of a sample period of a boundary is on it.
 const EVENT_SLACK: f64 = 1e-7;
 
-/// Two times closer than this, relative to their size, are the same instant.
-fn same_time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
-}
+use facts::same_instant_tolerance as same_time_tolerance;
 
 /// Disturbance sample `k` for all four joints, N(0, 1) each: a pure function of the seed and
 /// the sample index (ChaCha8 with the index as stream), so any step size, any restart and any

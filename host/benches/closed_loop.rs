@@ -166,17 +166,11 @@ impl ClosedLoop {
     }
 }
 
-fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("target"))
-}
-
 /// The FMU folders to run: ours always, idle and baseline when present.
 fn variants() -> Vec<(&'static str, PathBuf)> {
     let env = |var: &str| std::env::var_os(var).map(PathBuf::from);
-    let ours = env("DUALARM_FMU_DIR").unwrap_or_else(|| target_dir().join("fmu"));
-    let idle = env("DUALARM_IDLE_FMU_DIR").unwrap_or_else(|| target_dir().join("fmu-idle"));
+    let ours = facts::fmu_dir();
+    let idle = facts::fmu_idle_dir();
     let mut v = vec![("ours", ours)];
     if idle.join("DualArmPlant.fmu").is_file() {
         v.push(("idle", idle));

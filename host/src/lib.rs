@@ -403,17 +403,7 @@ impl Library {
     }
 }
 
-/// The directory of the packaged FMUs: `$DUALARM_FMU_DIR`, else `$CARGO_TARGET_DIR/fmu`, else
-/// `target/fmu` of this repository (where `cargo run --release -p packaging` writes them).
-pub fn fmu_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("DUALARM_FMU_DIR") {
-        return PathBuf::from(dir);
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("target"));
-    target.join("fmu")
-}
+pub use facts::fmu_dir;
 
 /// The packaged `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that says how to
 /// build it.

@@ -65,12 +65,6 @@ fn workspace_root() -> PathBuf {
     here.parent().unwrap_or(here).to_path_buf()
 }
 
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join("target"))
-}
-
 /// The target whose libraries are packaged: x86-64 Linux, glibc 2.17's symbol versions.
 const TRIPLE: &str = "x86_64-unknown-linux-gnu";
 const GLIBC: &str = "2.17";
@@ -112,8 +106,8 @@ fn find_zigbuild(root: &Path) -> Result<PathBuf, String> {
 
 /// The target directory of a build: the normal build's is the workspace's, the idle build's
 /// `<target>/idle`.
-fn build_dir(root: &Path, idle: bool) -> PathBuf {
-    let target = target_dir(root);
+fn build_dir(idle: bool) -> PathBuf {
+    let target = facts::target_dir();
     if idle {
         target.join("idle")
     } else {
@@ -123,10 +117,10 @@ fn build_dir(root: &Path, idle: bool) -> PathBuf {
 
 /// Where the libraries of a build are: `release` in its target directory, below the target
 /// triple's folder for the build through `cargo zigbuild`.
-fn release_dir(root: &Path, idle: bool, link: Link) -> PathBuf {
+fn release_dir(idle: bool, link: Link) -> PathBuf {
     match link {
-        Link::Zig => build_dir(root, idle).join(TRIPLE).join("release"),
-        Link::Host => build_dir(root, idle).join("release"),
+        Link::Zig => build_dir(idle).join(TRIPLE).join("release"),
+        Link::Host => build_dir(idle).join("release"),
     }
 }
 
@@ -160,7 +154,7 @@ fn build(root: &Path, targets: &[Target], idle: bool, link: Link) -> Result<(), 
     if idle {
         let features: Vec<String> = targets.iter().map(|t| format!("{}/idle", t.package)).collect();
         cmd.arg("--features").arg(features.join(","));
-        cmd.arg("--target-dir").arg(build_dir(root, true));
+        cmd.arg("--target-dir").arg(build_dir(true));
     }
     let status = cmd
         .status()
@@ -212,10 +206,10 @@ fn run() -> Result<(), String> {
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
     }
-    let normal_out = target_dir(&root).join("fmu");
+    let normal_out = facts::fmu_dir();
     let out = out.unwrap_or_else(|| {
         if idle {
-            target_dir(&root).join("fmu-idle")
+            facts::fmu_idle_dir()
         } else {
             normal_out.clone()
         }
@@ -234,7 +228,7 @@ fn run() -> Result<(), String> {
     if build_first {
         build(&root, &targets, idle, link)?;
     }
-    let release = release_dir(&root, idle, link);
+    let release = release_dir(idle, link);
     for t in &targets {
         let lib_path = release.join(t.library);
         let library =

@@ -33,6 +33,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2True
 
+from . import facts
+
 PLANT = "DualArmPlant"
 CONTROLLER = "DualArmController"
 
@@ -42,9 +44,8 @@ TORQUES = [f"u[{j}]" for j in range(1, 5)]
 
 
 def fmu_dir() -> str:
-    """The folder holding the packaged FMUs (env DUALARM_FMU_DIR, default target/fmu)."""
-    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    return os.environ.get("DUALARM_FMU_DIR", os.path.join(root, "target", "fmu"))
+    """The folder holding the packaged FMUs (`facts.fmu_dir`)."""
+    return str(facts.fmu_dir())
 
 
 def fmu_path(name: str) -> str:
@@ -212,7 +213,7 @@ class ClosedLoop:
         (default: all of them at once), and returns the Result. Closing it early frees the
         instances."""
         n_steps = int(round((stop_time - start_time) / step))
-        if n_steps <= 0 or abs(start_time + n_steps * step - stop_time) > 1e-9 * max(1.0, abs(stop_time)):
+        if n_steps <= 0 or not facts.same_instant(start_time + n_steps * step, stop_time):
             raise ValueError(f"stop_time - start_time = {stop_time - start_time} is not a multiple of step = {step}")
         if calls not in ("raw", "fmpy"):
             raise ValueError(f"calls = {calls!r}: must be 'raw' or 'fmpy'")

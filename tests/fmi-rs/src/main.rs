@@ -25,9 +25,7 @@ struct Options {
 
 fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
     let mut o = Options {
-        fmu_dir: std::env::var_os("DUALARM_FMU_DIR")
-            .map(PathBuf::from)
-            .unwrap_or_else(|| PathBuf::from("target/fmu")),
+        fmu_dir: facts::fmu_dir(),
         law: LAW_SMC,
         scale: 1.0,
         stop: 5.0,

@@ -19,12 +19,7 @@ use fmi_rs_master::{
     default_signals, fmu_path, import, run_closed_loop, CONTROLLER, LAW_PID, LAW_SMC, LAW_SMC_SIGN, PLANT,
 };
 
-fn fmu_dir() -> PathBuf {
-    std::env::var_os("DUALARM_FMU_DIR").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/fmu"),
-        PathBuf::from,
-    )
-}
+use facts::fmu_dir;
 
 /// The FMU's path; panics with the build command when it is missing.
 fn locate(model: &str) -> PathBuf {

@@ -1,0 +1,52 @@
+//! Turns the workspace's `facts.toml` into Rust constants (`$OUT_DIR/facts.rs`).
+
+use std::path::Path;
+
+fn main() {
+    let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_default();
+    let path = Path::new(&manifest).join("..").join("facts.toml");
+    println!("cargo::rerun-if-changed={}", path.display());
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", path.display())));
+    let facts: toml::Table = text
+        .parse()
+        .unwrap_or_else(|e| fail(&format!("{} is not valid TOML: {e}", path.display())));
+    let get = |section: &str, key: &str| {
+        facts
+            .get(section)
+            .and_then(|s| s.get(key))
+            .unwrap_or_else(|| fail(&format!("{}: [{section}] {key} is missing", path.display())))
+    };
+    let same_instant = get("time", "same_instant")
+        .as_float()
+        .unwrap_or_else(|| fail("facts.toml: [time] same_instant must be a float"));
+    let string = |section: &str, key: &str| {
+        get(section, key)
+            .as_str()
+            .map(str::to_owned)
+            .unwrap_or_else(|| fail(&format!("facts.toml: [{section}] {key} must be a string")))
+    };
+    let code = format!(
+        "/// `[time] same_instant` of facts.toml.\n\
+         pub const SAME_INSTANT: f64 = {same_instant:e};\n\
+         /// `[paths] fmu_dir` of facts.toml.\n\
+         pub const FMU_DIR: &str = {:?};\n\
+         /// `[paths] fmu_dir_env` of facts.toml.\n\
+         pub const FMU_DIR_ENV: &str = {:?};\n\
+         /// `[paths] fmu_idle_dir` of facts.toml.\n\
+         pub const FMU_IDLE_DIR: &str = {:?};\n\
+         /// `[paths] fmu_idle_dir_env` of facts.toml.\n\
+         pub const FMU_IDLE_DIR_ENV: &str = {:?};\n",
+        string("paths", "fmu_dir"),
+        string("paths", "fmu_dir_env"),
+        string("paths", "fmu_idle_dir"),
+        string("paths", "fmu_idle_dir_env"),
+    );
+    let out = Path::new(&std::env::var("OUT_DIR").unwrap_or_default()).join("facts.rs");
+    std::fs::write(&out, code).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
+}
+
+fn fail(message: &str) -> ! {
+    eprintln!("error: {message}");
+    std::process::exit(1)
+}

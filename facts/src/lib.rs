@@ -1,0 +1,66 @@
+//! The project's shared facts, read from the workspace's `facts.toml` at build time.
+//!
+//! Python reads the same file (`dualarm.facts`), so a fact changed there changes for both.
+
+use std::path::PathBuf;
+
+include!(concat!(env!("OUT_DIR"), "/facts.rs"));
+
+/// The largest difference at which two times near `t` are the same instant, s.
+pub fn same_instant_tolerance(t: f64) -> f64 {
+    SAME_INSTANT * t.abs().max(1.0)
+}
+
+/// Whether `a` is at or after `b`, within [`same_instant_tolerance`] of `b`.
+pub fn reached(a: f64, b: f64) -> bool {
+    a >= b - same_instant_tolerance(b)
+}
+
+/// The folder of the packaged FMUs: `$DUALARM_FMU_DIR`, else `fmu/` in cargo's target directory
+/// (`$CARGO_TARGET_DIR`, else this workspace's `target/`).
+pub fn fmu_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os(FMU_DIR_ENV) {
+        return PathBuf::from(dir);
+    }
+    target_dir().join(FMU_DIR)
+}
+
+/// The folder of the idle FMUs of the benchmarks: `$DUALARM_IDLE_FMU_DIR`, else `fmu-idle/` in
+/// cargo's target directory.
+pub fn fmu_idle_dir() -> PathBuf {
+    std::env::var_os(FMU_IDLE_DIR_ENV)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| target_dir().join(FMU_IDLE_DIR))
+}
+
+/// Cargo's target directory: `$CARGO_TARGET_DIR`, else this workspace's `target/`.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target"))
+}
+
+/// The workspace's root folder.
+pub fn workspace_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tolerance_is_relative_above_one_second() {
+        assert_eq!(same_instant_tolerance(0.5), SAME_INSTANT);
+        assert_eq!(same_instant_tolerance(-4.0), 4.0 * SAME_INSTANT);
+        assert!(reached(2.0 - 0.5 * SAME_INSTANT, 1.0 + 1.0));
+        assert!(!reached(2.0 - 3.0 * SAME_INSTANT, 2.0));
+    }
+
+    #[test]
+    fn the_fmus_are_in_the_target_directory_unless_told_otherwise() {
+        if std::env::var_os(FMU_DIR_ENV).is_none() {
+            assert_eq!(fmu_dir(), target_dir().join(FMU_DIR));
+        }
+    }
+}

@@ -1,0 +1,39 @@
+"""The project's shared facts, read from the repository's facts.toml (Rust reads the same file)."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+REPO = Path(__file__).resolve().parents[2]
+
+with open(REPO / "facts.toml", "rb") as _f:
+    _FACTS = tomllib.load(_f)
+
+SAME_INSTANT: float = _FACTS["time"]["same_instant"]
+_PATHS = _FACTS["paths"]
+
+
+def same_instant(a: float, b: float) -> bool:
+    """Whether two times are the same instant (facts.toml, [time] same_instant)."""
+    return abs(a - b) <= SAME_INSTANT * max(1.0, abs(b))
+
+
+def target_dir() -> Path:
+    """Cargo's target directory: $CARGO_TARGET_DIR, else the repository's target/."""
+    return Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+
+
+def fmu_dir() -> Path:
+    """The folder of the packaged FMUs: $DUALARM_FMU_DIR, else fmu/ in cargo's target directory."""
+    return Path(os.environ.get(_PATHS["fmu_dir_env"], target_dir() / _PATHS["fmu_dir"]))
+
+
+def fmu_idle_dir() -> Path:
+    """The folder of the benchmarks' idle FMUs: $DUALARM_IDLE_FMU_DIR, else fmu-idle/ beside fmu/."""
+    return Path(os.environ.get(_PATHS["fmu_idle_dir_env"], target_dir() / _PATHS["fmu_idle_dir"]))

@@ -27,7 +27,11 @@ fn main() {
             .unwrap_or_else(|| fail(&format!("facts.toml: [{section}] {key} must be a string")))
     };
     let code = format!(
-        "/// `[time] same_instant` of facts.toml.\n\
+        "/// `[project] author` of facts.toml.\n\
+         pub const AUTHOR: &str = {:?};\n\
+         /// `[project] copyright` of facts.toml.\n\
+         pub const COPYRIGHT: &str = {:?};\n\
+         /// `[time] same_instant` of facts.toml.\n\
          pub const SAME_INSTANT: f64 = {same_instant:e};\n\
          /// `[paths] fmu_dir` of facts.toml.\n\
          pub const FMU_DIR: &str = {:?};\n\
@@ -37,6 +41,8 @@ fn main() {
          pub const FMU_IDLE_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir_env` of facts.toml.\n\
          pub const FMU_IDLE_DIR_ENV: &str = {:?};\n",
+        string("project", "author"),
+        string("project", "copyright"),
         string("paths", "fmu_dir"),
         string("paths", "fmu_dir_env"),
         string("paths", "fmu_idle_dir"),

@@ -22,6 +22,10 @@ pub struct ModelInfo {
     pub description: &'static str,
     /// `author`.
     pub author: &'static str,
+    /// `copyright`.
+    pub copyright: &'static str,
+    /// `license`: an SPDX expression; the texts are in the FMU's `documentation/licenses/`.
+    pub license: &'static str,
     /// `version` of the model.
     pub version: &'static str,
     /// `DefaultExperiment`: start time, s.

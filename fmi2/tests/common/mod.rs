@@ -282,6 +282,8 @@ macro_rules! toy_model {
                 model_identifier: $id,
                 description: "Damped point mass (test model of the fmi2 layer)",
                 author: "fmi2 tests",
+                copyright: "none",
+                license: "MIT OR Apache-2.0",
                 version: "1",
                 start_time: 0.0,
                 stop_time: 10.0,

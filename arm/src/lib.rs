@@ -23,44 +23,13 @@
 use nalgebra::{Matrix2, Vector2};
 use serde::{Deserialize, Serialize};
 
-/// Physical data of one arm: link masses, inertias about the centres of mass, lengths and the
-/// distance from each joint to its link's centre of mass, plus the base position.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Links {
-    /// Base (shoulder joint) position in the plane, m.
-    pub base: [f64; 2],
-    /// Link masses m_a, m_b, kg.
-    pub mass: [f64; 2],
-    /// Link moments of inertia about their centres of mass, kg m^2.
-    pub inertia: [f64; 2],
-    /// Link lengths L_a, L_b, m.
-    pub length: [f64; 2],
-    /// Joint-to-centre-of-mass distances k_a, k_b, m.
-    pub com: [f64; 2],
-}
+mod links;
+mod pose;
+#[cfg(feature = "fmi2")]
+pub mod variables;
 
-impl Links {
-    /// Arm `arm` (0 or 1) of the dual-arm robot, from per-joint arrays over joints 1..4: joints
-    /// 1, 2 are arm 1 with its base at (+d2/2, 0), joints 3, 4 arm 2 with its base at (-d2/2, 0).
-    pub fn of_dual_arm(
-        arm: usize,
-        mass: &[f64; 4],
-        inertia: &[f64; 4],
-        length: &[f64; 4],
-        com: &[f64; 4],
-        d2: f64,
-    ) -> Links {
-        let (a, b) = (2 * arm, 2 * arm + 1);
-        let base_x = if arm == 0 { 0.5 * d2 } else { -0.5 * d2 };
-        Links {
-            base: [base_x, 0.0],
-            mass: [mass[a], mass[b]],
-            inertia: [inertia[a], inertia[b]],
-            length: [length[a], length[b]],
-            com: [com[a], com[b]],
-        }
-    }
-}
+pub use links::{DualArmLinks, Links};
+pub use pose::{sin_cos_small, Pose, SMALL_ANGLE};
 
 /// Which of the two inverse-kinematics solutions to take: the sign of the elbow angle q2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -111,72 +80,6 @@ pub struct Arm {
     a2: f64,
     /// A3 (or A6): m_b L_a k_b.
     a3: f64,
-}
-
-/// The trigonometry of one joint configuration, computed once and shared by every quantity of
-/// that configuration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    s1: f64,
-    c1: f64,
-    s2: f64,
-    c2: f64,
-    s12: f64,
-    c12: f64,
-}
-
-impl Pose {
-    /// The sines and cosines of q1, q2 and q1 + q2 (those of q1 + q2 by the angle-addition
-    /// formulas, to rounding the same as computing them anew).
-    pub fn new(q: &Vector2<f64>) -> Self {
-        let (s1, c1) = libm::sincos(q[0]);
-        let (s2, c2) = libm::sincos(q[1]);
-        Self::from_trig(s1, c1, s2, c2)
-    }
-
-    fn from_trig(s1: f64, c1: f64, s2: f64, c2: f64) -> Self {
-        Pose {
-            s1,
-            c1,
-            s2,
-            c2,
-            s12: s1 * c2 + c1 * s2,
-            c12: c1 * c2 - s1 * s2,
-        }
-    }
-
-    /// The pose at q + dq, from this pose at q, by the angle-addition formulas. For the small
-    /// moves of one integration stage this needs no trigonometric function at all (see
-    /// [`sin_cos_small`]), and it agrees with `Pose::new(&(q + dq))` to a few units in the last
-    /// place.
-    pub fn moved(&self, dq: &Vector2<f64>) -> Self {
-        let (sd1, cd1) = sin_cos_small(dq[0]);
-        let (sd2, cd2) = sin_cos_small(dq[1]);
-        Self::from_trig(
-            self.s1 * cd1 + self.c1 * sd1,
-            self.c1 * cd1 - self.s1 * sd1,
-            self.s2 * cd2 + self.c2 * sd2,
-            self.c2 * cd2 - self.s2 * sd2,
-        )
-    }
-}
-
-/// Largest |d| for which [`sin_cos_small`] uses its series: there the first omitted terms,
-/// d^7/7! and d^6/6!, are below 1e-17 relative to sin d and cos d, under rounding. An RK4 stage
-/// of 1e-4 s moves a joint by this much only at 39 rad/s.
-pub const SMALL_ANGLE: f64 = 1.0 / 256.0;
-
-/// sin d and cos d: by their Taylor series to d^5 and d^4 when |d| <= [`SMALL_ANGLE`] (exact to
-/// rounding there and several times cheaper than a library call), else by `libm::sincos`.
-#[inline]
-pub fn sin_cos_small(d: f64) -> (f64, f64) {
-    if d.abs() > SMALL_ANGLE {
-        return libm::sincos(d);
-    }
-    let d2 = d * d;
-    let sin = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0));
-    let cos = 1.0 + d2 * (-0.5 + d2 * (1.0 / 24.0));
-    (sin, cos)
 }
 
 impl Arm {
@@ -315,7 +218,7 @@ impl Arm {
             Elbow::Negative => -libm::acos(c2),
         };
         let q = Vector2::new(unwrap_near(q1, near[0]), unwrap_near(q2, near[1]));
-        Ok((q, Pose::from_trig(s1, c1, s2, c2)))
+        Ok((q, Pose::from_trig(s1, c1, s2, c2, [q[0], q[1]])))
     }
 }
 

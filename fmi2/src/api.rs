@@ -23,9 +23,9 @@ use crate::ffi::{
 };
 use crate::instance::{owned_name, Core, Failure, Fmu, Instance, Outcome};
 use crate::logging::{Category, Log};
-use crate::model::Model;
 use crate::snapshot;
 use crate::state::{Function, State};
+use crate::Model;
 
 /// The text of a panic payload.
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {

@@ -1,11 +1,11 @@
 //! The modelDescription.xml of a model, generated from its variable table.
 
 use model_description as md;
-use model_description::{Causality, Initial};
+use model_description::{Causality, Initial, Variability};
 
 use crate::logging::CATEGORIES;
-use crate::model::{InitialDependencies, Kind, Model};
 use crate::units::Unit;
+use crate::{EnumType, InitialDependencies, Kind, Model, Variable};
 
 /// The tool named in `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("dual-arm-fmu fmi2 layer ", env!("CARGO_PKG_VERSION"));
@@ -84,10 +84,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
     let mut enums = Vec::new();
     for v in vars {
         if let Kind::Enumeration { declared, .. } = v.kind {
-            if !enums
-                .iter()
-                .any(|e: &&crate::model::EnumType| e.name == declared.name)
-            {
+            if !enums.iter().any(|e: &&EnumType| e.name == declared.name) {
                 enums.push(declared);
             }
         }
@@ -191,7 +188,7 @@ fn unit_definition(u: &Unit) -> md::Unit {
     }
 }
 
-fn scalar_variable<M>(position: usize, v: &crate::model::Variable<M>) -> md::ScalarVariable {
+fn scalar_variable<M>(position: usize, v: &Variable<M>) -> md::ScalarVariable {
     let initial = match v.causality {
         Causality::Parameter => Some(Initial::Exact),
         Causality::Output => Some(Initial::Calculated),
@@ -267,14 +264,26 @@ pub fn documentation_html<M: Model>() -> String {
                 start.map(|s| format!("{} ({})", declared.item(s).unwrap_or("?"), s)),
             ),
         };
+        let range = match (&v.kind, v.rule) {
+            (_, Some(rule)) => rule.range().to_owned(),
+            (Kind::Enumeration { declared, .. }, None) => declared
+                .items
+                .iter()
+                .map(|(name, value, _)| format!("{value} = {name}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            _ => String::new(),
+        };
         rows.push_str(&format!(
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),
             i,
             causality_name(v.causality),
+            variability_name(v.variability),
             v.type_name(),
             escape(unit),
             escape(start.as_deref().unwrap_or("calculated")),
+            escape(&range),
             escape(&v.description)
         ));
     }
@@ -285,7 +294,10 @@ table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;te
 code,pre{{background:#f4f4f4}}</style>\n</head>\n<body>\n<h1>{name}</h1>\n<p>{description}</p>\n\
 <p>FMI 2.0 Co-Simulation, model identifier <code>{id}</code>, GUID <code>{guid}</code>, version {version}.</p>\n\
 {documentation}\n<h2>Variables</h2>\n<p>The value reference is the variable's position in this table.</p>\n\
-<table>\n<tr><th>Name</th><th>Value reference</th><th>Causality</th><th>Type</th><th>Unit</th><th>Start</th><th>Description</th></tr>\n\
+<p>Tunable parameters may also be set between steps; every parameter is checked against its range at \
+fmi2ExitInitializationMode, and a tunable one again when it is set.</p>\n\
+<table>\n<tr><th>Name</th><th>Value reference</th><th>Causality</th><th>Variability</th><th>Type</th><th>Unit</th>\
+<th>Start</th><th>Range</th><th>Description</th></tr>\n\
 {rows}</table>\n</body>\n</html>\n",
         name = escape(info.model_name),
         description = escape(info.description),
@@ -304,6 +316,16 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Output => "output",
         Causality::Local => "local",
         Causality::Independent => "independent",
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
     }
 }
 

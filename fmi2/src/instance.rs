@@ -10,9 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::ffi::{Boolean, Status};
 use crate::logging::Log;
-use crate::model::{Kind, Model, StepFailure, Variable};
 use crate::per_load::PerLoad;
 use crate::state::{Function, State};
+use crate::{Kind, Model, StepFailure, Variable};
 
 /// Per-FMU constants computed once per load of the library: the GUID (a hash of the generated
 /// modelDescription); and a count of what uses it and the variable table, so that the library's
@@ -752,8 +752,8 @@ impl<M: Model> Instance<M> {
 }
 
 /// The table's range rules, then the model's own checks.
-pub(crate) fn validate<M: Model>(model: &M) -> Result<(), Vec<crate::model::ParameterError>> {
-    let mut checks = crate::model::Checks::default();
+pub(crate) fn validate<M: Model>(model: &M) -> Result<(), Vec<crate::ParameterError>> {
+    let mut checks = crate::Checks::default();
     checks.rules(M::variables(), model);
     let mut errors = checks.finish().err().unwrap_or_default();
     if let Err(more) = model.validate() {
@@ -774,7 +774,7 @@ fn article(word: &str) -> &'static str {
     }
 }
 
-fn join(errors: &[crate::model::ParameterError]) -> String {
+fn join(errors: &[crate::ParameterError]) -> String {
     errors
         .iter()
         .map(ToString::to_string)

@@ -12,25 +12,30 @@
 //! GUID) is immutable while any instance lives, and freed when the library is unloaded.
 
 pub mod api;
+pub mod checks;
 pub mod description;
 pub mod ffi;
 pub mod instance;
 pub mod logging;
+pub mod memo;
 pub mod model;
 pub mod per_load;
 pub mod snapshot;
 pub mod state;
+pub mod table;
 pub mod units;
 pub mod uri;
+pub mod variable;
 
+pub use checks::{Checks, ParameterError};
 pub use ffi::Status;
 pub use instance::{Core, Fmu, Instance};
 pub use logging::Log;
-pub use model::{
-    Checks, EnumType, Kind, Model, ModelInfo, ParameterError, Rule, StepFailure, Table, Variable,
-    VariableTable,
-};
+pub use memo::Memo;
+pub use model::{Model, ModelInfo, StepFailure};
 pub use per_load::PerLoad;
+pub use table::{Field, Row, Table, VariableTable};
+pub use variable::{EnumType, Getter, InitialDependencies, Kind, Rule, Setter, Variable};
 
 /// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Invoke it once, in the
 /// `cdylib` crate of the FMU, and nowhere else: two sets of exports cannot share a binary.

@@ -3,6 +3,7 @@
 //! written out, a fine reference run, the noise generator itself).
 
 use super::*;
+use crate::dynamics::Segment;
 use fmi2::instance::Outcome;
 use fmi2::state::State;
 use fmi2::{Fmu, Instance, Kind, Log, Status};
@@ -126,7 +127,7 @@ fn grasp_pose() -> [f64; 4] {
 
 /// Forward kinematics written out from the parameters (Eqs. 7-8 without the load offset).
 fn tip_of(p: &Parameters, arm: usize, q: [f64; 2]) -> [f64; 2] {
-    let (la, lb) = (p.length[2 * arm], p.length[2 * arm + 1]);
+    let (la, lb) = (p.links.length[2 * arm], p.links.length[2 * arm + 1]);
     let base = if arm == 0 { 0.5 * p.d2 } else { -0.5 * p.d2 };
     [
         base + la * q[0].cos() + lb * (q[0] + q[1]).cos(),
@@ -136,7 +137,7 @@ fn tip_of(p: &Parameters, arm: usize, q: [f64; 2]) -> [f64; 2] {
 
 /// The contact terms of the right-hand sides of the paper's Eqs. (3)-(6), written out.
 fn paper_contact_torques(p: &Parameters, th: &[f64], f: &ContactForces) -> [f64; 4] {
-    let [l1, l2, l3, l4] = p.length;
+    let [l1, l2, l3, l4] = p.links.length;
     let (s1, c1, s12, c12) = (
         th[0].sin(),
         th[0].cos(),
@@ -177,9 +178,13 @@ fn mass_matrix_is_symmetric_positive_definite_and_is_the_kinetic_energy_of_the_l
         let mut worst: f64 = 0.0;
         for a in 0..2 {
             let arm = &plant.arms()[a];
-            let (ma, mb) = (plant.p.mass[2 * a], plant.p.mass[2 * a + 1]);
-            let (ia, ib) = (plant.p.inertia[2 * a], plant.p.inertia[2 * a + 1]);
-            let (la, ka, kb) = (plant.p.length[2 * a], plant.p.com[2 * a], plant.p.com[2 * a + 1]);
+            let (ma, mb) = (plant.p.links.mass[2 * a], plant.p.links.mass[2 * a + 1]);
+            let (ia, ib) = (plant.p.links.inertia[2 * a], plant.p.links.inertia[2 * a + 1]);
+            let (la, ka, kb) = (
+                plant.p.links.length[2 * a],
+                plant.p.links.com[2 * a],
+                plant.p.links.com[2 * a + 1],
+            );
             for i in 0..=40 {
                 for j in 0..=40 {
                     let q = Vector2::new(-PI + PI * i as f64 / 20.0, -PI + PI * j as f64 / 20.0);

@@ -19,7 +19,7 @@ use fmi2::logging::Category;
 use fmi2::state::{Function, State};
 use fmi2::units::{Unit, KG, M, M_PER_S2, N};
 use fmi2::{Checks, EnumType, Fmu, Instance, Log, Model, ModelInfo, ParameterError, Status, StepFailure};
-use fmi2::{Table, Variable, VariableTable};
+use fmi2::{Field, Table, Variable, VariableTable};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 use serde::{Deserialize, Serialize};
@@ -198,76 +198,68 @@ fn toy_variables<T: Toy>(m_start: f64) -> Vec<Variable<T>> {
     let mut t = Table::<T>::new();
     t.real_inputs(
         "F",
-        |_| "Applied force".into(),
+        "Applied force",
         Some(&N),
         [0.0],
-        |s, _| s.toy().f,
-        |s, _, v| s.toy_mut().f = v,
-    )
-    .boolean_input(
+        Field::new(|s, _| s.toy().f, |s, _, v| s.toy_mut().f = v),
+    );
+    t.boolean_input(
         "fail",
         "When true, the next step fails with fmi2Error",
         false,
-        |s, _| s.toy().fail,
-        |s, _, v| s.toy_mut().fail = v,
-    )
-    .real_parameter(
+        Field::new(|s, _| s.toy().fail, |s, _, v| s.toy_mut().fail = v),
+    );
+    t.real_parameter(
         "m",
         "Mass",
         Some(&KG),
         m_start,
-        |s, _| s.toy().m,
-        |s, _, v| s.toy_mut().m = v,
+        Field::new(|s, _| s.toy().m, |s, _, v| s.toy_mut().m = v),
     )
-    .positive(1)
-    .real_parameter(
+    .positive();
+    t.real_parameter(
         "c",
         "Viscous damping",
         Some(&N_S_PER_M),
         0.5,
-        |s, _| s.toy().c,
-        |s, _, v| s.toy_mut().c = v,
+        Field::new(|s, _| s.toy().c, |s, _, v| s.toy_mut().c = v),
     )
-    .non_negative(1)
-    .real_parameter(
+    .non_negative();
+    t.real_parameter(
         "gain",
         "Factor on the applied force",
         None,
         1.0,
-        |s, _| s.toy().gain,
-        |s, _, v| s.toy_mut().gain = v,
+        Field::new(|s, _| s.toy().gain, |s, _, v| s.toy_mut().gain = v),
     )
-    .tunable(1)
-    .integer_parameter(
+    .tunable();
+    t.integer_parameter(
         "substeps",
         "Integration substeps per communication step",
         4,
-        |s, _| s.toy().substeps,
-        |s, _, v| s.toy_mut().substeps = v,
+        Field::new(|s, _| s.toy().substeps, |s, _, v| s.toy_mut().substeps = v),
     )
-    .tunable(1)
-    .enumeration_parameter(
+    .tunable();
+    t.enumeration_parameter(
         "method",
         "Integration method",
         &METHOD,
         2,
-        |s, _| s.toy().method,
-        |s, _, v| s.toy_mut().method = v,
-    )
-    .real_parameter(
+        Field::new(|s, _| s.toy().method, |s, _, v| s.toy_mut().method = v),
+    );
+    t.real_parameter(
         "x0",
         "Initial position",
         Some(&M),
         0.1,
-        |s, _| s.toy().x0,
-        |s, _, v| s.toy_mut().x0 = v,
-    )
-    .real_output("x", "Position", Some(&M), |s, _| s.toy().x)
-    .real_output("v", "Velocity", Some(&M_PER_S), |s, _| s.toy().v)
-    .real_output("a", "Acceleration", Some(&M_PER_S2), |s, _| s.toy().a)
-    .depending_on_inputs(1)
-    .real_output("energy", "Kinetic energy", Some(&J), |s, _| s.toy().energy)
-    .boolean_output("moving", "|v| > 1 mm/s", |s, _| s.toy().moving);
+        Field::new(|s, _| s.toy().x0, |s, _, v| s.toy_mut().x0 = v),
+    );
+    t.real_output("x", "Position", Some(&M), |s, _| s.toy().x);
+    t.real_output("v", "Velocity", Some(&M_PER_S), |s, _| s.toy().v);
+    t.real_output("a", "Acceleration", Some(&M_PER_S2), |s, _| s.toy().a)
+        .depends_on_inputs();
+    t.real_output("energy", "Kinetic energy", Some(&J), |s, _| s.toy().energy);
+    t.boolean_output("moving", "|v| > 1 mm/s", |s, _| s.toy().moving);
     t.build()
 }
 

@@ -1,0 +1,345 @@
+//! Declaring a model's variable table: one statement per variable or array, carrying all its options.
+//!
+//! ```ignore
+//! t.real_parameters("m", "Mass of link {j}", Some(&KG), [1.0; 4], field!(|m, i| m.p.mass[i]))
+//!     .non_negative();
+//! t.real_output("load.x", "Load centre, x", Some(&M), |m, _| m.out.load[0])
+//!     .depends_on(&["grasp"]);
+//! ```
+//!
+//! A variable's value reference is its position in the table, so rows are appended, never
+//! inserted. An array row `x` declares `x[1]`..`x[n]`, each with `{j}` in its description
+//! replaced by its element number.
+
+use model_description::{Causality, Variability};
+
+use crate::per_load::PerLoad;
+use crate::units::Unit;
+use crate::variable::{EnumType, Getter, InitialDependencies, Kind, Rule, Setter, Variable};
+
+/// Read and write access to one model field (element `index` of an array field).
+pub struct Field<M, T> {
+    /// Reads the value.
+    pub get: Getter<M, T>,
+    /// Writes the value.
+    pub set: Setter<M, T>,
+}
+
+impl<M, T> Field<M, T> {
+    /// Access through a getter and a setter (where the two reach the field by different paths).
+    pub const fn new(get: Getter<M, T>, set: Setter<M, T>) -> Self {
+        Field { get, set }
+    }
+}
+
+/// A [`Field`] from one place expression, named once: `field!(|m| m.p.mu)` for a scalar,
+/// `field!(|m, i| m.p.mass[i])` for element `i` of an array.
+#[macro_export]
+macro_rules! field {
+    (|$m:ident| $place:expr) => {
+        $crate::Field::new(|$m, _| $place, |$m, _, value| $place = value)
+    };
+    (|$m:ident, $i:ident| $place:expr) => {
+        $crate::Field::new(|$m, $i| $place, |$m, $i, value| $place = value)
+    };
+}
+
+/// Builds a variable table in value-reference order.
+pub struct Table<M> {
+    vars: Vec<Variable<M>>,
+}
+
+impl<M> Default for Table<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The variables of the row just declared, to give them options: the options apply to this
+/// row's variables and no others.
+pub struct Row<'a, M> {
+    vars: &'a mut [Variable<M>],
+}
+
+impl<M> Row<'_, M> {
+    /// Tunable parameters: settable between steps too (FMI 2.0 has tunable parameters only).
+    pub fn tunable(self) -> Self {
+        for v in self.vars.iter_mut() {
+            debug_assert_eq!(v.causality, Causality::Parameter, "{} is not a parameter", v.name);
+            v.variability = Variability::Tunable;
+        }
+        self
+    }
+
+    /// Real parameters that must be > 0.
+    pub fn positive(self) -> Self {
+        self.rule(Rule::Positive)
+    }
+
+    /// Real parameters that must be >= 0.
+    pub fn non_negative(self) -> Self {
+        self.rule(Rule::NonNegative)
+    }
+
+    fn rule(self, rule: Rule) -> Self {
+        for v in self.vars.iter_mut() {
+            debug_assert!(
+                matches!(v.kind, Kind::Real { .. }) && v.causality == Causality::Parameter,
+                "{}: range rules are for Real parameters",
+                v.name
+            );
+            v.rule = Some(rule);
+        }
+        self
+    }
+
+    /// Outputs that depend on every input during initialization.
+    pub fn depends_on_inputs(self) -> Self {
+        self.initial_dependencies(InitialDependencies::ParametersAndInputs)
+    }
+
+    /// Outputs that depend on the named inputs during initialization.
+    pub fn depends_on(self, inputs: &'static [&'static str]) -> Self {
+        self.initial_dependencies(InitialDependencies::ParametersAnd(inputs))
+    }
+
+    fn initial_dependencies(self, deps: InitialDependencies) -> Self {
+        for v in self.vars.iter_mut() {
+            debug_assert_eq!(v.causality, Causality::Output, "{} is not an output", v.name);
+            v.initial_dependencies = deps;
+        }
+        self
+    }
+}
+
+impl<M> Table<M> {
+    /// An empty table.
+    pub fn new() -> Self {
+        Table { vars: Vec::new() }
+    }
+
+    /// The finished table.
+    pub fn build(self) -> Vec<Variable<M>> {
+        self.vars
+    }
+
+    /// Appends `name[1]`..`name[n]` for `elements = Some(n)`, or the scalar `name` for `None`.
+    fn push(
+        &mut self,
+        name: &str,
+        description: &str,
+        elements: Option<usize>,
+        causality: Causality,
+        kind: impl Fn(usize) -> Kind<M>,
+    ) -> Row<'_, M> {
+        let from = self.vars.len();
+        let indices = 0..elements.unwrap_or(1);
+        for i in indices {
+            let kind = kind(i);
+            let variability = match causality {
+                Causality::Parameter => Variability::Fixed,
+                _ if matches!(kind, Kind::Real { .. }) => Variability::Continuous,
+                _ => Variability::Discrete,
+            };
+            let (name, description) = match elements {
+                Some(_) => (
+                    format!("{name}[{}]", i + 1),
+                    description.replace("{j}", &(i + 1).to_string()),
+                ),
+                None => (name.to_owned(), description.to_owned()),
+            };
+            self.vars.push(Variable {
+                name,
+                description,
+                index: i,
+                causality,
+                variability,
+                kind,
+                initial_dependencies: InitialDependencies::Parameters,
+                rule: None,
+            });
+        }
+        Row {
+            vars: &mut self.vars[from..],
+        }
+    }
+
+    /// A fixed Real parameter.
+    pub fn real_parameter(
+        &mut self,
+        name: &str,
+        description: &str,
+        unit: Option<&'static Unit>,
+        start: f64,
+        field: Field<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Parameter, |_| {
+            real(unit, Some(start), &field)
+        })
+    }
+
+    /// Fixed Real parameters `name[1]`..`name[N]`.
+    pub fn real_parameters<const N: usize>(
+        &mut self,
+        name: &str,
+        description: &str,
+        unit: Option<&'static Unit>,
+        start: [f64; N],
+        field: Field<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, Some(N), Causality::Parameter, |i| {
+            real(unit, Some(start[i]), &field)
+        })
+    }
+
+    /// Continuous Real inputs `name[1]`..`name[N]`.
+    pub fn real_inputs<const N: usize>(
+        &mut self,
+        name: &str,
+        description: &str,
+        unit: Option<&'static Unit>,
+        start: [f64; N],
+        field: Field<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, Some(N), Causality::Input, |i| {
+            real(unit, Some(start[i]), &field)
+        })
+    }
+
+    /// A continuous Real output.
+    pub fn real_output(
+        &mut self,
+        name: &str,
+        description: &str,
+        unit: Option<&'static Unit>,
+        get: Getter<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Output, |_| output(unit, get))
+    }
+
+    /// Continuous Real outputs `name[1]`..`name[n]`.
+    pub fn real_outputs(
+        &mut self,
+        name: &str,
+        n: usize,
+        description: &str,
+        unit: Option<&'static Unit>,
+        get: Getter<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, Some(n), Causality::Output, |_| {
+            output(unit, get)
+        })
+    }
+
+    /// A fixed Integer parameter.
+    pub fn integer_parameter(
+        &mut self,
+        name: &str,
+        description: &str,
+        start: i32,
+        field: Field<M, i32>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Parameter, |_| Kind::Integer {
+            start: Some(start),
+            get: field.get,
+            set: Some(field.set),
+        })
+    }
+
+    /// A fixed Enumeration parameter of type `declared`.
+    pub fn enumeration_parameter(
+        &mut self,
+        name: &str,
+        description: &str,
+        declared: &'static EnumType,
+        start: i32,
+        field: Field<M, i32>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Parameter, |_| {
+            Kind::Enumeration {
+                declared,
+                start: Some(start),
+                get: field.get,
+                set: Some(field.set),
+            }
+        })
+    }
+
+    /// A discrete Boolean input.
+    pub fn boolean_input(
+        &mut self,
+        name: &str,
+        description: &str,
+        start: bool,
+        field: Field<M, bool>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Input, |_| Kind::Boolean {
+            start: Some(start),
+            get: field.get,
+            set: Some(field.set),
+        })
+    }
+
+    /// A discrete Boolean output.
+    pub fn boolean_output(&mut self, name: &str, description: &str, get: Getter<M, bool>) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Output, |_| Kind::Boolean {
+            start: None,
+            get,
+            set: None,
+        })
+    }
+}
+
+fn real<M>(unit: Option<&'static Unit>, start: Option<f64>, field: &Field<M, f64>) -> Kind<M> {
+    Kind::Real {
+        unit,
+        start,
+        get: field.get,
+        set: Some(field.set),
+    }
+}
+
+fn output<M>(unit: Option<&'static Unit>, get: Getter<M, f64>) -> Kind<M> {
+    Kind::Real {
+        unit,
+        start: None,
+        get,
+        set: None,
+    }
+}
+
+/// A model's variable table: built by its function on first use, freed when the FMU's library is
+/// unloaded ([`crate::Fmu::unload`]).
+pub struct VariableTable<M> {
+    build: fn() -> Vec<Variable<M>>,
+    table: PerLoad<Vec<Variable<M>>>,
+}
+
+impl<M> VariableTable<M> {
+    /// For a `static`: the table that `build` returns.
+    pub const fn new(build: fn() -> Vec<Variable<M>>) -> Self {
+        VariableTable {
+            build,
+            table: PerLoad::new(),
+        }
+    }
+
+    /// The variables, built on first use.
+    pub fn get(&self) -> &[Variable<M>] {
+        self.table.get_or_init(self.build)
+    }
+
+    /// Whether the table has been built (and not released since).
+    pub fn is_built(&self) -> bool {
+        self.table.is_built()
+    }
+
+    /// Frees the table.
+    ///
+    /// # Safety
+    /// As [`PerLoad::release`]: nothing may use the table during or after the call.
+    pub unsafe fn release(&self) {
+        // SAFETY: the caller's contract.
+        unsafe { self.table.release() }
+    }
+}

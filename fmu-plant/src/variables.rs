@@ -1,0 +1,231 @@
+//! The plant's variable table: every input, output and parameter, with its unit, start and range.
+
+use fmi2::units::{KG, M, M_PER_S2, N, N_M, N_M_S, RAD, RAD_PER_S, S};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use fmi2::{field, Table, Variable, VariableTable};
+use planar_arm::variables::link_parameters;
+
+use crate::Plant;
+
+pub(crate) static VARIABLES: VariableTable<Plant> = VariableTable::new(variables);
+
+fn variables() -> Vec<Variable<Plant>> {
+    let mut t = Table::<Plant>::new();
+    t.real_inputs(
+        "u",
+        "Motor torque of joint {j}",
+        Some(&N_M),
+        [0.0; 4],
+        field!(|m, i| m.input.u[i]),
+    );
+    t.boolean_input(
+        "grasp",
+        "True while the tips hold the load (wire from the controller's grasp output)",
+        false,
+        field!(|m| m.input.grasp),
+    );
+    t.real_inputs(
+        "w_ext",
+        "External disturbance torque of joint {j}, added to the generated noise",
+        Some(&N_M),
+        [0.0; 4],
+        field!(|m, i| m.input.w_ext[i]),
+    );
+
+    t.real_outputs("theta", 4, "Angle of joint {j}", Some(&RAD), |m, i| m.x[i]);
+    t.real_outputs(
+        "omega",
+        4,
+        "Angular velocity of joint {j}",
+        Some(&RAD_PER_S),
+        |m, i| m.x[4 + i],
+    );
+    t.real_output("tip1.x", "Tip of arm 1, x", Some(&M), |m, _| m.out.tips[0]);
+    t.real_output("tip1.y", "Tip of arm 1, y", Some(&M), |m, _| m.out.tips[1]);
+    t.real_output("tip2.x", "Tip of arm 2, x", Some(&M), |m, _| m.out.tips[2]);
+    t.real_output("tip2.y", "Tip of arm 2, y", Some(&M), |m, _| m.out.tips[3]);
+    // Closing the grasp in initialization mode puts the load at the tips and loads them; the
+    // filtered acceleration starts at 0 and the mass follows the time either way.
+    t.real_output(
+        "load.x",
+        "Load centre, x (mean of Eq. (7)'s two estimates while grasped)",
+        Some(&M),
+        |m, _| m.out.load[0],
+    )
+    .depends_on(&["grasp"]);
+    t.real_output(
+        "load.y",
+        "Load centre, y (mean of Eq. (8)'s two estimates while grasped)",
+        Some(&M),
+        |m, _| m.out.load[1],
+    )
+    .depends_on(&["grasp"]);
+    t.real_output(
+        "load.ax",
+        "Filtered load acceleration along x used by the contact forces",
+        Some(&M_PER_S2),
+        |m, _| m.x[8],
+    );
+    t.real_output(
+        "load.ay",
+        "Filtered load acceleration along y used by the contact forces",
+        Some(&M_PER_S2),
+        |m, _| m.x[9],
+    );
+    t.real_output("load.m", "Load mass m(t)", Some(&KG), |m, _| m.out.load_m);
+    t.real_output(
+        "F1",
+        "Squeeze force between tip 1 and the load, Eqs. (13), (15)",
+        Some(&N),
+        |m, _| m.out.f1,
+    )
+    .depends_on(&["grasp"]);
+    t.real_output(
+        "F2",
+        "Squeeze force between tip 2 and the load, Eqs. (14), (16)",
+        Some(&N),
+        |m, _| m.out.f2,
+    )
+    .depends_on(&["grasp"]);
+    t.real_output(
+        "Fs_y",
+        "In-plane friction force of each tip on the load, Eq. (10)",
+        Some(&N),
+        |m, _| m.out.fs_y,
+    )
+    .depends_on(&["grasp"]);
+    t.real_outputs(
+        "w",
+        4,
+        "Total disturbance torque in effect on joint {j} (generated noise plus w_ext)",
+        Some(&N_M),
+        |m, i| m.out.w[i],
+    )
+    .depends_on(&["w_ext[1]", "w_ext[2]", "w_ext[3]", "w_ext[4]"]);
+
+    link_parameters(&mut t, "");
+    t.real_parameters(
+        "b",
+        "Viscous friction coefficient of joint {j}",
+        Some(&N_M_S),
+        [100.0; 4],
+        field!(|m, i| m.p.friction[i]),
+    )
+    .non_negative();
+    t.real_parameter(
+        "mu",
+        "Dry friction coefficient between the tips and the load",
+        None,
+        0.3,
+        field!(|m| m.p.mu),
+    )
+    .positive();
+    t.real_parameter("d1", "Load width", Some(&M), 0.2, field!(|m| m.p.d1))
+        .non_negative();
+    t.real_parameter(
+        "d2",
+        "Distance between the arm bases (arm 1 at +d2/2, arm 2 at -d2/2)",
+        Some(&M),
+        1.0,
+        field!(|m| m.p.d2),
+    );
+    t.real_parameter(
+        "g",
+        "Gravity along -z (enters only through the friction grasp)",
+        Some(&M_PER_S2),
+        9.81,
+        field!(|m| m.p.g),
+    )
+    .non_negative();
+    t.real_parameter(
+        "load.m0",
+        "Load mass before the mass step",
+        Some(&KG),
+        1.0,
+        field!(|m| m.p.load_m0),
+    )
+    .non_negative();
+    t.real_parameter(
+        "load.m1",
+        "Load mass from load.t_mass on",
+        Some(&KG),
+        2.0,
+        field!(|m| m.p.load_m1),
+    )
+    .non_negative();
+    t.real_parameter(
+        "load.t_mass",
+        "Time of the load-mass step",
+        Some(&S),
+        2.1,
+        field!(|m| m.p.load_t_mass),
+    );
+    t.real_parameter(
+        "load.x0",
+        "Load centre at rest before the grasp, x",
+        Some(&M),
+        0.0,
+        field!(|m| m.p.load_rest0[0]),
+    );
+    t.real_parameter(
+        "load.y0",
+        "Load centre at rest before the grasp, y",
+        Some(&M),
+        1.5,
+        field!(|m| m.p.load_rest0[1]),
+    );
+    t.real_parameter(
+        "load.T_f",
+        "Time constant of the first-order filter on the load acceleration",
+        Some(&S),
+        0.005,
+        field!(|m| m.p.load_t_f),
+    )
+    .positive();
+    t.real_parameter(
+        "noise.sigma",
+        "Standard deviation of the Gaussian disturbance torque on each joint",
+        Some(&N_M),
+        10.0,
+        field!(|m| m.p.noise_sigma),
+    )
+    .non_negative();
+    t.real_parameter(
+        "noise.period",
+        "Hold period of each disturbance sample",
+        Some(&S),
+        0.001,
+        field!(|m| m.p.noise_period),
+    )
+    .positive();
+    t.integer_parameter(
+        "noise.seed",
+        "Seed of the disturbance sequence (same seed, same sequence, whatever the step size)",
+        1,
+        field!(|m| m.p.noise_seed),
+    );
+    t.real_parameters(
+        "theta0",
+        "Initial angle of joint {j}",
+        Some(&RAD),
+        [0.0, FRAC_PI_2, PI, -FRAC_PI_2],
+        field!(|m, i| m.p.theta0[i]),
+    );
+    t.real_parameters(
+        "omega0",
+        "Initial angular velocity of joint {j}",
+        Some(&RAD_PER_S),
+        [0.0; 4],
+        field!(|m, i| m.p.omega0[i]),
+    );
+    t.real_parameter(
+        "solver.h_max",
+        "Largest internal RK4 step; steps are shortened to land on communication points and time events",
+        Some(&S),
+        1e-4,
+        field!(|m| m.p.h_max),
+    )
+    .positive();
+    t.build()
+}

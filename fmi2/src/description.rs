@@ -28,12 +28,12 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         .filter(|&i| vars[i].causality == Causality::Output)
         .collect();
     // The knowns an output depends on in initialization mode, in index order.
-    let knowns = |deps: InitialDependencies| -> Vec<u32> {
+    let knowns = |deps: &InitialDependencies| -> Vec<u32> {
         // The variant is resolved into plain values before the loop. Matching on it inside the
         // loop let the optimizer (fat LTO) test the slice of `ParametersAnd` ahead of the tag,
         // whatever the variant: harmless, as the result is the same either way, but a branch
         // on an undefined value to valgrind's memcheck.
-        let (every_input, named): (bool, &[&str]) = match deps {
+        let (every_input, named): (bool, &[String]) = match deps {
             InitialDependencies::Parameters => (false, &[]),
             InitialDependencies::ParametersAndInputs => (true, &[]),
             InitialDependencies::ParametersAnd(names) => (false, names),
@@ -41,7 +41,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         (0..vars.len())
             .filter(|&i| match vars[i].causality {
                 Causality::Parameter => true,
-                Causality::Input => every_input || named.contains(&vars[i].name.as_str()),
+                Causality::Input => every_input || named.contains(&vars[i].name),
                 _ => false,
             })
             .map(index)
@@ -65,7 +65,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
                 .iter()
                 .map(|&i| md::Unknown {
                     index: index(i),
-                    dependencies: Some(knowns(vars[i].initial_dependencies)),
+                    dependencies: Some(knowns(&vars[i].initial_dependencies)),
                 })
                 .collect(),
         }),

@@ -95,18 +95,25 @@ impl<M> Row<'_, M> {
 
     /// Outputs that depend on every input during initialization.
     pub fn depends_on_inputs(self) -> Self {
-        self.initial_dependencies(InitialDependencies::ParametersAndInputs)
+        self.initial_dependencies(|_| InitialDependencies::ParametersAndInputs)
     }
 
     /// Outputs that depend on the named inputs during initialization.
-    pub fn depends_on(self, inputs: &'static [&'static str]) -> Self {
-        self.initial_dependencies(InitialDependencies::ParametersAnd(inputs))
+    pub fn depends_on(self, inputs: &[&str]) -> Self {
+        let names: Vec<String> = inputs.iter().map(|s| s.to_string()).collect();
+        self.initial_dependencies(|_| InitialDependencies::ParametersAnd(names.clone()))
     }
 
-    fn initial_dependencies(self, deps: InitialDependencies) -> Self {
+    /// Array outputs whose element j depends on element j of the input array `input` (and on
+    /// no other input) during initialization.
+    pub fn depends_on_element_of(self, input: &str) -> Self {
+        self.initial_dependencies(|i| InitialDependencies::ParametersAnd(vec![format!("{input}[{}]", i + 1)]))
+    }
+
+    fn initial_dependencies(self, deps: impl Fn(usize) -> InitialDependencies) -> Self {
         for v in self.vars.iter_mut() {
             debug_assert_eq!(v.causality, Causality::Output, "{} is not an output", v.name);
-            v.initial_dependencies = deps;
+            v.initial_dependencies = deps(v.index);
         }
         self
     }

@@ -72,14 +72,14 @@ pub enum Kind<M> {
 }
 
 /// What an output depends on during initialization (`ModelStructure/InitialUnknowns`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum InitialDependencies {
     /// On the parameters only, not on any input.
     Parameters,
     /// On the parameters and on every input.
     ParametersAndInputs,
     /// On the parameters and on the inputs with these names.
-    ParametersAnd(&'static [&'static str]),
+    ParametersAnd(Vec<String>),
 }
 
 /// The legal range of a Real parameter.

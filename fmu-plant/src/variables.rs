@@ -45,8 +45,9 @@ fn variables() -> Vec<Variable<Plant>> {
     t.real_output("tip1.y", "Tip of arm 1, y", Some(&M), |m, _| m.out.tips[1]);
     t.real_output("tip2.x", "Tip of arm 2, x", Some(&M), |m, _| m.out.tips[2]);
     t.real_output("tip2.y", "Tip of arm 2, y", Some(&M), |m, _| m.out.tips[3]);
-    // Closing the grasp in initialization mode puts the load at the tips and loads them; the
-    // filtered acceleration starts at 0 and the mass follows the time either way.
+    // Closing the grasp in initialization mode puts the load at the tips and squeezes it; the
+    // filtered acceleration, and with it Fs_y, starts at 0 and the mass follows the time either
+    // way (fmi2/tests/initial_dependencies.rs checks each claim).
     t.real_output(
         "load.x",
         "Load centre, x (mean of Eq. (7)'s two estimates while grasped)",
@@ -93,8 +94,7 @@ fn variables() -> Vec<Variable<Plant>> {
         "In-plane friction force of each tip on the load, Eq. (10)",
         Some(&N),
         |m, _| m.out.fs_y,
-    )
-    .depends_on(&["grasp"]);
+    );
     t.real_outputs(
         "w",
         4,
@@ -102,7 +102,7 @@ fn variables() -> Vec<Variable<Plant>> {
         Some(&N_M),
         |m, i| m.out.w[i],
     )
-    .depends_on(&["w_ext[1]", "w_ext[2]", "w_ext[3]", "w_ext[4]"]);
+    .depends_on_element_of("w_ext");
 
     link_parameters(&mut t, "");
     t.real_parameters(

@@ -54,48 +54,35 @@ pub struct Parameters {
     pub plan: Plan,
 }
 
-/// The measured joint state.
+/// The measured joint state: the inputs `theta` and `omega`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Inputs {
-    /// Joint angles, rad.
     pub theta: [f64; 4],
-    /// Joint rates, rad/s.
     pub omega: [f64; 4],
 }
 
-/// Everything the controller computes at a sampling instant t_k: the outputs and the discrete
-/// state carried to the next sample.
+/// Everything the controller computes at a sampling instant t_k: the outputs of the same names
+/// in [`variables`] (`tips_ref` holds `tip1_ref.x` .. `tip2_ref.y`) and the discrete state
+/// carried to the next sample: `theta_ref` is also the continuity anchor of the next inverse
+/// kinematics, and two values are state only:
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
-    /// Reference angles theta_ref(t_k), rad; also the continuity anchor of the next sample.
     pub theta_ref: [f64; 4],
-    /// Reference rates, rad/s.
     pub omega_ref: [f64; 4],
-    /// Reference accelerations, rad/s^2.
     pub alpha_ref: [f64; 4],
-    /// e_k = theta_ref - theta, rad.
     pub e: [f64; 4],
     /// edot_k = omega_ref - omega, rad/s.
     pub edot: [f64; 4],
-    /// sigma_k = lambda e_k + edot_k, rad/s.
     pub sigma: [f64; 4],
-    /// PID integral I_k = I_{k-1} + e_k h, rad s.
+    /// The PID integral I_k = I_{k-1} + e_k h, rad s.
     pub integral: [f64; 4],
-    /// Equivalent-control estimate uhat_k of Eq. (35), N m.
     pub u_eq: [f64; 4],
-    /// Torque u_k, N m.
     pub u: [f64; 4],
-    /// Sum of e^2 h over the steps, rad^2 s.
     pub ise_e: [f64; 4],
-    /// Sum of u^2 h over the steps, N^2 m^2 s.
     pub ise_u: [f64; 4],
-    /// Largest |e| over the steps, rad.
     pub e_max: [f64; 4],
-    /// Transport phase: t_k >= t_grasp.
     pub grasp: bool,
-    /// Load centre reference, m.
     pub load_ref: [f64; 2],
-    /// Tip references (x1, y1, x2, y2), m.
     pub tips_ref: [f64; 4],
 }
 

@@ -15,16 +15,23 @@ pub mod api;
 pub mod description;
 pub mod ffi;
 pub mod instance;
+pub mod instance_core;
+pub mod library;
 pub mod logging;
 pub mod model;
+pub mod outcome;
 pub mod per_load;
 pub mod snapshot;
 pub mod state;
 pub mod units;
 pub mod uri;
+mod validate;
+mod values;
 
 pub use ffi::Status;
-pub use instance::{Core, Fmu, Instance};
+pub use instance::Instance;
+pub use instance_core::Core;
+pub use library::Fmu;
 pub use logging::Log;
 pub use model::{
     Checks, EnumType, Kind, Model, ModelInfo, ParameterError, Rule, StepFailure, Table, Variable,

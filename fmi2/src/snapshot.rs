@@ -1,4 +1,6 @@
-//! The byte format of a serialized FMU state.
+//! FMU states: the handle a host holds (`fmi2FMUstate`) and the byte format of a serialized one.
+//!
+//! A handle points to a `Snapshot`: an instance core, tagged with the model. The byte format:
 //!
 //! ```text
 //! "FMI2STATE\0"   10 bytes, identifies the format
@@ -12,6 +14,78 @@
 //! and corruption into an error instead of a silently wrong state.
 
 use serde::{de::DeserializeOwned, Serialize};
+
+use crate::ffi::{FmuState, Status};
+use crate::instance::Instance;
+use crate::instance_core::Core;
+use crate::outcome::{Failure, Outcome};
+use crate::Model;
+
+/// A saved FMU state: the instance core, tagged with the model so that a state of another
+/// model (or a freed one) is refused.
+#[repr(C)]
+pub(crate) struct Snapshot<M: Model> {
+    tag: u64,
+    pub(crate) core: Core<M>,
+}
+
+impl<M: Model> Snapshot<M> {
+    const TAG: u64 = !Instance::<M>::TAG;
+}
+
+/// The live state of `M` behind the handle `s`.
+///
+/// # Safety
+/// `s` is NULL or a state handed out by this FMU (the contract of [`crate::api`]).
+pub(crate) unsafe fn resolve<'a, M: Model>(s: FmuState) -> Outcome<&'a mut Snapshot<M>> {
+    let p = s as *mut Snapshot<M>;
+    if p.is_null() {
+        return Err(Failure::refused("FMUstate is NULL"));
+    }
+    if !p.is_aligned() {
+        return Err(Failure::refused("FMUstate is not a state of this FMU"));
+    }
+    // SAFETY: the caller's contract: a state pointer handed out by this FMU.
+    let snap = unsafe { &mut *p };
+    if snap.tag != Snapshot::<M>::TAG {
+        return Err(Failure::refused("FMUstate is not a live state of this FMU"));
+    }
+    Ok(snap)
+}
+
+/// Stores `core` in `*slot`: reuses the state there, or allocates one if it is NULL.
+///
+/// # Safety
+/// As for [`resolve`], for `*slot`.
+pub(crate) unsafe fn store<M: Model>(slot: &mut FmuState, core: Core<M>) -> Outcome<Status> {
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(Snapshot {
+            tag: Snapshot::<M>::TAG,
+            core,
+        })) as FmuState;
+    } else {
+        // SAFETY: forwarded contract.
+        unsafe { resolve::<M>(*slot) }?.core = core;
+    }
+    Ok(Status::Ok)
+}
+
+/// Frees the state in `*slot`, if any, and sets `*slot` to NULL.
+///
+/// # Safety
+/// As for [`resolve`], for `*slot`.
+pub(crate) unsafe fn free<M: Model>(slot: &mut FmuState) -> Outcome<Status> {
+    if slot.is_null() {
+        return Ok(Status::Ok);
+    }
+    // SAFETY: forwarded contract.
+    let snap = unsafe { resolve::<M>(*slot) }?;
+    snap.tag = 0;
+    // SAFETY: created by Box::into_raw in `store`, and the tag was valid.
+    drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });
+    *slot = std::ptr::null_mut();
+    Ok(Status::Ok)
+}
 
 const MAGIC: &[u8; 10] = b"FMI2STATE\0";
 /// The version of the byte format written by this layer.

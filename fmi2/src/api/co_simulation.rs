@@ -1,0 +1,135 @@
+//! The Co-Simulation functions: steps, the fmi2Get*Status family, the derivative functions.
+//!
+//! This layer offers no derivatives: those functions refuse, as its modelDescription says.
+
+use libc::c_int;
+
+use super::guard::{guard, ok, unsupported};
+use super::pointers::out;
+use crate::ffi::{Boolean, Component, FmiString, Status, LAST_SUCCESSFUL_TIME, TERMINATED};
+use crate::logging::Category;
+use crate::outcome::Failure;
+use crate::state::Function;
+use crate::Model;
+
+/// `fmi2GetDirectionalDerivative`: not offered (providesDirectionalDerivative="false").
+pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetDirectionalDerivative, |_| {
+            unsupported(
+                "the FMU provides no directional derivatives (providesDirectionalDerivative=\"false\")",
+            )
+        })
+    }
+}
+
+/// `fmi2SetRealInputDerivatives`: not offered (canInterpolateInputs="false").
+pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> Status {
+    unsafe {
+        guard::<M>(c, Function::SetRealInputDerivatives, |_| {
+            unsupported("inputs are held constant over a step (canInterpolateInputs=\"false\")")
+        })
+    }
+}
+
+/// `fmi2GetRealOutputDerivatives`: not offered (maxOutputDerivativeOrder="0").
+pub unsafe fn get_real_output_derivatives<M: Model>(c: Component) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetRealOutputDerivatives, |_| {
+            unsupported("the FMU provides no output derivatives (maxOutputDerivativeOrder=\"0\")")
+        })
+    }
+}
+
+/// `fmi2DoStep`.
+pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, _no_set_fmu_state_prior: Boolean) -> Status {
+    unsafe {
+        guard::<M>(c, Function::DoStep, |inst| {
+            if inst.log.is_enabled(Category::Calls) {
+                inst.log.message(
+                    Status::Ok,
+                    Category::Calls,
+                    &format!("fmi2DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h})"),
+                );
+            }
+            ok(inst.do_step(t, h))
+        })
+    }
+}
+
+/// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
+pub unsafe fn cancel_step<M: Model>(c: Component) -> Status {
+    unsafe {
+        guard::<M>(c, Function::CancelStep, |_| {
+            unsupported("no asynchronous step to cancel")
+        })
+    }
+}
+
+/// `fmi2GetStatus`: only fmi2DoStepStatus exists, and only after fmi2Pending, which never happens.
+pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut Status) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetStatus, |_| {
+            out(value, "value")?;
+            Err(Failure::refused(format!(
+                "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")"
+            )))
+        })
+    }
+}
+
+/// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
+pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetRealStatus, |inst| {
+            let value = out(value, "value")?;
+            if kind != LAST_SUCCESSFUL_TIME {
+                return Err(Failure::refused(format!(
+                    "status kind {kind} has no Real value (only fmi2LastSuccessfulTime = {LAST_SUCCESSFUL_TIME})"
+                )));
+            }
+            *value = inst.last_successful_time();
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
+pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetIntegerStatus, |_| {
+            out(value, "value")?;
+            Err(Failure::refused(format!(
+                "status kind {kind} has no Integer value"
+            )))
+        })
+    }
+}
+
+/// `fmi2GetBooleanStatus`: fmi2Terminated is always false (the FMU never asks to stop).
+pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut Boolean) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetBooleanStatus, |_| {
+            let value = out(value, "value")?;
+            if kind != TERMINATED {
+                return Err(Failure::refused(format!(
+                    "status kind {kind} has no Boolean value (only fmi2Terminated = {TERMINATED})"
+                )));
+            }
+            *value = 0;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2GetStringStatus`: fmi2PendingStatus exists only for asynchronous steps.
+pub unsafe fn get_string_status<M: Model>(c: Component, kind: c_int, value: *mut FmiString) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetStringStatus, |_| {
+            out(value, "value")?;
+            Err(Failure::refused(format!(
+                "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending"
+            )))
+        })
+    }
+}

@@ -1,0 +1,105 @@
+//! The FMU-state functions: get, set, free, serialize and deserialize a state.
+//!
+//! The handle and the byte format are in [`crate::snapshot`].
+
+use std::ffi::c_char;
+
+use libc::size_t;
+
+use super::guard::guard;
+use super::pointers::{out, slice, slice_mut};
+use crate::ffi::{Component, FmuState, Status};
+use crate::instance_core::Core;
+use crate::outcome::Failure;
+use crate::snapshot;
+use crate::state::Function;
+use crate::Model;
+
+/// `fmi2GetFMUstate`.
+pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
+    unsafe {
+        guard::<M>(c, Function::GetFmuState, |inst| {
+            let slot = out(state, "FMUstate")?;
+            snapshot::store(slot, inst.save())
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`.
+pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
+    unsafe {
+        guard::<M>(c, Function::SetFmuState, |inst| {
+            let snap = snapshot::resolve::<M>(state)?;
+            inst.restore(&snap.core);
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`: sets `*state` to NULL.
+pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
+    unsafe {
+        guard::<M>(c, Function::FreeFmuState, |_| {
+            snapshot::free::<M>(out(state, "FMUstate")?)
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Component,
+    state: FmuState,
+    size: *mut size_t,
+) -> Status {
+    unsafe {
+        guard::<M>(c, Function::SerializedFmuStateSize, |inst| {
+            let size = out(size, "size")?;
+            let snap = snapshot::resolve::<M>(state)?;
+            *size = snapshot::encode(inst.guid(), &snap.core)?.len();
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`: `size` must be at least fmi2SerializedFMUstateSize.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Component,
+    state: FmuState,
+    bytes: *mut c_char,
+    size: size_t,
+) -> Status {
+    unsafe {
+        guard::<M>(c, Function::SerializeFmuState, |inst| {
+            let snap = snapshot::resolve::<M>(state)?;
+            let data = snapshot::encode(inst.guid(), &snap.core)?;
+            if size < data.len() {
+                return Err(Failure::refused(format!(
+                    "size = {size} is too small: the state needs {} bytes (fmi2SerializedFMUstateSize)",
+                    data.len()
+                )));
+            }
+            let dest = slice_mut(bytes as *mut u8, data.len(), "serializedState")?;
+            dest.copy_from_slice(&data);
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: creates a state (or overwrites `*state`); the instance itself is
+/// not changed.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: Component,
+    bytes: *const c_char,
+    size: size_t,
+    state: *mut FmuState,
+) -> Status {
+    unsafe {
+        guard::<M>(c, Function::DeSerializeFmuState, |inst| {
+            let slot = out(state, "FMUstate")?;
+            let data = slice(bytes as *const u8, size, "serializedState")?;
+            let core: Core<M> = snapshot::decode(inst.guid(), data)?;
+            core.check_restorable()?;
+            snapshot::store(slot, core)
+        })
+    }
+}

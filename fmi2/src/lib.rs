@@ -71,253 +71,131 @@ macro_rules! export_fmu {
                 Boolean, CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
             };
             type M = $model;
+            type Vr = *const ValueReference;
 
-            #[no_mangle]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
-                api::get_types_platform()
-            }
-            #[no_mangle]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
-                api::get_version()
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: Component,
-                on: Boolean,
-                n: usize,
-                cats: *const FmiString,
-            ) -> Status {
-                unsafe { api::set_debug_logging::<M>(c, on, n, cats) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Instantiate(
-                name: FmiString,
-                fmu_type: c_int,
-                guid: FmiString,
-                resources: FmiString,
-                functions: *const CallbackFunctions,
-                visible: Boolean,
-                logging_on: Boolean,
-            ) -> Component {
-                unsafe {
-                    api::instantiate::<M>(
+            // Each C function once, in the order of the standard's header: its name, parameters
+            // and return type, then the function of `api` it calls. `safe` marks the two that
+            // take no pointer.
+            $crate::__fmi2_exports! {
+                safe fmi2GetTypesPlatform() -> *const c_char => api::get_types_platform();
+                safe fmi2GetVersion() -> *const c_char => api::get_version();
+                fmi2SetDebugLogging(c: Component, on: Boolean, n: usize, cats: *const FmiString) -> Status
+                    => api::set_debug_logging::<M>(c, on, n, cats);
+                fmi2Instantiate(
+                    name: FmiString,
+                    fmu_type: c_int,
+                    guid: FmiString,
+                    resources: FmiString,
+                    functions: *const CallbackFunctions,
+                    visible: Boolean,
+                    logging_on: Boolean
+                ) -> Component
+                    => api::instantiate::<M>(
                         &FMU, name, fmu_type, guid, resources, functions, visible, logging_on,
-                    )
-                }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: Component) {
-                unsafe { api::free_instance::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: Component,
-                tol_defined: Boolean,
-                tol: f64,
-                start: f64,
-                stop_defined: Boolean,
-                stop: f64,
-            ) -> Status {
-                unsafe { api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: Component) -> Status {
-                unsafe { api::enter_initialization_mode::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: Component) -> Status {
-                unsafe { api::exit_initialization_mode::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: Component) -> Status {
-                unsafe { api::terminate::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: Component) -> Status {
-                unsafe { api::reset::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *mut f64,
-            ) -> Status {
-                unsafe { api::get_real::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *mut c_int,
-            ) -> Status {
-                unsafe { api::get_integer::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *mut Boolean,
-            ) -> Status {
-                unsafe { api::get_boolean::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *mut FmiString,
-            ) -> Status {
-                unsafe { api::get_string::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *const f64,
-            ) -> Status {
-                unsafe { api::set_real::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *const c_int,
-            ) -> Status {
-                unsafe { api::set_integer::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *const Boolean,
-            ) -> Status {
-                unsafe { api::set_boolean::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: Component,
-                vr: *const ValueReference,
-                n: usize,
-                v: *const FmiString,
-            ) -> Status {
-                unsafe { api::set_string::<M>(c, vr, n, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status {
-                unsafe { api::get_fmu_state::<M>(c, s) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: Component, s: FmuState) -> Status {
-                unsafe { api::set_fmu_state::<M>(c, s) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status {
-                unsafe { api::free_fmu_state::<M>(c, s) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: Component,
-                s: FmuState,
-                size: *mut usize,
-            ) -> Status {
-                unsafe { api::serialized_fmu_state_size::<M>(c, s, size) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: Component,
-                s: FmuState,
-                bytes: *mut c_char,
-                size: usize,
-            ) -> Status {
-                unsafe { api::serialize_fmu_state::<M>(c, s, bytes, size) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: Component,
-                bytes: *const c_char,
-                size: usize,
-                s: *mut FmuState,
-            ) -> Status {
-                unsafe { api::deserialize_fmu_state::<M>(c, bytes, size, s) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-                c: Component,
-                _unknowns: *const ValueReference,
-                _n_unknowns: usize,
-                _knowns: *const ValueReference,
-                _n_knowns: usize,
-                _dv_known: *const f64,
-                _dv_unknown: *mut f64,
-            ) -> Status {
-                unsafe { api::get_directional_derivative::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-                c: Component,
-                _vr: *const ValueReference,
-                _n: usize,
-                _order: *const c_int,
-                _value: *const f64,
-            ) -> Status {
-                unsafe { api::set_real_input_derivatives::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-                c: Component,
-                _vr: *const ValueReference,
-                _n: usize,
-                _order: *const c_int,
-                _value: *mut f64,
-            ) -> Status {
-                unsafe { api::get_real_output_derivatives::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(c: Component, t: f64, h: f64, no_prior: Boolean) -> Status {
-                unsafe { api::do_step::<M>(c, t, h, no_prior) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: Component) -> Status {
-                unsafe { api::cancel_step::<M>(c) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: Component, kind: c_int, v: *mut Status) -> Status {
-                unsafe { api::get_status::<M>(c, kind, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: Component, kind: c_int, v: *mut f64) -> Status {
-                unsafe { api::get_real_status::<M>(c, kind, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut c_int,
-            ) -> Status {
-                unsafe { api::get_integer_status::<M>(c, kind, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut Boolean,
-            ) -> Status {
-                unsafe { api::get_boolean_status::<M>(c, kind, v) }
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: Component,
-                kind: c_int,
-                v: *mut FmiString,
-            ) -> Status {
-                unsafe { api::get_string_status::<M>(c, kind, v) }
+                    );
+                fmi2FreeInstance(c: Component) => api::free_instance::<M>(c);
+                fmi2SetupExperiment(
+                    c: Component,
+                    tol_defined: Boolean,
+                    tol: f64,
+                    start: f64,
+                    stop_defined: Boolean,
+                    stop: f64
+                ) -> Status
+                    => api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop);
+                fmi2EnterInitializationMode(c: Component) -> Status => api::enter_initialization_mode::<M>(c);
+                fmi2ExitInitializationMode(c: Component) -> Status => api::exit_initialization_mode::<M>(c);
+                fmi2Terminate(c: Component) -> Status => api::terminate::<M>(c);
+                fmi2Reset(c: Component) -> Status => api::reset::<M>(c);
+                fmi2GetReal(c: Component, vr: Vr, n: usize, v: *mut f64) -> Status
+                    => api::get_real::<M>(c, vr, n, v);
+                fmi2GetInteger(c: Component, vr: Vr, n: usize, v: *mut c_int) -> Status
+                    => api::get_integer::<M>(c, vr, n, v);
+                fmi2GetBoolean(c: Component, vr: Vr, n: usize, v: *mut Boolean) -> Status
+                    => api::get_boolean::<M>(c, vr, n, v);
+                fmi2GetString(c: Component, vr: Vr, n: usize, v: *mut FmiString) -> Status
+                    => api::get_string::<M>(c, vr, n, v);
+                fmi2SetReal(c: Component, vr: Vr, n: usize, v: *const f64) -> Status
+                    => api::set_real::<M>(c, vr, n, v);
+                fmi2SetInteger(c: Component, vr: Vr, n: usize, v: *const c_int) -> Status
+                    => api::set_integer::<M>(c, vr, n, v);
+                fmi2SetBoolean(c: Component, vr: Vr, n: usize, v: *const Boolean) -> Status
+                    => api::set_boolean::<M>(c, vr, n, v);
+                fmi2SetString(c: Component, vr: Vr, n: usize, v: *const FmiString) -> Status
+                    => api::set_string::<M>(c, vr, n, v);
+                fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status => api::get_fmu_state::<M>(c, s);
+                fmi2SetFMUstate(c: Component, s: FmuState) -> Status => api::set_fmu_state::<M>(c, s);
+                fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status => api::free_fmu_state::<M>(c, s);
+                fmi2SerializedFMUstateSize(c: Component, s: FmuState, size: *mut usize) -> Status
+                    => api::serialized_fmu_state_size::<M>(c, s, size);
+                fmi2SerializeFMUstate(c: Component, s: FmuState, bytes: *mut c_char, size: usize) -> Status
+                    => api::serialize_fmu_state::<M>(c, s, bytes, size);
+                fmi2DeSerializeFMUstate(c: Component, bytes: *const c_char, size: usize, s: *mut FmuState)
+                    -> Status
+                    => api::deserialize_fmu_state::<M>(c, bytes, size, s);
+                fmi2GetDirectionalDerivative(
+                    c: Component,
+                    _unknowns: Vr,
+                    _n_unknowns: usize,
+                    _knowns: Vr,
+                    _n_knowns: usize,
+                    _dv_known: *const f64,
+                    _dv_unknown: *mut f64
+                ) -> Status
+                    => api::get_directional_derivative::<M>(c);
+                fmi2SetRealInputDerivatives(
+                    c: Component,
+                    _vr: Vr,
+                    _n: usize,
+                    _order: *const c_int,
+                    _value: *const f64
+                ) -> Status
+                    => api::set_real_input_derivatives::<M>(c);
+                fmi2GetRealOutputDerivatives(
+                    c: Component,
+                    _vr: Vr,
+                    _n: usize,
+                    _order: *const c_int,
+                    _value: *mut f64
+                ) -> Status
+                    => api::get_real_output_derivatives::<M>(c);
+                fmi2DoStep(c: Component, t: f64, h: f64, no_prior: Boolean) -> Status
+                    => api::do_step::<M>(c, t, h, no_prior);
+                fmi2CancelStep(c: Component) -> Status => api::cancel_step::<M>(c);
+                fmi2GetStatus(c: Component, kind: c_int, v: *mut Status) -> Status
+                    => api::get_status::<M>(c, kind, v);
+                fmi2GetRealStatus(c: Component, kind: c_int, v: *mut f64) -> Status
+                    => api::get_real_status::<M>(c, kind, v);
+                fmi2GetIntegerStatus(c: Component, kind: c_int, v: *mut c_int) -> Status
+                    => api::get_integer_status::<M>(c, kind, v);
+                fmi2GetBooleanStatus(c: Component, kind: c_int, v: *mut Boolean) -> Status
+                    => api::get_boolean_status::<M>(c, kind, v);
+                fmi2GetStringStatus(c: Component, kind: c_int, v: *mut FmiString) -> Status
+                    => api::get_string_status::<M>(c, kind, v);
             }
         }
+    };
+}
+
+/// Writes the `#[no_mangle]` functions of [`export_fmu!`]'s list, one entry at a time: `safe`
+/// entries as `extern "C" fn`, the others as `unsafe extern "C" fn` calling their `api`
+/// function in an `unsafe` block.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi2_exports {
+    () => {};
+    (safe $name:ident($($p:ident: $t:ty),*) -> $ret:ty => $call:expr; $($rest:tt)*) => {
+        #[no_mangle]
+        pub extern "C" fn $name($($p: $t),*) -> $ret {
+            $call
+        }
+        $crate::__fmi2_exports! { $($rest)* }
+    };
+    ($name:ident($($p:ident: $t:ty),*) $(-> $ret:ty)? => $call:expr; $($rest:tt)*) => {
+        #[no_mangle]
+        pub unsafe extern "C" fn $name($($p: $t),*) $(-> $ret)? {
+            unsafe { $call }
+        }
+        $crate::__fmi2_exports! { $($rest)* }
     };
 }

@@ -1,0 +1,37 @@
+//! The `guid` as a name-based UUID of the written description.
+
+use uuid::Uuid;
+
+use crate::ModelDescription;
+
+/// Namespace of the name-based (v5) UUIDs made by
+/// [`ModelDescription::computed_guid`].
+///
+/// The value is arbitrary but fixed: changing it changes every computed GUID.
+pub const GUID_NAMESPACE: Uuid = Uuid::from_u128(0xa8c5_ccbb_d830_4c98_af90_a5db_48ca_161d);
+
+impl ModelDescription {
+    /// The GUID this description should carry: a name-based UUID (v5, in
+    /// [`GUID_NAMESPACE`]) of the XML written with an empty `guid`, in
+    /// braces and lowercase, e.g. `{3f2b…-…}`.
+    ///
+    /// Because it hashes the whole written description, any change of
+    /// interface (a variable, a start value, a unit, a capability flag)
+    /// changes it, the same description always gives the same GUID, and the
+    /// current `guid` value has no influence.
+    pub fn computed_guid(&self) -> String {
+        let mut blank = self.clone();
+        blank.guid = String::new();
+        // Writing cannot fail for these types; should it ever, the Debug form
+        // is an equally deterministic fingerprint.
+        let text = blank.to_xml().unwrap_or_else(|_| format!("{blank:?}"));
+        let id = Uuid::new_v5(&GUID_NAMESPACE, text.as_bytes());
+        format!("{{{}}}", id.hyphenated())
+    }
+
+    /// Returns the description with `guid` set to [`Self::computed_guid`].
+    pub fn with_computed_guid(mut self) -> Self {
+        self.guid = self.computed_guid();
+        self
+    }
+}

@@ -47,7 +47,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 
 from dualarm import facts, paper  # noqa: E402
-from dualarm.master import CONTROLLER, PLANT, ClosedLoop, Unpacked, drain, fmu_dir  # noqa: E402
+from dualarm.master import ClosedLoop, drain, load_pair  # noqa: E402
 
 SCENARIO = next(r for r in paper.RUNS if r.name == "SMC")
 
@@ -63,13 +63,10 @@ def machine() -> str:
 
 
 def load(directory: str, scratch: str, label: str) -> ClosedLoop:
-    pair = []
-    for name in (PLANT, CONTROLLER):
-        path = os.path.join(directory, f"{name}.fmu")
-        if not os.path.isfile(path):
-            sys.exit(f"{path} not found ({label} FMUs): see the module docstring for how to build them")
-        pair.append(Unpacked(path, os.path.join(scratch, label, name)))
-    return ClosedLoop(*pair)
+    try:
+        return load_pair(os.path.join(scratch, label), directory)
+    except FileNotFoundError as e:
+        sys.exit(f"{e} ({label} FMUs: see the module docstring for how to build them)")
 
 
 def timed(fn):
@@ -185,7 +182,7 @@ def us_per_step(seconds: float, stop_time: float) -> float:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu-dir", default=fmu_dir(), help="our FMUs (default: %(default)s)")
+    ap.add_argument("--fmu-dir", default=str(facts.fmu_dir()), help="our FMUs (default: %(default)s)")
     ap.add_argument("--idle-dir", default=None, help="the idle FMUs (default: fmu-idle next to --fmu-dir)")
     ap.add_argument("--baseline-dir", default=os.environ.get("DUALARM_BASELINE_FMU_DIR"),
                     help="another build of the FMUs to compare with (env DUALARM_BASELINE_FMU_DIR)")

@@ -17,6 +17,8 @@ with open(REPO / "facts.toml", "rb") as _f:
 
 SAME_INSTANT: float = _FACTS["time"]["same_instant"]
 _PATHS = _FACTS["paths"]
+# The environment variable that names another folder of packaged FMUs.
+FMU_DIR_ENV: str = _PATHS["fmu_dir_env"]
 
 
 def same_instant(a: float, b: float) -> bool:
@@ -31,7 +33,7 @@ def target_dir() -> Path:
 
 def fmu_dir() -> Path:
     """The folder of the packaged FMUs: $DUALARM_FMU_DIR, else fmu/ in cargo's target directory."""
-    return Path(os.environ.get(_PATHS["fmu_dir_env"], target_dir() / _PATHS["fmu_dir"]))
+    return Path(os.environ.get(FMU_DIR_ENV, target_dir() / _PATHS["fmu_dir"]))
 
 
 def fmu_idle_dir() -> Path:

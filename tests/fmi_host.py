@@ -24,6 +24,8 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 from fmpy.model_description import ModelDescription, ModelVariable
 
+from dualarm import fmus
+
 # --------------------------------------------------------------------------------------------
 # Logging
 #
@@ -121,36 +123,21 @@ def last_error(slave) -> LogRecord:
 
 
 def variables(md: ModelDescription) -> dict[str, ModelVariable]:
-    return {v.name: v for v in md.modelVariables}
+    return fmus.variables(md)
 
 
 def vr(md: ModelDescription, *names: str) -> list[int]:
     """Value references of `names`, in order; KeyError names the missing variable."""
-    by_name = variables(md)
-    missing = [n for n in names if n not in by_name]
-    if missing:
-        raise KeyError(f"no variable named {missing} in {md.modelName}")
-    return [by_name[n].valueReference for n in names]
+    try:
+        return fmus.value_references(variables(md), names)
+    except KeyError as e:
+        raise KeyError(f"{md.modelName}: {e.args[0]}") from None
 
 
 def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, object]) -> None:
-    """Sets variables of any type by name, one typed call per type."""
-    by_name = variables(md)
-    groups: dict[str, tuple[list[int], list]] = {}
-    for name, value in values.items():
-        v = by_name[name]
-        refs, vals = groups.setdefault(v.type, ([], []))
-        refs.append(v.valueReference)
-        vals.append(value)
-    for type_, (refs, vals) in groups.items():
-        if type_ == "Real":
-            slave.setReal(refs, [float(x) for x in vals])
-        elif type_ in ("Integer", "Enumeration"):
-            slave.setInteger(refs, [int(x) for x in vals])
-        elif type_ == "Boolean":
-            slave.setBoolean(refs, [bool(x) for x in vals])
-        else:
-            raise TypeError(f"cannot set {type_} variables")
+    """Sets variables of any type by name, one typed call per type (the master's way: an
+    Enumeration takes an item name too)."""
+    fmus.set_values(slave, variables(md), values)
 
 
 # --------------------------------------------------------------------------------------------

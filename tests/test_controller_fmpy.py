@@ -23,6 +23,7 @@ from fmpy.fmi2 import (fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2OK, f
 from fmpy.validation import validate_fmu
 
 import fmi_host as H
+from dualarm import fmus, paper
 from dualarm.master import load_pair
 from fmi_host import last_error, raw, reals, refs, texts
 
@@ -50,7 +51,9 @@ GAINS = ["Kp", "tau_i", "tau_d", "lambda", "Gamma", "tau"]
 UNITLESS = set(per_joint("Gamma"))
 PAPER_THETA = (0.0, PI / 2, PI, -PI / 2)
 
-LAWS = {"PID": 1, "SMC": 2, "SMC_sign": 3}
+# The items of the ControlLaw enumeration, by name: their values come from the modelDescription
+# (law_values), written only in the test of the enumeration itself.
+LAWS = ("PID", "SMC", "SMC_sign")
 
 # Parameters with the paper's values (Appendix, Eqs. 37-45) and the model notes' choices.
 PARAMETERS = {
@@ -78,10 +81,16 @@ H_STEP = 1e-4
 
 def law_parameters(law: str) -> dict:
     """The law and, for SMC_sign, the paper's Gamma = 70 (the FMU's default is SMC's 1000)."""
-    p: dict = {"law": LAWS[law]}
+    p: dict = {"law": law}
     if law == "SMC_sign":
-        p.update({f"Gamma[{j}]": 70.0 for j in JOINTS})
+        gain, value = paper.PAPER_GAINS[law]
+        p.update({f"{gain}[{j}]": value for j in JOINTS})
     return p
+
+
+def law_values(md) -> dict[str, int]:
+    """The ControlLaw items as the modelDescription declares them: name -> value."""
+    return fmus.enumeration(H.variables(md)["law"])
 
 
 # ============================================================================================
@@ -330,8 +339,9 @@ def test_law_is_a_tunable_control_law_enumeration_defaulting_to_smc(controller_m
     assert (v.causality, v.variability, v.type) == ("parameter", "tunable", "Enumeration")
     assert v.declaredType is not None and v.declaredType.name == "ControlLaw"
     assert v.declaredType in controller_md.typeDefinitions
-    assert [(i.name, int(i.value)) for i in v.declaredType.items] == list(LAWS.items())
-    assert int(v.start) == LAWS["SMC"]
+    items = [(i.name, int(i.value)) for i in v.declaredType.items]
+    assert items == [("PID", 1), ("SMC", 2), ("SMC_sign", 3)]
+    assert int(v.start) == law_values(controller_md)["SMC"]
 
 
 def test_units_are_declared(controller_md):
@@ -379,7 +389,7 @@ def test_model_structure_lists_exactly_the_outputs_without_dependencies(controll
 
 def perturbed(v) -> object:
     if v.type == "Enumeration":
-        return 1 if int(v.start) != 1 else 2
+        return next(x for x in fmus.enumeration(v).values() if x != int(v.start))
     return float(v.start) * 1.1 + 0.1
 
 
@@ -485,26 +495,32 @@ def test_law_switched_between_steps_takes_effect_at_the_next_one(make_controller
     case = CASES["approach, odd gains, variable steps"]
     theta, omega = case.inputs()
     slave = make_controller()
-    H.initialize(slave, controller_md, parameters={**case.parameters, "law": 1},
+    H.initialize(slave, controller_md, parameters={**case.parameters, "law": "PID"},
                  inputs=dict(zip(INPUTS, [*theta, *omega])), start_time=case.start)
     hand = HandController("PID", case.parameters)
     hand.initialize(case.start, theta, omega)
     t, torques = case.start, set()
     for law, h in zip(["PID", "SMC", "SMC_sign", "PID", "SMC"], [1e-3, 5e-4, 1e-3, 2e-3, 1e-3]):
-        H.set_values(slave, controller_md, {"law": LAWS[law]})
+        H.set_values(slave, controller_md, {"law": law})
         hand.law = law
         slave.doStep(t, h)
         t += h
         want = hand.step(t, h, theta, omega)
         assert_outputs(read(slave, controller_md), want, f"{law} at t = {t}")
         torques.add(tuple(hand.u))
-        assert slave.getInteger(H.vr(controller_md, "law")) == [LAWS[law]]
+        assert slave.getInteger(H.vr(controller_md, "law")) == [law_values(controller_md)[law]]
     assert len(torques) == 5
 
 
+# Values that are no item, from the item values: 0, 4 and -1 for items 1-3.
+OUT_OF_RANGE = {"below the first": lambda values: min(values) - 1,
+                "past the last": lambda values: max(values) + 1, "-1": lambda values: -1}
+
+
 @pytest.mark.parametrize("state", ["Instantiated", "InitializationMode", "StepComplete"])
-@pytest.mark.parametrize("value", [0, 4, -1])
-def test_law_out_of_range_is_refused(make_controller, controller_md, reference, state, value):
+@pytest.mark.parametrize("value_of", OUT_OF_RANGE.values(), ids=OUT_OF_RANGE.keys())
+def test_law_out_of_range_is_refused(make_controller, controller_md, reference, state, value_of):
+    value = value_of(law_values(controller_md).values())
     slave = make_controller()
     seen = {}
     run = scenario(slave, controller_md, state, disturb=lambda s: seen.setdefault("status", raw(
@@ -512,7 +528,7 @@ def test_law_out_of_range_is_refused(make_controller, controller_md, reference, 
     assert seen["status"] == fmi2Error
     text = last_error(slave).text
     assert text.startswith("fmi2SetInteger: ") and f"law = {value}" in text, text
-    assert slave.getInteger(H.vr(controller_md, "law")) == [LAWS["SMC"]]
+    assert slave.getInteger(H.vr(controller_md, "law")) == [law_values(controller_md)["SMC"]]
     assert_same_run(run, reference)
 
 
@@ -832,7 +848,7 @@ def busy_run(slave, md, first: int = 0, n_steps: int = BUSY_STEPS, initialize=Tr
     out = {n: [] for n in REAL_OUTPUTS + ["grasp"]}
     for k in range(first, first + n_steps):
         if k == BUSY_STEPS // 2:
-            H.set_values(slave, md, {"law": LAWS["SMC"]})
+            H.set_values(slave, md, {"law": "SMC"})
         t = BUSY_START + k * H_STEP
         H.set_values(slave, md, {n: s(k, t) for n, s in busy_inputs().items()})
         slave.doStep(t, H_STEP)
@@ -985,7 +1001,7 @@ def test_unreachable_target_mid_run_discards_the_step_without_nan(make_controlle
 
 def test_non_finite_torque_discards_the_step_without_nan(make_controller, controller_md):
     slave = make_controller(logging_on=True)
-    H.initialize(slave, controller_md, parameters={"law": LAWS["PID"]}, inputs=SCENARIO_INPUTS)
+    H.initialize(slave, controller_md, parameters={"law": "PID"}, inputs=SCENARIO_INPUTS)
     H.step(slave, controller_md, 0, 10, h=H_STEP, outputs=REAL_OUTPUTS)
     before = read(slave, controller_md)
     # Tunable and each legal on its own, but Kp tau_d edot overflows.

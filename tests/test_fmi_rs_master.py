@@ -82,7 +82,7 @@ def test_rust_and_fmpy_masters_agree_bit_for_bit(rust_master, fmpy_loop, report,
         report("cargo build of fmi-rs-master", f"{rust_master.build_seconds:.1f} s")
         rust_master.build_seconds = None
     start = time.perf_counter()
-    rust = rust_master(paper.LAW[law])
+    rust = rust_master(fmpy_loop.laws[law])  # the Rust master takes the item's value
     report(f"{law}: Rust master, 5 s", f"{time.perf_counter() - start:.1f} s")
     start = time.perf_counter()
     ours = paper.simulate(fmpy_loop, paper.Run(law, law))

@@ -54,6 +54,9 @@ class ClosedLoop:
     def __init__(self, plant: Unpacked, controller: Unpacked):
         self.plant = plant
         self.controller = controller
+        # The control laws, item name -> value, from the controller's modelDescription; runs
+        # name a law by its item ({"law": "SMC"}) and the instance sets its value.
+        self.laws = controller.enumeration("law")
 
     def run(
         self,

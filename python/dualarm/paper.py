@@ -32,26 +32,21 @@ PAPER_ISE_U = {
     "SMC-20%": (5.84, 1.62, 8.47, 3.79),
 }
 
-LAW = {"PID": 1, "SMC": 2, "SMC_sign": 3}
-PAPER_KP, PAPER_GAMMA_SMC, PAPER_GAMMA_SIGN = 30000.0, 1000.0, 70.0
+# The gain each law's runs scale, with the paper's value, by the law's item name in the
+# controller's ControlLaw enumeration (the master takes the item values from the FMU).
+PAPER_GAINS = {"PID": ("Kp", 30000.0), "SMC": ("Gamma", 1000.0), "SMC_sign": ("Gamma", 70.0)}
 
 
 @dataclass(frozen=True)
 class Run:
     name: str
-    law: str
+    law: str  # an item of the controller's ControlLaw enumeration
     scale: float = 1.0  # Kp (PID) or Gamma (SMC) relative to the paper's
     plant: tuple = ()  # plant parameters as (name, value) pairs, on top of the defaults
 
     def controller_parameters(self) -> dict:
-        p = {"law": LAW[self.law]}
-        for j in JOINTS:
-            if self.law == "PID":
-                p[f"Kp[{j}]"] = PAPER_KP * self.scale
-            else:
-                base = PAPER_GAMMA_SIGN if self.law == "SMC_sign" else PAPER_GAMMA_SMC
-                p[f"Gamma[{j}]"] = base * self.scale
-        return p
+        gain, value = PAPER_GAINS[self.law]
+        return {"law": self.law, **{f"{gain}[{j}]": value * self.scale for j in JOINTS}}
 
 
 # The residual squeeze of the paper ("F1 + F2 = m g / mu at the end") holds for a load at rest. The

@@ -1,4 +1,8 @@
-"""Figures in the manner of the paper's Figs. 5-11, from the recorded runs."""
+"""Figures in the manner of the paper's Figs. 5-11, from the recorded runs.
+
+The arms are drawn with the plant's geometry of the run and the reference tips placed with the
+controller's nominal one (its d2 and link lengths), each read from the run's parameters; the
+approach ends at the controller's t_grasp."""
 
 from __future__ import annotations
 
@@ -10,15 +14,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-JOINTS = range(1, 5)
+from .wiring import JOINTS  # noqa: E402
+
 COLORS = {"PID": "tab:blue", "SMC_sign": "tab:orange", "SMC": "tab:green"}
-BASES = ((0.5, 0.0), (-0.5, 0.0))  # the plant defaults: d2 = 1 m
-LENGTHS = (1.0, 1.0)
 
 
-def _tips(theta1, theta2, base):
-    x = base[0] + LENGTHS[0] * np.cos(theta1) + LENGTHS[1] * np.cos(theta1 + theta2)
-    y = base[1] + LENGTHS[0] * np.sin(theta1) + LENGTHS[1] * np.sin(theta1 + theta2)
+def arms(parameters: dict) -> tuple:
+    """(base, link lengths) of arm 1 and arm 2 from a model's parameters: the bases at
+    (+d2/2, 0) and (-d2/2, 0), arm 1 with links L[1], L[2], arm 2 with L[3], L[4]."""
+    half = parameters["d2"] / 2
+    return tuple(((sign * half, 0.0), (parameters[f"L[{2 * arm + 1}]"], parameters[f"L[{2 * arm + 2}]"]))
+                 for arm, sign in enumerate((1.0, -1.0)))
+
+
+def _tips(theta1, theta2, base, lengths):
+    x = base[0] + lengths[0] * np.cos(theta1) + lengths[1] * np.cos(theta1 + theta2)
+    y = base[1] + lengths[0] * np.sin(theta1) + lengths[1] * np.sin(theta1 + theta2)
     return x, y
 
 
@@ -44,7 +55,7 @@ def fig5_disturbances(r, folder):
 
 def fig6_motion(r, folder):
     fig, ax = plt.subplots(figsize=(7, 5))
-    approach = r.time < 2.0
+    approach = r.time < r.controller_parameters["t_grasp"]
     for tip, style in (("tip1", "-"), ("tip2", "-")):
         ax.plot(r[f"{tip}.x"][approach], r[f"{tip}.y"][approach], ":", color="gray")
         ax.plot(r[f"{tip}.x"][~approach], r[f"{tip}.y"][~approach], style, color="k")
@@ -53,10 +64,10 @@ def fig6_motion(r, folder):
     for t in (0.0, 1.0, 2.0, 3.0, 5.0):
         k = int(np.searchsorted(r.time, t))
         k = min(k, len(r.time) - 1)
-        for arm, base in enumerate(BASES):
+        for arm, (base, lengths) in enumerate(arms(r.plant_parameters)):
             q1, q2 = r[f"theta[{2 * arm + 1}]"][k], r[f"theta[{2 * arm + 2}]"][k]
-            ex, ey = base[0] + LENGTHS[0] * np.cos(q1), base[1] + LENGTHS[0] * np.sin(q1)
-            tx, ty = _tips(q1, q2, base)
+            ex, ey = base[0] + lengths[0] * np.cos(q1), base[1] + lengths[0] * np.sin(q1)
+            tx, ty = _tips(q1, q2, base, lengths)
             ax.plot([base[0], ex, tx], [base[1], ey, ty], "o-", color="tab:blue", alpha=0.3 + 0.14 * t, lw=2)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
@@ -98,8 +109,10 @@ def fig9_tip_errors(results, folder):
     for arm, ax in enumerate(axes):
         for name in ("PID", "SMC_sign", "SMC"):
             r = results[name]
+            # The reference angles are the nominal model's inverse kinematics of the reference
+            # tips: its forward kinematics gives them back.
             q1r, q2r = r[f"theta_ref[{2 * arm + 1}]"], r[f"theta_ref[{2 * arm + 2}]"]
-            xr, yr = _tips(q1r, q2r, BASES[arm])
+            xr, yr = _tips(q1r, q2r, *arms(r.controller_parameters)[arm])
             err = np.hypot(r[f"tip{arm + 1}.x"] - xr, r[f"tip{arm + 1}.y"] - yr)
             ax.plot(r.time, 1e3 * err, color=COLORS[name], lw=0.6, label=name)
         ax.set_ylabel(f"|tip {arm + 1} error| [mm]")

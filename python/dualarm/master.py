@@ -30,10 +30,13 @@ from .wiring import Grid, Wiring
 
 @dataclass
 class Result:
-    """Recorded trajectories: ``time`` and one array per recorded variable."""
+    """Recorded trajectories: ``time`` and one array per recorded variable, with every parameter
+    of each FMU as the run had it (set by the run, else the modelDescription's start value)."""
 
     time: np.ndarray
     values: dict = field(default_factory=dict)
+    plant_parameters: dict = field(default_factory=dict)
+    controller_parameters: dict = field(default_factory=dict)
 
     def __getitem__(self, name):
         return self.values[name]
@@ -108,7 +111,12 @@ class ClosedLoop:
                     inst.set(params)
             yield from STEPPERS[calls](plant, ctrl, grid, wiring)
 
-        return Result(time=grid.times(), values=wiring.recorded())
+        return Result(
+            time=grid.times(),
+            values=wiring.recorded(),
+            plant_parameters=self.plant.parameters(plant_parameters),
+            controller_parameters=self.controller.parameters(controller_parameters),
+        )
 
 
 def load_pair(directory: str | None = None, fmus: str | None = None) -> ClosedLoop:

@@ -9,10 +9,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .master import ClosedLoop, Result
+from .wiring import JOINTS
 
 STOP_TIME = 5.0
 STEP = 1e-4
-JOINTS = range(1, 5)
 
 # The paper's Tables 1-2 (ISE(e) x 1e-5, ISE(u) x 1e4), rows by run name.
 PAPER_ISE_E = {
@@ -92,28 +92,36 @@ def simulate(loop: ClosedLoop, run: Run, stop_time: float = STOP_TIME, step: flo
     )
 
 
+# The residual squeeze is averaged over the last RESIDUAL_WINDOW seconds of a run.
+RESIDUAL_WINDOW = 0.5
+
+
 @dataclass
 class Metrics:
     ise_e: tuple
     ise_u: tuple
     max_error_deg: tuple
+    end_time: float  # s
     residual_force: float  # F1 + F2 at the end, N
-    residual_mean: float  # F1 + F2 averaged over the last 0.5 s, N
+    residual_mean: float  # F1 + F2 averaged over the last RESIDUAL_WINDOW, N
     residual_expected: float  # m g / mu at the end, N
     torque_sign_changes: tuple
 
 
-def metrics(result: Result, mu: float = 0.3, g: float = 9.81) -> Metrics:
-    """The figures of merit, from the controller's running integrals and the recorded signals."""
+def metrics(result: Result) -> Metrics:
+    """The figures of merit, from the controller's running integrals, the recorded signals and
+    the plant's parameters of the run (mu, g)."""
+    mu, g = result.plant_parameters["mu"], result.plant_parameters["g"]
     ise_e = tuple(float(result[f"ise_e[{j}]"][-1]) for j in JOINTS)
     ise_u = tuple(float(result[f"ise_u[{j}]"][-1]) for j in JOINTS)
     max_e = tuple(float(np.degrees(np.max(np.abs(result[f"e[{j}]"])))) for j in JOINTS)
+    end = float(result.time[-1])
     squeeze = result["F1"] + result["F2"]
     residual = float(squeeze[-1])
-    residual_mean = float(np.mean(squeeze[result.time >= result.time[-1] - 0.5]))
+    residual_mean = float(np.mean(squeeze[result.time >= result.time[-1] - RESIDUAL_WINDOW]))
     expected = float(result["load.m"][-1]) * g / mu
     changes = tuple(int(np.count_nonzero(np.diff(np.sign(np.diff(result[f"u[{j}]"]))))) for j in JOINTS)
-    return Metrics(ise_e, ise_u, max_e, residual, residual_mean, expected, changes)
+    return Metrics(ise_e, ise_u, max_e, end, residual, residual_mean, expected, changes)
 
 
 def write_csv(path: str, result: Result):
@@ -148,7 +156,9 @@ def report(all_metrics: dict) -> str:
     for n, m in all_metrics.items():
         out.append(f"  {n:10s}" + "".join(f"{v:10.3f}" for v in m.max_error_deg))
     out.append("")
-    out.append("Residual squeeze F1 + F2 against m g / mu (at t = 5 s, and averaged over 4.5-5 s)")
+    end = max(m.end_time for m in all_metrics.values())
+    out.append(f"Residual squeeze F1 + F2 against m g / mu (at t = {end:g} s, and averaged over "
+               f"{end - RESIDUAL_WINDOW:g}-{end:g} s)")
     for n, m in all_metrics.items():
         rel = (m.residual_force - m.residual_expected) / m.residual_expected
         rel_mean = (m.residual_mean - m.residual_expected) / m.residual_expected

@@ -1,53 +1,45 @@
-"""Fixtures for the FMU tests: where the FMUs are, their model descriptions, extracted copies,
-and instances with a recording logger that are always freed."""
+"""Fixtures for the FMU tests: where the FMUs are, each extracted once with what the tests require
+of it, instances with a recording logger that are always freed, and the reference run of the
+refused-call tests.
+
+`fmu` runs a test on each FMU in turn (the conformance tests); a test module about one FMU
+overrides it with that FMU's package, and `make` and `reference` follow."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import fmpy
 import pytest
-from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
+import controller_spec
 import fmi_host
-from dualarm import facts
+import plant_spec
+from dualarm.fmus import Unpacked, fmu_path
+from fmu_spec import Spec
 
 REPO = Path(__file__).resolve().parent.parent
 _REPORT = pytest.StashKey[dict]()
-BUILD_HINT = "build it with `cargo run --release -p packaging` (writes target/fmu/)"
+SPECS = {spec.name: spec for spec in (plant_spec.SPEC, controller_spec.SPEC)}
 
 
-def fmu_dir() -> Path:
-    return facts.fmu_dir()
+def locate(name: str, suffix: str = ".fmu") -> Path:
+    """The packaged file `name` + `suffix`; a test fails (never skips) where it is missing, so
+    that a green run means the file was tested."""
+    try:
+        return Path(fmu_path(name, suffix))
+    except FileNotFoundError as e:
+        pytest.fail(str(e), pytrace=False)
 
 
-def locate(model_identifier: str) -> Path:
-    path = fmu_dir() / f"{model_identifier}.fmu"
-    if not path.is_file():
-        # A missing FMU is a failure, never a skip: a green run must mean the FMU was tested.
-        pytest.fail(
-            f"{path} not found: {BUILD_HINT}, or point DUALARM_FMU_DIR at the folder holding it",
-            pytrace=False,
-        )
-    return path
+class Fmu(Unpacked):
+    """One packaged FMU for the session: its archive, model description, an extracted copy, and
+    what the tests require of it."""
 
-
-class Fmu:
-    """One packaged FMU for the session: its archive, model description and an extracted copy."""
-
-    def __init__(self, model_identifier: str, tmp_path_factory):
-        self.path = locate(model_identifier)
-        self.md = read_model_description(str(self.path))
-        self.dir = tmp_path_factory.mktemp(model_identifier)
-        fmpy.extract(str(self.path), unzipdir=str(self.dir))
-
-
-def _fmu(fixture_name: str, model_identifier: str):
-    @pytest.fixture(scope="session", name=fixture_name)
-    def fixture(tmp_path_factory) -> Fmu:
-        return Fmu(model_identifier, tmp_path_factory)
-    return fixture
+    def __init__(self, spec: Spec, tmp_path_factory):
+        super().__init__(str(locate(spec.model_identifier)),
+                         str(tmp_path_factory.mktemp(spec.model_identifier)))
+        self.spec = spec
 
 
 def _instances(fmu: Fmu, default_name: str):
@@ -58,12 +50,7 @@ def _instances(fmu: Fmu, default_name: str):
 
     def make(*, name: str = default_name, guid: str | None = None, logging_on: bool = False,
              instantiate: bool = True) -> FMU2Slave:
-        slave = FMU2Slave(
-            guid=guid if guid is not None else fmu.md.guid,
-            unzipDirectory=str(fmu.dir),
-            modelIdentifier=fmu.md.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
+        slave = fmu.slave(name, guid)
         slave.recording_callbacks, slave.messages = fmi_host.recording_callbacks()
         created.append(slave)
         if instantiate:
@@ -82,25 +69,49 @@ def _instances(fmu: Fmu, default_name: str):
         fmi_host.forget_callbacks(slave.recording_callbacks)
 
 
-# The archive, description and extracted copy of each FMU, for the fixtures below.
-plant_package = _fmu("plant_package", "DualArmPlant")
-controller_package = _fmu("controller_package", "DualArmController")
+@pytest.fixture(scope="session")
+def plant_package(tmp_path_factory) -> Fmu:
+    return Fmu(plant_spec.SPEC, tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def controller_package(tmp_path_factory) -> Fmu:
+    return Fmu(controller_spec.SPEC, tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def packages(plant_package, controller_package) -> dict[str, Fmu]:
+    return {"plant": plant_package, "controller": controller_package}
+
+
+@pytest.fixture(scope="session", params=list(SPECS))
+def fmu(request, packages) -> Fmu:
+    """Each FMU in turn (by spec name; tests may parametrize it indirectly)."""
+    return packages[request.param]
+
+
+@pytest.fixture
+def make(fmu):
+    """Factory of instances of `fmu` (see _instances)."""
+    yield from _instances(fmu, fmu.spec.name)
+
+
+@pytest.fixture
+def reference(make, fmu):
+    """`fmu`'s reference run of the refused-call tests, on an instance of its own."""
+    run = fmu.spec.scenario.run(make(name="reference"), fmu.md)
+    fmu.spec.check_reference(run)
+    return run
 
 
 @pytest.fixture(scope="session")
 def plant_fmu(plant_package) -> Path:
-    return plant_package.path
+    return Path(plant_package.path)
 
 
 @pytest.fixture(scope="session")
 def plant_md(plant_package):
     return plant_package.md
-
-
-@pytest.fixture(scope="session")
-def plant_dir(plant_package) -> Path:
-    """The plant FMU extracted once for the whole session."""
-    return plant_package.dir
 
 
 @pytest.fixture
@@ -110,19 +121,8 @@ def make_plant(plant_package):
 
 
 @pytest.fixture(scope="session")
-def controller_fmu(controller_package) -> Path:
-    return controller_package.path
-
-
-@pytest.fixture(scope="session")
 def controller_md(controller_package):
     return controller_package.md
-
-
-@pytest.fixture(scope="session")
-def controller_dir(controller_package) -> Path:
-    """The controller FMU extracted once for the whole session."""
-    return controller_package.dir
 
 
 @pytest.fixture

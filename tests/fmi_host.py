@@ -85,8 +85,8 @@ def recording_callbacks() -> tuple[fmi2CallbackFunctions, list[LogRecord]]:
 
 
 def texts(slave) -> list[str]:
-    """The text of every message `slave` (an instance from the make_plant or make_controller
-    fixture) logged."""
+    """The text of every message `slave` (an instance from the make, make_plant or
+    make_controller fixture) logged."""
     return [m.text for m in slave.messages]
 
 
@@ -140,14 +140,13 @@ def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, obje
     fmus.set_values(slave, variables(md), values)
 
 
+def real_outputs(md: ModelDescription) -> list[str]:
+    """Every Real output, in the order of the modelDescription."""
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
 # --------------------------------------------------------------------------------------------
 # Running an instance
-
-ARMS = [f"theta[{i}]" for i in range(1, 5)] + [f"omega[{i}]" for i in range(1, 5)]
-TIPS = ["tip1.x", "tip1.y", "tip2.x", "tip2.y"]
-LOAD = ["load.x", "load.y", "load.ax", "load.ay", "load.m", "F1", "F2", "Fs_y"]
-NOISE = [f"w[{i}]" for i in range(1, 5)]
-ALL_OUTPUTS = ARMS + TIPS + LOAD + NOISE
 
 # An input value: constant, one value per step, or a function of (step index, time).
 InputSignal = Union[float, bool, Sequence, Callable[[int, float], object]]
@@ -189,11 +188,12 @@ def step(
     h: float = 1e-4,
     start_time: float = 0.0,
     inputs: Mapping[str, InputSignal] | None = None,
-    outputs: Sequence[str] = ALL_OUTPUTS,
+    outputs: Sequence[str] | None = None,
 ) -> dict[str, np.ndarray]:
     """Steps from communication point `first` (time start_time + first h) for `n_steps` steps,
-    the master's way: set inputs, doStep, read outputs. Returns one sample per step (the values
-    at the end of it) for each output, and 'time'."""
+    the master's way: set inputs, doStep, read outputs (default: every Real output). Returns one
+    sample per step (the values at the end of it) for each output, and 'time'."""
+    outputs = real_outputs(md) if outputs is None else outputs
     out_refs = vr(md, *outputs)
     data = np.empty((n_steps, len(outputs)))
     times = np.empty(n_steps)
@@ -218,20 +218,18 @@ def run(
     start_time: float = 0.0,
     parameters: Mapping[str, object] | None = None,
     inputs: Mapping[str, InputSignal] | None = None,
-    outputs: Sequence[str] = ALL_OUTPUTS,
+    outputs: Sequence[str] | None = None,
 ) -> dict[str, np.ndarray]:
     """Initializes an Instantiated `slave` and runs it for `n_steps` communication steps of `h`.
-    Returns arrays of n_steps + 1 samples (the initial values first) per output, and 'time'."""
+    Returns arrays of n_steps + 1 samples (the initial values first) per output (default: every
+    Real output), and 'time'."""
+    outputs = real_outputs(md) if outputs is None else outputs
     initialize(slave, md, parameters=parameters, inputs=inputs, start_time=start_time)
     initial = slave.getReal(vr(md, *outputs))
     rest = step(slave, md, 0, n_steps, h=h, start_time=start_time, inputs=inputs, outputs=outputs)
     result = {name: np.concatenate([[initial[j]], rest[name]]) for j, name in enumerate(outputs)}
     result["time"] = np.concatenate([[start_time], rest["time"]])
     return result
-
-
-# The name the plant tests use (the default outputs are the plant's).
-run_plant = run
 
 
 # --------------------------------------------------------------------------------------------
@@ -250,14 +248,6 @@ def two_link_ik(target, base, lengths=(1.0, 1.0), elbow_sign=1.0) -> tuple[float
     q2 = elbow_sign * np.arccos(c2)
     q1 = np.arctan2(y, x) - np.arctan2(l2 * np.sin(q2), l1 + l2 * np.cos(q2))
     return float(q1), float(q2)
-
-
-def two_link_fk(q, base, lengths=(1.0, 1.0)) -> tuple[float, float]:
-    l1, l2 = lengths
-    return (
-        base[0] + l1 * np.cos(q[0]) + l2 * np.cos(q[0] + q[1]),
-        base[1] + l1 * np.sin(q[0]) + l2 * np.sin(q[0] + q[1]),
-    )
 
 
 def two_link_jacobian(q, lengths=(1.0, 1.0)) -> np.ndarray:
@@ -312,3 +302,11 @@ class Scenario:
         if disturb is not None:
             disturb(slave)
         return self.finish(slave, md, state)
+
+
+def assert_same_run(a: dict, b: dict, names=None) -> None:
+    """Two recordings agree bit for bit (in `names`, default: every signal of `a`)."""
+    for name in names or a:
+        assert np.array_equal(a[name], b[name]), (
+            f"{name} differs (first at sample {int(np.argmax(a[name] != b[name]))})"
+        )

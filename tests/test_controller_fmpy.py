@@ -1,17 +1,11 @@
-"""DualArmController through fmpy: the archive and its modelDescription, the laws against a hand
-computation, the controller replaying a closed-loop run, the FMI 2.0 Co-Simulation rules as a
-master exercises them, and the timing of the Gauss-Seidel loop."""
+"""DualArmController through fmpy: its own interface and parameter values, the laws against a hand
+computation, the controller replaying a closed-loop run, the timing of the Gauss-Seidel loop, and
+the steps it discards. The FMI rules both FMUs follow are in test_fmi_conformance.py."""
 
 from __future__ import annotations
 
 import math
 import re
-import subprocess
-import sys
-import threading
-import time
-import xml.etree.ElementTree as ET
-import zipfile
 from ctypes import c_double, c_int
 from dataclasses import dataclass, field
 
@@ -20,148 +14,26 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (fmi2Discard, fmi2Error, fmi2LastSuccessfulTime, fmi2OK, fmi2Terminated,
                         fmi2Warning)
-from fmpy.validation import validate_fmu
 
 import fmi_host as H
-from dualarm import fmus, paper
+from controller_reference import base, joint_reference, task_reference
+from controller_spec import (D_OMEGA, D_THETA, H_STEP, INPUTS, LAWS, ODD, OUTPUTS, PAPER_THETA,
+                             PARAMETERS, REAL_OUTPUTS, SCENARIO, SCENARIO_INPUTS, TUNABLE,
+                             law_parameters, law_values, per_joint, read)
 from dualarm.master import load_pair
-from fmi_host import last_error, raw, reals, refs, texts
-
-PI = math.pi
-JOINTS = range(1, 5)
-
-# --------------------------------------------------------------------------------------------
-# The interface
+from dualarm.wiring import JOINTS
+from fmi_host import assert_same_run, last_error, raw, reals, refs, texts
 
 
-def per_joint(*names: str) -> list[str]:
-    return [f"{n}[{j}]" for n in names for j in JOINTS]
-
-
-INPUTS = per_joint("theta", "omega")
-REAL_OUTPUTS = [
-    *per_joint("u", "theta_ref", "omega_ref", "e", "sigma"),
-    "load_ref.x", "load_ref.y",
-    *per_joint("ise_e", "ise_u", "alpha_ref", "u_eq", "e_max"),
-    "tip1_ref.x", "tip1_ref.y", "tip2_ref.x", "tip2_ref.y",
-]
-OUTPUTS = REAL_OUTPUTS + ["grasp"]
-GAINS = ["Kp", "tau_i", "tau_d", "lambda", "Gamma", "tau"]
-# Gamma is a rate (1/s) in SMC and an acceleration (rad/s2) in SMC_sign: declared without unit.
-UNITLESS = set(per_joint("Gamma"))
-PAPER_THETA = (0.0, PI / 2, PI, -PI / 2)
-
-# The items of the ControlLaw enumeration, by name: their values come from the modelDescription
-# (law_values), written only in the test of the enumeration itself.
-LAWS = ("PID", "SMC", "SMC_sign")
-
-# Parameters with the paper's values (Appendix, Eqs. 37-45) and the model notes' choices.
-PARAMETERS = {
-    **{f"Kp[{j}]": 30000.0 for j in JOINTS},
-    **{f"tau_i[{j}]": 0.1 for j in JOINTS},
-    **{f"tau_d[{j}]": 0.01 for j in JOINTS},
-    **{f"lambda[{j}]": 2.0 for j in JOINTS},
-    **{f"Gamma[{j}]": 1000.0 for j in JOINTS},
-    **{f"tau[{j}]": 0.001 for j in JOINTS},
-    **{f"m[{j}]": 1.0 for j in JOINTS},
-    **{f"I[{j}]": 0.0833 for j in JOINTS},
-    **{f"L[{j}]": 1.0 for j in JOINTS},
-    **{f"k[{j}]": 0.5 for j in JOINTS},
-    "d1": 0.2,
-    "d2": 1.0,
-    "tip1.xi": 1.5, "tip1.yi": 1.0, "tip1.xf": 0.1, "tip1.yf": 1.5,
-    "tip2.xi": -1.5, "tip2.yi": 1.0, "tip2.xf": -0.1, "tip2.yf": 1.5,
-    "load.xi": 0.0, "load.yi": 1.5, "load.xf": 0.5, "load.yf": 1.75,
-    "t_grasp": 2.0,
-}
-TUNABLE = {"law", *per_joint(*GAINS)}
-
-H_STEP = 1e-4
-
-
-def law_parameters(law: str) -> dict:
-    """The law and, for SMC_sign, the paper's Gamma = 70 (the FMU's default is SMC's 1000)."""
-    p: dict = {"law": law}
-    if law == "SMC_sign":
-        gain, value = paper.PAPER_GAINS[law]
-        p.update({f"{gain}[{j}]": value for j in JOINTS})
-    return p
-
-
-def law_values(md) -> dict[str, int]:
-    """The ControlLaw items as the modelDescription declares them: name -> value."""
-    return fmus.enumeration(H.variables(md)["law"])
+@pytest.fixture(scope="session")
+def fmu(controller_package):
+    """The controller: `make` and `reference` (conftest) are the controller's here."""
+    return controller_package
 
 
 # ============================================================================================
-# The reference and the laws, written out from the model notes (Eqs. 22, 35-45), independent of
-# the controller's code: the expected values of the tests below.
-
-
-def blend(t: float) -> tuple[float, float, float]:
-    """s(t) = exp(-50 t^3) and its first two derivatives; s = 1 before the blend starts."""
-    if t <= 0.0:
-        return 1.0, 0.0, 0.0
-    s = math.exp(-50.0 * t ** 3)
-    return s, -150.0 * t ** 2 * s, (22500.0 * t ** 4 - 300.0 * t) * s
-
-
-def blended(start, end, t):
-    """Position, velocity, acceleration of p = end + (start - end) s(t)."""
-    s, ds, dds = blend(t)
-    span = np.subtract(start, end, dtype=float)
-    return np.asarray(end, float) + span * s, span * ds, span * dds
-
-
-def grasp_at(p: dict, t: float) -> bool:
-    # A time within 1e-9 (relative) of t_grasp counts as t_grasp (documented), so that a time
-    # summed from communication steps does not miss the grasp by rounding.
-    return t >= p["t_grasp"] - 1e-9 * max(1.0, abs(p["t_grasp"]))
-
-
-def task_reference(p: dict, t: float):
-    """(grasp, load centre, [(x, v, a) of tip 1, tip 2]): Eqs. (40)-(45)."""
-    point = lambda name, which: (p[f"{name}.x{which}"], p[f"{name}.y{which}"])
-    if grasp_at(p, t):
-        x, v, a = blended(point("load", "i"), point("load", "f"), t - p["t_grasp"])
-        half = np.array([p["d1"] / 2, 0.0])
-        return True, x, [(x + half, v, a), (x - half, v, a)]
-    tips = [blended(point(f"tip{i}", "i"), point(f"tip{i}", "f"), t) for i in (1, 2)]
-    return False, np.array(point("load", "i")), tips
-
-
-def base(p: dict, arm: int) -> tuple[float, float]:
-    return (p["d2"] / 2 if arm == 0 else -p["d2"] / 2, 0.0)
-
-
-def lengths(p: dict, arm: int) -> tuple[float, float]:
-    return p[f"L[{2 * arm + 1}]"], p[f"L[{2 * arm + 2}]"]
-
-
-def jdot_qdot(q, qd, ls) -> np.ndarray:
-    """The velocity-product part of the tip acceleration (d/dt J) qd."""
-    l1, l2 = ls
-    w1, w12 = qd[0], qd[0] + qd[1]
-    return np.array([-l1 * math.cos(q[0]) * w1 ** 2 - l2 * math.cos(q[0] + q[1]) * w12 ** 2,
-                     -l1 * math.sin(q[0]) * w1 ** 2 - l2 * math.sin(q[0] + q[1]) * w12 ** 2])
-
-
-def joint_reference(p: dict, t: float, near):
-    """theta_ref, omega_ref, alpha_ref and the task reference at t: closed-form inverse kinematics
-    on the branches theta2 > 0, theta4 < 0, each angle within pi of `near`, then the rates and
-    accelerations through the inverse Jacobian."""
-    grasp, load, tips = task_reference(p, t)
-    q, qd, qdd = np.empty(4), np.empty(4), np.empty(4)
-    for arm, (x, v, a) in enumerate(tips):
-        i = slice(2 * arm, 2 * arm + 2)
-        ls = lengths(p, arm)
-        qa = np.array(H.two_link_ik(x, base(p, arm), ls, elbow_sign=1.0 if arm == 0 else -1.0))
-        qa += 2 * PI * np.round((np.asarray(near, float)[i] - qa) / (2 * PI))
-        jac = H.two_link_jacobian(qa, ls)
-        q[i] = qa
-        qd[i] = np.linalg.solve(jac, v)
-        qdd[i] = np.linalg.solve(jac, a - jdot_qdot(qa, qd[i], ls))
-    return q, qd, qdd, grasp, load, tips
+# The laws, written out from the model notes (Eqs. 35-39, A.1-A.3), independent of the
+# controller's code: the expected values of the tests below (the reference: controller_reference).
 
 
 def mass_matrix(p: dict, arm: int, theta) -> np.ndarray:
@@ -246,10 +118,6 @@ class HandController:
         return out
 
 
-def read(slave, md, names=REAL_OUTPUTS) -> dict:
-    return dict(zip(names, slave.getReal(H.vr(md, *names))))
-
-
 def assert_outputs(got: dict, want: dict, where: str, rel: float = 1e-9) -> None:
     bad = {n: (got[n], w) for n, w in want.items()
            if not got[n] == pytest.approx(w, rel=rel, abs=1e-9 if n.startswith(("u", "ise_u"))
@@ -258,51 +126,7 @@ def assert_outputs(got: dict, want: dict, where: str, rel: float = 1e-9) -> None
 
 
 # ============================================================================================
-# 1. The archive and its modelDescription
-
-
-def test_validate_fmu_reports_no_problem(controller_fmu):
-    assert validate_fmu(str(controller_fmu)) == []
-
-
-def test_fmpy_validate_cli_exits_with_zero_problems(controller_fmu):
-    # The CLI's exit status is the number of problems found.
-    cli = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(controller_fmu)],
-                         capture_output=True, text=True, timeout=60)
-    assert cli.returncode == 0, cli.stdout + cli.stderr
-
-
-def test_archive_layout(controller_fmu):
-    with zipfile.ZipFile(controller_fmu) as zf:
-        names = zf.namelist()
-    for required in ["modelDescription.xml", "binaries/linux64/DualArmController.so",
-                     "documentation/index.html"]:
-        assert required in names
-    assert not [n for n in names if "\\" in n or n.startswith(("/", "."))]
-
-
-def test_header(controller_md):
-    md = controller_md
-    assert md.fmiVersion == "2.0"
-    assert md.variableNamingConvention == "structured"
-    assert re.fullmatch(r"\{[0-9a-f]{8}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{4}-[0-9a-f]{12}\}",
-                        md.guid, re.IGNORECASE), md.guid
-    cs = md.coSimulation
-    assert cs.modelIdentifier == "DualArmController"
-    # The tests below rely on these capabilities.
-    assert cs.canHandleVariableCommunicationStepSize
-    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
-    de = md.defaultExperiment
-    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 5.0, 1e-4)
-
-
-def test_guid_differs_from_the_plants(controller_md, plant_md):
-    assert controller_md.guid != plant_md.guid
-
-
-def test_every_variable_has_a_description(controller_md):
-    assert [v.name for v in controller_md.modelVariables
-            if not (v.description or "").strip()] == []
+# 1. The interface and the paper's parameter values
 
 
 @pytest.mark.parametrize("name,start", list(zip(INPUTS, [*PAPER_THETA, 0.0, 0.0, 0.0, 0.0])))
@@ -317,13 +141,6 @@ def test_output_exists(controller_md, name):
     v = H.variables(controller_md)[name]
     expected = ("discrete", "Boolean") if name == "grasp" else ("continuous", "Real")
     assert (v.causality, (v.variability, v.type)) == ("output", expected)
-
-
-def test_inputs_and_outputs_are_exactly_the_interface(controller_md):
-    by_causality = lambda c: [v.name for v in controller_md.modelVariables if v.causality == c]
-    assert sorted(by_causality("input")) == sorted(INPUTS)
-    assert sorted(by_causality("output")) == sorted(OUTPUTS)
-    assert sorted(by_causality("parameter")) == sorted([*PARAMETERS, "law"])
 
 
 @pytest.mark.parametrize("name,start", list(PARAMETERS.items()))
@@ -342,17 +159,6 @@ def test_law_is_a_tunable_control_law_enumeration_defaulting_to_smc(controller_m
     items = [(i.name, int(i.value)) for i in v.declaredType.items]
     assert items == [("PID", 1), ("SMC", 2), ("SMC_sign", 3)]
     assert int(v.start) == law_values(controller_md)["SMC"]
-
-
-def test_units_are_declared(controller_md):
-    declared = {u.name for u in controller_md.unitDefinitions}
-    display = {d.name for u in controller_md.unitDefinitions for d in u.displayUnits}
-    interface = [v for v in controller_md.modelVariables if v.type == "Real"]
-    assert [v.name for v in interface if v.name not in UNITLESS and not v.unit] == []
-    assert [v.name for v in interface if v.name in UNITLESS and v.unit] == []
-    assert [(v.name, v.unit) for v in interface if v.unit and v.unit not in declared] == []
-    assert [(v.name, v.displayUnit) for v in interface
-            if v.displayUnit and v.displayUnit not in display] == []
 
 
 @pytest.mark.parametrize("names,unit", [
@@ -374,70 +180,9 @@ def test_units_are_the_quantities_own(controller_md, names, unit):
     assert {n: by_name[n].unit for n in names} == {n: unit for n in names}
 
 
-def test_model_structure_lists_exactly_the_outputs_without_dependencies(controller_fmu):
-    # Read the raw XML: fmpy turns a missing dependencies attribute and an empty one alike
-    # into "no dependencies", but for other tools a missing one means "all inputs".
-    with zipfile.ZipFile(controller_fmu) as zf:
-        root = ET.fromstring(zf.read("modelDescription.xml"))
-    variables = root.find("ModelVariables").findall("ScalarVariable")
-    output_indices = [str(i) for i, v in enumerate(variables, start=1)
-                      if v.get("causality") == "output"]
-    unknowns = root.find("ModelStructure").find("Outputs").findall("Unknown")
-    assert [u.get("index") for u in unknowns] == output_indices
-    assert [u.get("dependencies") for u in unknowns] == [""] * len(output_indices)
-
-
-def perturbed(v) -> object:
-    if v.type == "Enumeration":
-        return next(x for x in fmus.enumeration(v).values() if x != int(v.start))
-    return float(v.start) * 1.1 + 0.1
-
-
-@pytest.mark.parametrize("known", INPUTS + ["law"] + list(PARAMETERS))
-def test_initial_unknowns_list_the_knowns_they_depend_on(make_controller, controller_md, known):
-    # In initialization mode a master sets the inputs and reads the initial torques; it relies on
-    # InitialUnknowns/dependencies to order that (FMI 2.0.4, 2.2.8).
-    listed = {u.variable.name: {d.name for d in u.dependencies or []}
-              for u in controller_md.initialUnknowns}
-    assert sorted(listed) == sorted(OUTPUTS)
-    slave = make_controller()
-    # Off the reference, so that the initial torques depend on everything they can.
-    H.set_values(slave, controller_md, {"theta[2]": 1.5, "omega[4]": 0.3})
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    refs_ = H.vr(controller_md, *REAL_OUTPUTS)
-    before = slave.getReal(refs_)
-    H.set_values(slave, controller_md, {known: perturbed(H.variables(controller_md)[known])})
-    after = slave.getReal(refs_)
-    changed = [o for o, b, a in zip(REAL_OUTPUTS, before, after) if a != b]
-    assert [o for o in changed if known not in listed[o]] == [], \
-        f"initial values that change with {known} without listing it"
-
-
 # ============================================================================================
 # 2. Each law against the hand computation: fixed measured inputs, the FMU's outputs at the
 #    initialization and after 1, 2, 3 steps.
-
-# Measured angles off the reference and rates that are not its rates, so that every term of
-# every law counts; |sigma| stays far from 0 so that sign(sigma) is well defined.
-D_THETA = (0.012, -0.021, 0.017, -0.009)
-D_OMEGA = (0.30, -0.25, 0.15, 0.40)
-
-# Per-joint gains and a nominal model unlike the defaults: a mixed-up index shows.
-ODD = {
-    **dict(zip(per_joint("Kp"), (25000.0, 31000.0, 28000.0, 35000.0))),
-    **dict(zip(per_joint("tau_i"), (0.08, 0.12, 0.1, 0.15))),
-    **dict(zip(per_joint("tau_d"), (0.008, 0.012, 0.01, 0.02))),
-    **dict(zip(per_joint("lambda"), (1.5, 2.5, 3.0, 2.2))),
-    **dict(zip(per_joint("Gamma"), (900.0, 1100.0, 1200.0, 800.0))),
-    **dict(zip(per_joint("tau"), (0.002, 0.0015, 0.001, 0.003))),
-    **dict(zip(per_joint("m"), (1.2, 0.9, 1.1, 0.8))),
-    **dict(zip(per_joint("I"), (0.09, 0.07, 0.1, 0.06))),
-    **dict(zip(per_joint("k"), (0.45, 0.55, 0.5, 0.4))),
-    **dict(zip(per_joint("L"), (1.0, 0.95, 1.05, 1.0))),
-    "d1": 0.25,
-    "d2": 1.1,
-}
 
 
 @dataclass(frozen=True)
@@ -523,8 +268,8 @@ def test_law_out_of_range_is_refused(make_controller, controller_md, reference, 
     value = value_of(law_values(controller_md).values())
     slave = make_controller()
     seen = {}
-    run = scenario(slave, controller_md, state, disturb=lambda s: seen.setdefault("status", raw(
-        s, "fmi2SetInteger", refs(*H.vr(controller_md, "law")), 1, (c_int * 1)(value))))
+    run = SCENARIO.run(slave, controller_md, state, disturb=lambda s: seen.setdefault(
+        "status", raw(s, "fmi2SetInteger", refs(*H.vr(controller_md, "law")), 1, (c_int * 1)(value))))
     assert seen["status"] == fmi2Error
     text = last_error(slave).text
     assert text.startswith("fmi2SetInteger: ") and f"law = {value}" in text, text
@@ -618,8 +363,8 @@ def test_plant_applies_each_torque_over_the_step_that_follows(closed_loop, make_
     u = {n: r[n] for n in per_joint("u")}
     late = {n: np.concatenate([[0.0], v[:-1]]) for n, v in u.items()}
     for inputs, same in [(u, True), (late, False)]:
-        run = H.run_plant(make_plant(), plant_md, n_steps, parameters=PLANT_START, inputs=inputs,
-                          outputs=INPUTS)
+        run = H.run(make_plant(), plant_md, n_steps, parameters=PLANT_START, inputs=inputs,
+                    outputs=INPUTS)
         assert all(np.array_equal(run[n], r[n]) for n in INPUTS) == same
 
 
@@ -676,258 +421,7 @@ def test_grasp_is_true_at_initialization_from_t_grasp_on(make_controller, contro
 
 
 # ============================================================================================
-# 5. The FMI rules, with a hand-written FMU2Slave master
-
-# The reference scenario for "the refused call changed nothing": inputs off the reference, set
-# once before initialization, so that a call that changed one would show in the outputs.
-SCENARIO_INPUTS = dict(zip(INPUTS, [*np.add(PAPER_THETA, D_THETA), *D_OMEGA]))
-SCENARIO_STEPS = 200
-
-
-_SCENARIO = H.Scenario(SCENARIO_INPUTS, REAL_OUTPUTS, SCENARIO_STEPS, H_STEP)
-drive, finish, scenario = _SCENARIO.drive, _SCENARIO.finish, _SCENARIO.run
-
-
-def assert_same_run(a: dict, b: dict, names=None) -> None:
-    for name in names or a:
-        assert np.array_equal(a[name], b[name]), (
-            f"{name} differs (first at sample {int(np.argmax(a[name] != b[name]))})"
-        )
-
-
-@pytest.fixture
-def reference(make_controller, controller_md):
-    run = scenario(make_controller(name="reference"), controller_md)
-    assert np.ptp(run["u[1]"]) > 0 and np.ptp(run["u_eq[2]"]) > 0
-    return run
-
-
-def _do_step(slave):
-    return raw(slave, "fmi2DoStep", c_double(0.0), c_double(H_STEP), c_int(1))
-
-
-def _get_real(slave):
-    # Refused for the state, whatever the value reference.
-    return raw(slave, "fmi2GetReal", refs(8), 1, reals(0.0))
-
-
-ILLEGAL_SEQUENCES = [
-    # (what, state the instance is in, call, expected message)
-    ("doStep before initialization", "Instantiated", _do_step,
-     "fmi2DoStep: illegal call sequence in state Instantiated"),
-    ("doStep in initialization mode", "InitializationMode", _do_step,
-     "fmi2DoStep: illegal call sequence in state InitializationMode"),
-    ("getReal in Instantiated", "Instantiated", _get_real,
-     "fmi2GetReal: illegal call sequence in state Instantiated"),
-    ("exitInitializationMode twice", "StepComplete",
-     lambda s: raw(s, "fmi2ExitInitializationMode"),
-     "fmi2ExitInitializationMode: illegal call sequence in state StepComplete"),
-    ("enterInitializationMode after initialization", "StepComplete",
-     lambda s: raw(s, "fmi2EnterInitializationMode"),
-     "fmi2EnterInitializationMode: illegal call sequence in state StepComplete"),
-    ("doStep after terminate", "Terminated", _do_step,
-     "fmi2DoStep: illegal call sequence in state Terminated"),
-]
-
-
-@pytest.mark.parametrize("state,call,message",
-                         [c[1:] for c in ILLEGAL_SEQUENCES], ids=[c[0] for c in ILLEGAL_SEQUENCES])
-def test_illegal_call_sequence_is_refused_and_harmless(make_controller, controller_md, reference,
-                                                       state, call, message):
-    slave = make_controller()
-    seen = {}
-    run = scenario(slave, controller_md, state,
-                   disturb=lambda s: seen.setdefault("status", call(s)))
-    assert seen["status"] == fmi2Error
-    assert last_error(slave).text == message
-    assert_same_run(run, reference)
-
-
-def one_digit_off(guid: str) -> str:
-    return guid[:-2] + ("0" if guid[-2] != "0" else "1") + "}"
-
-
-@pytest.mark.parametrize("wrong", ["plant", "one digit off"])
-def test_wrong_guid_is_refused_with_a_message(make_controller, controller_md, plant_md, wrong):
-    # The plant's GUID has the right form but names another FMU; one digit off shows that the
-    # whole GUID is compared.
-    guid = plant_md.guid if wrong == "plant" else one_digit_off(controller_md.guid)
-    slave = make_controller(guid=guid, instantiate=False)
-    with pytest.raises(Exception, match="Failed to instantiate"):
-        slave.instantiate(callbacks=slave.recording_callbacks)
-    assert slave.component is None
-    assert any("wrong GUID" in t for t in texts(slave)), texts(slave)
-    assert last_error(slave).text.startswith("fmi2Instantiate: ")
-
-
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf], ids=["nan", "inf", "-inf"])
-@pytest.mark.parametrize("name", ["theta[1]", "omega[4]"])
-def test_non_finite_input_refused(make_controller, controller_md, reference, name, value):
-    slave = make_controller()
-    seen = {}
-    run = scenario(slave, controller_md, "StepComplete", disturb=lambda s: seen.setdefault(
-        "status", raw(s, "fmi2SetReal", refs(*H.vr(controller_md, name)), 1, reals(value))))
-    assert seen["status"] == fmi2Error
-    text = last_error(slave).text
-    assert text.startswith("fmi2SetReal: ") and name in text, text
-    assert_same_run(run, reference)
-
-
-@pytest.mark.parametrize("call,words", [
-    (lambda s, md: raw(s, "fmi2SetReal", refs(*H.vr(md, "u[1]")), 1, reals(1.0)), ["u[1]"]),
-    (lambda s, md: raw(s, "fmi2SetReal", refs(*H.vr(md, "m[2]")), 1, reals(2.0)), ["m[2]"]),
-    (lambda s, md: raw(s, "fmi2SetReal", refs(*H.vr(md, "tau[3]")), 1, reals(-1.0)),
-     ["tau[3] = -1"]),
-    (lambda s, md: raw(s, "fmi2SetReal", refs(*H.vr(md, "Kp[1]", "tau_i[2]")), 2,
-                       reals(1.0, 0.0)), ["tau_i[2] = 0"]),
-    (lambda s, md: raw(s, "fmi2SetBoolean", refs(*H.vr(md, "grasp")), 1, (c_int * 1)(1)),
-     ["grasp"]),
-], ids=["output", "fixed parameter", "tunable tau < 0", "tunable tau_i = 0 with Kp",
-        "Boolean output"])
-def test_refused_settings_after_initialization_change_nothing(make_controller, controller_md,
-                                                              reference, call, words):
-    # A tunable value is checked when it is set; a refused array call is all or nothing (the
-    # Kp[1] of the same call must not be taken).
-    slave = make_controller()
-    seen = {}
-    run = scenario(slave, controller_md, "StepComplete",
-                   disturb=lambda s: seen.setdefault("status", call(s, controller_md)))
-    assert seen["status"] == fmi2Error
-    text = last_error(slave).text
-    assert all(w in text for w in words), text
-    assert_same_run(run, reference)
-
-
-BAD_PARAMETERS = [
-    # (what, bad values, words the message must contain)
-    ("tau_i = 0", {"tau_i[1]": 0.0}, ["tau_i[1] = 0 "]),
-    ("tau < 0", {"tau[2]": -1.0}, ["tau[2] = -1 "]),
-    ("Kp < 0", {"Kp[3]": -5.0}, ["Kp[3] = -5 "]),
-    ("L = 0", {"L[4]": 0.0}, ["L[4] = 0 "]),
-    ("tip target out of reach", {"tip1.xf": 5.0}, ["tip1.xf", "(5, 1.5)"]),
-    ("load target out of reach", {"load.xf": 3.0}, ["load.xf", "(3, 1.75)"]),
-    # Reachable, but only with the arm stretched: a singular Jacobian.
-    ("tip start stretched", {"tip2.xi": -2.5, "tip2.yi": 0.0}, ["tip2.xi", "(-2.5, 0)"]),
-]
-
-
-@pytest.mark.parametrize("bad,words", [c[1:] for c in BAD_PARAMETERS],
-                         ids=[c[0] for c in BAD_PARAMETERS])
-def test_bad_parameter_refused_at_exit_initialization_then_fixable(
-        make_controller, controller_md, reference, bad, words):
-    slave = make_controller()
-    H.set_values(slave, controller_md, {**bad, **SCENARIO_INPUTS})
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    assert raw(slave, "fmi2ExitInitializationMode") == fmi2Error
-    text = last_error(slave).text
-    assert text.startswith("fmi2ExitInitializationMode: ") and all(w in text for w in words), text
-    # Still in initialization mode: correct the value and initialize.
-    H.set_values(slave, controller_md, {n: PARAMETERS[n] for n in bad})
-    assert_same_run(finish(slave, controller_md, "InitializationMode"), reference)
-
-
-# A busy scenario for the reproducibility tests: from just before the grasp, measured angles
-# that follow the reference with a wobble, the law switched half way.
-BUSY_START, BUSY_STEPS = 1.99, 300
-
-
-def busy_inputs():
-    q, qd, *_ = joint_reference(PARAMETERS, BUSY_START, near=PAPER_THETA)
-    signals = {}
-    for j in JOINTS:
-        signals[f"theta[{j}]"] = lambda k, t, j=j: q[j - 1] + 0.01 * math.sin(300 * t + j)
-        signals[f"omega[{j}]"] = lambda k, t, j=j: qd[j - 1] + 0.2 * math.cos(170 * t - j)
-    return signals
-
-
-def busy_run(slave, md, first: int = 0, n_steps: int = BUSY_STEPS, initialize=True):
-    if initialize:
-        H.initialize(slave, md, parameters=law_parameters("PID"), inputs=busy_inputs(),
-                     start_time=BUSY_START)
-    out = {n: [] for n in REAL_OUTPUTS + ["grasp"]}
-    for k in range(first, first + n_steps):
-        if k == BUSY_STEPS // 2:
-            H.set_values(slave, md, {"law": "SMC"})
-        t = BUSY_START + k * H_STEP
-        H.set_values(slave, md, {n: s(k, t) for n, s in busy_inputs().items()})
-        slave.doStep(t, H_STEP)
-        for n, v in read(slave, md).items():
-            out[n].append(v)
-        out["grasp"].append(slave.getBoolean(H.vr(md, "grasp"))[0])
-    return {n: np.array(v) for n, v in out.items()}
-
-
-@pytest.mark.parametrize("terminate_first", [False, True], ids=["from StepComplete",
-                                                                "from Terminated"])
-def test_reset_then_new_run_equals_fresh_instance(make_controller, controller_md,
-                                                  terminate_first):
-    used = make_controller(name="reused")
-    # A first run with other parameters and inputs, which reset must all undo.
-    H.run(used, controller_md, 150, h=1e-3, start_time=0.4, outputs=REAL_OUTPUTS,
-          parameters={**ODD, **law_parameters("SMC_sign"), "t_grasp": 0.5},
-          inputs={"theta[1]": 0.3, "omega[3]": -1.0})
-    if terminate_first:
-        used.terminate()
-    used.reset()
-    again = busy_run(used, controller_md)
-    fresh = busy_run(make_controller(name="fresh"), controller_md)
-    assert not fresh["grasp"][0] and fresh["grasp"][-1], "the busy run must cross t_grasp"
-    assert_same_run(again, fresh)
-
-
-@pytest.mark.parametrize("save", [50, 200], ids=["saved before the grasp and the switch",
-                                                 "saved after them"])
-@pytest.mark.parametrize("how", ["get/set", "serialized, same instance",
-                                 "serialized, other instance"])
-def test_fmu_state_reproduces_the_rest_of_the_run(make_controller, controller_md, how, save):
-    slave = make_controller()
-    busy_run(slave, controller_md, 0, save)
-    state = slave.getFMUstate()
-    first = busy_run(slave, controller_md, save, BUSY_STEPS - save, initialize=False)
-    if how == "get/set":
-        target = slave
-    else:
-        blob = slave.serializeFMUstate(state)
-        assert slave.serializeFMUstate(state) == blob, "serializing twice must give the same bytes"
-        slave.freeFMUstate(state)
-        target = slave if how == "serialized, same instance" else make_controller(name="other")
-        state = target.deSerializeFMUstate(blob)
-    target.setFMUstate(state)
-    again = busy_run(target, controller_md, save, BUSY_STEPS - save, initialize=False)
-    target.freeFMUstate(state)
-    assert first["grasp"][-1] and np.ptp(first["u[1]"]) > 0
-    assert_same_run(first, again)
-
-
-def test_controller_instances_in_threads_give_identical_results(make_controller, controller_md,
-                                                                report):
-    n_threads = 4
-    slaves = [make_controller(name=f"thread{i}", instantiate=False) for i in range(n_threads)]
-    results: list = [None] * n_threads
-    errors: list = []
-    barrier = threading.Barrier(n_threads)
-
-    def work(i):
-        try:
-            slave = slaves[i]
-            barrier.wait()
-            slave.instantiate(callbacks=slave.recording_callbacks)
-            results[i] = busy_run(slave, controller_md)
-        except BaseException as e:  # reported in the main thread
-            errors.append(e)
-
-    threads = [threading.Thread(target=work, args=(i,)) for i in range(n_threads)]
-    start = time.perf_counter()
-    for th in threads:
-        th.start()
-    for th in threads:
-        th.join(timeout=60)
-    report("threads", f"{n_threads} x {BUSY_STEPS} steps in {time.perf_counter() - start:.3f} s")
-    assert not errors, errors
-    sequential = busy_run(make_controller(name="sequential"), controller_md)
-    for r in results:
-        assert_same_run(r, sequential)
+# 5. Steps the controller discards
 
 
 # A transport that leaves the nominal workspace between two reachable end points: arm 1's
@@ -996,7 +490,7 @@ def test_unreachable_target_mid_run_discards_the_step_without_nan(make_controlle
     assert last_error(slave).text == "fmi2DoStep: illegal call sequence in state StepFailed"
     slave.terminate()
     slave.reset()
-    assert_same_run(scenario(slave, controller_md, "Instantiated"), reference)
+    assert_same_run(SCENARIO.run(slave, controller_md, "Instantiated"), reference)
 
 
 def test_non_finite_torque_discards_the_step_without_nan(make_controller, controller_md):

@@ -9,7 +9,6 @@ deviates from the other's call sequence."""
 from __future__ import annotations
 
 import io
-import os
 import shutil
 import subprocess
 import time
@@ -17,8 +16,8 @@ import time
 import numpy as np
 import pytest
 
-from conftest import REPO, fmu_dir, locate
-from dualarm import paper
+from conftest import REPO, locate
+from dualarm import facts, paper
 from dualarm.master import load_pair
 
 JOINTS = range(1, 5)
@@ -58,7 +57,7 @@ def rust_master():
     def run(law: int, scale: float = 1.0) -> dict:
         proc = _cargo(
             "run", "--release", "-q", "-p", "fmi-rs-master", "--",
-            "--fmu-dir", str(fmu_dir()), "--law", str(law), "--scale", repr(scale),
+            "--fmu-dir", str(facts.fmu_dir()), "--law", str(law), "--scale", repr(scale),
             "--stop", repr(paper.STOP_TIME), "--step", repr(paper.STEP),
         )
         header, _, body = proc.stdout.partition("\n")

@@ -19,7 +19,7 @@ import pytest
 from fmpy.ssp.ssd import read_ssd
 from fmpy.ssp.simulation import simulate_ssp
 
-from conftest import fmu_dir
+from conftest import locate
 from dualarm import paper
 from dualarm.master import load_pair
 
@@ -28,10 +28,7 @@ STOP, H = 5.0, 1e-4
 
 @pytest.fixture(scope="module")
 def ssp_path():
-    path = fmu_dir() / "DualArm.ssp"
-    if not path.is_file():
-        pytest.fail(f"{path} not found: build it with `cargo run --release -p packaging`", pytrace=False)
-    return str(path)
+    return str(locate("DualArm", ".ssp"))
 
 
 @pytest.fixture(scope="module")

@@ -118,7 +118,7 @@ def metrics(result: Result) -> Metrics:
     end = float(result.time[-1])
     squeeze = result["F1"] + result["F2"]
     residual = float(squeeze[-1])
-    residual_mean = float(np.mean(squeeze[result.time >= result.time[-1] - RESIDUAL_WINDOW]))
+    residual_mean = float(np.mean(squeeze[result.time >= end - RESIDUAL_WINDOW]))
     expected = float(result["load.m"][-1]) * g / mu
     changes = tuple(int(np.count_nonzero(np.diff(np.sign(np.diff(result[f"u[{j}]"]))))) for j in JOINTS)
     return Metrics(ise_e, ise_u, max_e, end, residual, residual_mean, expected, changes)

@@ -15,15 +15,11 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput};
 use fmu_host::ffi::Boolean;
-use fmu_host::{Error, Instance, Library, Status};
+use fmu_host::{array_names as names, Error, Instance, Library, Status};
 
 const H: f64 = 1e-4;
 const STOP: f64 = 5.0;
 const STEPS: usize = 50_000;
-
-fn names(prefix: &str, n: usize) -> Vec<String> {
-    (1..=n).map(|j| format!("{prefix}[{j}]")).collect()
-}
 
 /// master.py's outputs: the measurements (plant) and torques (controller) first, then the
 /// signals the paper scenario records.
@@ -48,36 +44,19 @@ fn controller_outputs() -> Vec<String> {
     v
 }
 
-fn vrs(lib: &Library, names: &[String]) -> Result<Vec<u32>, Error> {
-    lib.vrs(&names.iter().map(String::as_str).collect::<Vec<_>>())
-}
-
 /// The host's boolean wrappers convert through a Vec; the loop calls these two directly.
-fn checked(function: &'static str, raw: i32) -> Result<(), Error> {
-    match Status::from_raw(raw) {
-        Status::Ok | Status::Warning => Ok(()),
-        status => Err(Error::Call {
-            function,
-            status,
-            messages: Vec::new(),
-        }),
-    }
-}
-
 fn get_grasp(inst: &Instance, vr: &[u32; 1], grasp: &mut [Boolean; 1]) -> Result<(), Error> {
     let f = inst.functions().get_boolean;
     // SAFETY: a live instance; both arrays have one element.
-    checked("fmi2GetBoolean", unsafe {
-        f(inst.component(), vr.as_ptr(), 1, grasp.as_mut_ptr())
-    })
+    let raw = unsafe { f(inst.component(), vr.as_ptr(), 1, grasp.as_mut_ptr()) };
+    Status::from_raw(raw).check("fmi2GetBoolean", Vec::new)
 }
 
 fn set_grasp(inst: &Instance, vr: &[u32; 1], grasp: &[Boolean; 1]) -> Result<(), Error> {
     let f = inst.functions().set_boolean;
     // SAFETY: as above.
-    checked("fmi2SetBoolean", unsafe {
-        f(inst.component(), vr.as_ptr(), 1, grasp.as_ptr())
-    })
+    let raw = unsafe { f(inst.component(), vr.as_ptr(), 1, grasp.as_ptr()) };
+    Status::from_raw(raw).check("fmi2SetBoolean", Vec::new)
 }
 
 /// A plant and a controller FMU with the value references of the loop and its recording.
@@ -106,15 +85,15 @@ impl ClosedLoop {
             lib.vr(name)
                 .ok_or_else(|| Error::Usage(format!("no variable {name}")))
         };
-        let p_out = vrs(&plant, &plant_outputs())?;
-        let c_out = vrs(&controller, &controller_outputs())?;
+        let p_out = plant.vrs(&plant_outputs())?;
+        let c_out = controller.vrs(&controller_outputs())?;
         Ok(ClosedLoop {
-            c_in: vrs(&controller, &measurements)?,
-            p_u: vrs(&plant, &names("u", 4))?,
+            c_in: controller.vrs(&measurements)?,
+            p_u: plant.vrs(&names("u", 4))?,
             p_grasp: [one(&plant, "grasp")?],
             c_grasp: [one(&controller, "grasp")?],
             law: [one(&controller, "law")?],
-            gamma: vrs(&controller, &names("Gamma", 4))?,
+            gamma: controller.vrs(&names("Gamma", 4))?,
             rec_p: vec![0.0; (STEPS + 1) * p_out.len()],
             rec_c: vec![0.0; (STEPS + 1) * c_out.len()],
             p_out,

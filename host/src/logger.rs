@@ -120,14 +120,24 @@ impl Environment {
         self.records().count
     }
 
-    /// The kept messages with a sequence number of at least `seq`.
-    pub fn messages_since(&self, seq: u64) -> Vec<Message> {
+    /// `f` of each kept message with a sequence number of at least `seq`.
+    fn kept_since<T>(&self, seq: u64, f: impl Fn(&Message) -> T) -> Vec<T> {
         self.records()
             .recent
             .iter()
             .filter(|m| m.seq >= seq)
-            .cloned()
+            .map(f)
             .collect()
+    }
+
+    /// The kept messages with a sequence number of at least `seq`.
+    pub fn messages_since(&self, seq: u64) -> Vec<Message> {
+        self.kept_since(seq, Message::clone)
+    }
+
+    /// The texts of the kept messages with a sequence number of at least `seq`.
+    pub fn texts_since(&self, seq: u64) -> Vec<String> {
+        self.kept_since(seq, |m| m.text.clone())
     }
 
     /// Problems with the calls themselves: an instanceName other than the instance's, a message

@@ -6,26 +6,22 @@
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::Library;
+use fmu_host::{array_names, Library};
 
 const THREADS: usize = 8;
 const STEPS: usize = 50_000;
 const H: f64 = 1e-4;
 
 fn load(identifier: &str) -> Library {
-    let path = fmu_host::packaged(identifier).unwrap_or_else(|e| panic!("{e}"));
-    Library::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn names(prefix: &str) -> Vec<String> {
-    (1..=4).map(|j| format!("{prefix}[{j}]")).collect()
+    array_names(prefix, 4)
 }
 
 fn vrs(lib: &Library, names: &[String]) -> Vec<u32> {
-    names
-        .iter()
-        .map(|n| lib.vr(n).unwrap_or_else(|| panic!("no variable {n}")))
-        .collect()
+    lib.vrs(names).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Every 100th step: the plant's angles and rates and the controller's torques and ISE

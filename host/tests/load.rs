@@ -8,8 +8,7 @@ use std::path::{Path, PathBuf};
 use fmu_host::{Error, Library, Status};
 
 fn plant() -> Library {
-    let path = fmu_host::packaged("DualArmPlant").unwrap_or_else(|e| panic!("{e}"));
-    Library::load(path).unwrap_or_else(|e| panic!("{e}"))
+    Library::load_packaged("DualArmPlant").unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A scratch directory, removed at the end of the test.

@@ -6,7 +6,7 @@
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::{Causality, Instance, Library, Type};
+use fmu_host::{array_names, Causality, Instance, Library, Type};
 
 const THREADS: usize = 8;
 const STEPS: usize = 2000;
@@ -15,20 +15,12 @@ const H: f64 = 1e-3;
 const GRASP_AT: usize = 1000;
 
 fn load(identifier: &str) -> Library {
-    let path = fmu_host::packaged(identifier).unwrap_or_else(|e| panic!("{e}"));
-    Library::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Every Real and Boolean output, in ModelVariables order.
 fn outputs(lib: &Library) -> (Vec<u32>, Vec<u32>) {
-    let of = |ty: Type| {
-        lib.variables()
-            .iter()
-            .filter(|v| v.causality == Causality::Output && v.ty == ty)
-            .map(|v| v.vr)
-            .collect()
-    };
-    (of(Type::Real), of(Type::Boolean))
+    (lib.outputs(Type::Real), lib.outputs(Type::Boolean))
 }
 
 /// The outputs after each step: Real outputs as bits, then Boolean outputs.
@@ -45,39 +37,24 @@ fn record(inst: &mut Instance, reals: &[u32], booleans: &[u32]) -> Vec<u64> {
     row
 }
 
-/// The plant with noise on (sigma 10 N m, a fixed seed), held near its initial pose by a PD law
-/// computed here from its outputs, the grasp closing halfway.
-fn plant_run(lib: &Library, name: &str) -> Trace {
+/// `lib` instantiated as `name` and run for STEPS steps: `init` in initialization mode, then at
+/// each step `inputs` (with the step's number and what `init` returned), the step and the
+/// recording of the outputs.
+fn stepped<T>(
+    lib: &Library,
+    name: &str,
+    init: impl FnOnce(&mut Instance) -> T,
+    mut inputs: impl FnMut(&mut Instance, usize, &T),
+) -> Trace {
     let (reals, booleans) = outputs(lib);
-    let theta = lib
-        .vrs(&["theta[1]", "theta[2]", "theta[3]", "theta[4]"])
-        .unwrap();
-    let omega = lib
-        .vrs(&["omega[1]", "omega[2]", "omega[3]", "omega[4]"])
-        .unwrap();
-    let u = lib.vrs(&["u[1]", "u[2]", "u[3]", "u[4]"]).unwrap();
-    let grasp = lib.vrs(&["grasp"]).unwrap();
-    let noise = lib.vrs(&["noise.sigma", "noise.seed"]).unwrap();
-    let theta0 = lib
-        .vrs(&["theta0[1]", "theta0[2]", "theta0[3]", "theta0[4]"])
-        .unwrap();
-
     let mut inst = lib.instantiate(name).unwrap();
     inst.setup_experiment(None, 0.0, Some(STEPS as f64 * H)).unwrap();
     inst.enter_initialization_mode().unwrap();
-    inst.set_real(&noise[..1], &[10.0]).unwrap();
-    inst.set_integer(&noise[1..], &[42]).unwrap();
-    let target = inst.get_real(&theta0).unwrap();
+    let initial = init(&mut inst);
     inst.exit_initialization_mode().unwrap();
     let mut trace = Vec::with_capacity(STEPS);
     for k in 0..STEPS {
-        let q = inst.get_real(&theta).unwrap();
-        let qd = inst.get_real(&omega).unwrap();
-        let torque: Vec<f64> = (0..4)
-            .map(|j| 400.0 * (target[j] - q[j]) - 40.0 * qd[j])
-            .collect();
-        inst.set_real(&u, &torque).unwrap();
-        inst.set_boolean(&grasp, &[k >= GRASP_AT]).unwrap();
+        inputs(&mut inst, k, &initial);
         inst.do_step(k as f64 * H, H)
             .unwrap_or_else(|e| panic!("{name}, step {k}: {e}"));
         trace.push(record(&mut inst, &reals, &booleans));
@@ -86,11 +63,34 @@ fn plant_run(lib: &Library, name: &str) -> Trace {
     trace
 }
 
+/// The plant with noise on (sigma 10 N m, a fixed seed), held near its initial pose by a PD law
+/// computed here from its outputs, the grasp closing halfway.
+fn plant_run(lib: &Library, name: &str) -> Trace {
+    let [theta, omega, u, theta0] =
+        ["theta", "omega", "u", "theta0"].map(|p| lib.vrs(&array_names(p, 4)).unwrap());
+    let grasp = lib.vrs(&["grasp"]).unwrap();
+    let noise = lib.vrs(&["noise.sigma", "noise.seed"]).unwrap();
+    // Returns the PD law's target, the initial pose.
+    let init = |inst: &mut Instance| {
+        inst.set_real(&noise[..1], &[10.0]).unwrap();
+        inst.set_integer(&noise[1..], &[42]).unwrap();
+        inst.get_real(&theta0).unwrap()
+    };
+    stepped(lib, name, init, |inst, k, target: &Vec<f64>| {
+        let q = inst.get_real(&theta).unwrap();
+        let qd = inst.get_real(&omega).unwrap();
+        let torque: Vec<f64> = (0..4)
+            .map(|j| 400.0 * (target[j] - q[j]) - 40.0 * qd[j])
+            .collect();
+        inst.set_real(&u, &torque).unwrap();
+        inst.set_boolean(&grasp, &[k >= GRASP_AT]).unwrap();
+    })
+}
+
 /// The controller fed the plant's recorded measurements: each Real input takes the plant output
 /// of the same name (theta[i], omega[i]) at that step.
 fn controller_run(lib: &Library, plant: &Library, measured: &Trace, name: &str) -> Trace {
-    let (reals, booleans) = outputs(lib);
-    let (plant_reals, _) = outputs(plant);
+    let plant_reals = plant.outputs(Type::Real);
     let mut inputs = Vec::new();
     let mut columns = Vec::new();
     for v in lib.variables() {
@@ -103,21 +103,16 @@ fn controller_run(lib: &Library, plant: &Library, measured: &Trace, name: &str) 
         }
     }
     assert!(!inputs.is_empty(), "the controller has no Real input");
+    assert_eq!(measured.len(), STEPS);
     let values = |row: &[u64]| -> Vec<f64> { columns.iter().map(|&c| f64::from_bits(row[c])).collect() };
-
-    let mut inst = lib.instantiate(name).unwrap();
-    inst.setup_experiment(None, 0.0, Some(STEPS as f64 * H)).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    inst.exit_initialization_mode().unwrap();
-    let mut trace = Vec::with_capacity(STEPS);
-    for (k, row) in measured.iter().enumerate() {
-        inst.set_real(&inputs, &values(row)).unwrap();
-        inst.do_step(k as f64 * H, H)
-            .unwrap_or_else(|e| panic!("{name}, step {k}: {e}"));
-        trace.push(record(&mut inst, &reals, &booleans));
-    }
-    inst.terminate().unwrap();
-    trace
+    stepped(
+        lib,
+        name,
+        |_| (),
+        |inst, k, ()| {
+            inst.set_real(&inputs, &values(&measured[k])).unwrap();
+        },
+    )
 }
 
 fn in_threads(run: impl Fn(usize) -> Trace + Sync) -> Vec<Trace> {

@@ -14,7 +14,7 @@
 
 use std::error::Error;
 
-use fmu_host::{Causality, Instance, Library, Type, Value};
+use fmu_host::{cli, Causality, Instance, Library, Type, Value};
 
 struct Args {
     fmu: String,
@@ -25,28 +25,13 @@ struct Args {
 
 fn args() -> Result<Args, String> {
     let usage = "usage: fmu-cycles FMU [--cycles N] [--steps N] [--reload]";
-    let mut fmu = None;
-    let mut cycles = 1000;
-    let mut steps = 20;
-    let mut reload = false;
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut number = |what: &str| {
-            it.next()
-                .and_then(|v| v.parse::<usize>().ok())
-                .ok_or_else(|| format!("{what} needs a number; {usage}"))
-        };
-        match a.as_str() {
-            "--cycles" => cycles = number("--cycles")?,
-            "--steps" => steps = number("--steps")?,
-            "--reload" => reload = true,
-            "-h" | "--help" => return Err(usage.into()),
-            _ if fmu.is_none() && !a.starts_with('-') => fmu = Some(a),
-            _ => return Err(format!("unexpected argument {a:?}; {usage}")),
-        }
-    }
+    let mut numbers = [("--cycles", 1000), ("--steps", 20)];
+    let mut flags = [("--reload", false)];
+    let fmu = cli::parse(std::env::args().skip(1), usage, &mut numbers, &mut flags, false)?;
+    let [(_, cycles), (_, steps)] = numbers;
+    let [(_, reload)] = flags;
     Ok(Args {
-        fmu: fmu.ok_or(usage)?,
+        fmu,
         cycles,
         steps,
         reload,

@@ -5,28 +5,14 @@
 
 use std::error::Error;
 
-use fmu_host::{Causality, Instance, Library, Type};
+use fmu_host::{cli, Instance, Library, Type};
 
 fn args() -> Result<(String, usize, usize), String> {
     let usage = "usage: fmu-instances FMU [--count N] [--steps N]";
-    let (mut fmu, mut count, mut steps) = (None, 1000, 5);
-    let mut it = std::env::args().skip(1);
-    while let Some(a) = it.next() {
-        let mut number = |what: &str| {
-            it.next()
-                .and_then(|v| v.parse::<usize>().ok())
-                .filter(|&n| n > 0)
-                .ok_or_else(|| format!("{what} needs a positive number; {usage}"))
-        };
-        match a.as_str() {
-            "--count" => count = number("--count")?,
-            "--steps" => steps = number("--steps")?,
-            "-h" | "--help" => return Err(usage.into()),
-            _ if fmu.is_none() && !a.starts_with('-') => fmu = Some(a),
-            _ => return Err(format!("unexpected argument {a:?}; {usage}")),
-        }
-    }
-    Ok((fmu.ok_or(usage)?, count, steps))
+    let mut numbers = [("--count", 1000), ("--steps", 5)];
+    let fmu = cli::parse(std::env::args().skip(1), usage, &mut numbers, &mut [], true)?;
+    let [(_, count), (_, steps)] = numbers;
+    Ok((fmu, count, steps))
 }
 
 /// Resident set size of this process, bytes.
@@ -44,14 +30,6 @@ fn rss() -> Result<u64, Box<dyn Error>> {
 
 const H: f64 = 1e-3;
 
-fn outputs(lib: &Library) -> Vec<u32> {
-    lib.variables()
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == Type::Real)
-        .map(|v| v.vr)
-        .collect()
-}
-
 /// Initializes and steps `inst` to `steps * H` and returns its Real outputs (as bits).
 fn advance(inst: &mut Instance, outs: &[u32], steps: usize) -> Result<Vec<u64>, Box<dyn Error>> {
     inst.initialize(0.0, None)?;
@@ -64,7 +42,7 @@ fn advance(inst: &mut Instance, outs: &[u32], steps: usize) -> Result<Vec<u64>, 
 fn main() -> Result<(), Box<dyn Error>> {
     let (fmu, count, steps) = args()?;
     let lib = Library::load(&fmu)?;
-    let outs = outputs(&lib);
+    let outs = lib.outputs(Type::Real);
 
     // The lone instance first, so that one-time allocations (the FMU's tables, the allocator's
     // arenas) are in the "before" figure.

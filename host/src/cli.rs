@@ -1,0 +1,80 @@
+//! The command line of the host's programs: `PROGRAM FMU [--OPTION N]... [--FLAG]...`.
+
+/// Parses `args` (without the program's name) as one FMU path, the numeric options in `numbers`
+/// (each with its default, replaced by the value given) and the flags in `flags` (set when
+/// given); with `positive`, a number must be above 0. Returns the FMU path, or the message to
+/// print: `usage` itself for `-h`.
+pub fn parse(
+    args: impl IntoIterator<Item = String>,
+    usage: &str,
+    numbers: &mut [(&str, usize)],
+    flags: &mut [(&str, bool)],
+    positive: bool,
+) -> Result<String, String> {
+    let mut fmu = None;
+    let mut it = args.into_iter();
+    while let Some(a) = it.next() {
+        if let Some((name, value)) = numbers.iter_mut().find(|(name, _)| *name == a) {
+            let what = if positive { "a positive number" } else { "a number" };
+            *value = it
+                .next()
+                .and_then(|v| v.parse::<usize>().ok())
+                .filter(|&n| !positive || n > 0)
+                .ok_or_else(|| format!("{name} needs {what}; {usage}"))?;
+        } else if let Some((_, set)) = flags.iter_mut().find(|(name, _)| *name == a) {
+            *set = true;
+        } else if a == "-h" || a == "--help" {
+            return Err(usage.into());
+        } else if fmu.is_none() && !a.starts_with('-') {
+            fmu = Some(a);
+        } else {
+            return Err(format!("unexpected argument {a:?}; {usage}"));
+        }
+    }
+    fmu.ok_or_else(|| usage.into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(args: &[&str], positive: bool) -> Result<(String, usize, bool), String> {
+        let mut numbers = [("--count", 7)];
+        let mut flags = [("--again", false)];
+        let fmu = parse(
+            args.iter().map(|a| a.to_string()),
+            "usage",
+            &mut numbers,
+            &mut flags,
+            positive,
+        )?;
+        Ok((fmu, numbers[0].1, flags[0].1))
+    }
+
+    #[test]
+    fn options_flags_and_the_fmu_in_any_order() {
+        assert_eq!(run(&["a.fmu"], false), Ok(("a.fmu".into(), 7, false)));
+        assert_eq!(
+            run(&["--count", "0", "--again", "a.fmu"], false),
+            Ok(("a.fmu".into(), 0, true))
+        );
+    }
+
+    #[test]
+    fn wrong_command_lines_say_why() {
+        assert_eq!(run(&[], false), Err("usage".into()));
+        assert_eq!(run(&["-h"], false), Err("usage".into()));
+        assert_eq!(
+            run(&["a.fmu", "--count", "x"], false),
+            Err("--count needs a number; usage".into())
+        );
+        assert_eq!(
+            run(&["a.fmu", "--count", "0"], true),
+            Err("--count needs a positive number; usage".into())
+        );
+        assert_eq!(
+            run(&["a.fmu", "b.fmu"], false),
+            Err("unexpected argument \"b.fmu\"; usage".into())
+        );
+    }
+}

@@ -1,0 +1,360 @@
+//! One FMU instance: the safe wrappers of the FMI 2.0 calls on it, its FMU states as handles it
+//! owns, and `fmi2FreeInstance` when it is dropped.
+
+use std::collections::HashMap;
+use std::ffi::{c_char, CString};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+use crate::ffi::{self, Boolean, Component, Functions, RawStatus};
+use crate::library::Shared;
+use crate::logger::{Callback, Environment, Message};
+use crate::{Error, Result, Status};
+
+/// Options of [`crate::Library::instantiate_with`].
+#[derive(Clone, Default)]
+pub struct Options {
+    /// `loggingOn`.
+    pub logging_on: bool,
+    /// `visible`.
+    pub visible: bool,
+    /// Print every message to stderr.
+    pub echo: bool,
+    /// Called with every message.
+    pub callback: Option<Callback>,
+}
+
+/// A handle to an FMU state of one [`Instance`]; freed by [`Instance::free_fmu_state`] or with
+/// the instance.
+#[derive(Debug, PartialEq, Eq, Hash)]
+pub struct FmuState {
+    instance: u64,
+    key: u64,
+}
+
+/// One FMU instance. Dropping it frees its FMU states and the instance.
+pub struct Instance {
+    shared: Arc<Shared>,
+    c: Component,
+    env: Box<Environment>,
+    id: u64,
+    states: HashMap<u64, ffi::FmuState>,
+    next_state: u64,
+}
+
+// SAFETY: FMI 2.0 lets a host call an instance from any thread as long as calls do not overlap,
+// which `&mut self` on every call ensures; the FMUs of this project share no mutable state
+// between instances.
+unsafe impl Send for Instance {}
+
+impl Instance {
+    /// Takes over the instance `c` that `fmi2Instantiate` returned for `shared`'s library, with
+    /// the environment it was given.
+    pub(crate) fn new(shared: Arc<Shared>, c: Component, env: Box<Environment>) -> Instance {
+        static IDS: AtomicU64 = AtomicU64::new(1);
+        Instance {
+            shared,
+            c,
+            env,
+            id: IDS.fetch_add(1, Ordering::Relaxed),
+            states: HashMap::new(),
+            next_state: 0,
+        }
+    }
+
+    /// The instance pointer, for tests that call [`crate::Library::functions`] directly.
+    pub fn component(&self) -> Component {
+        self.c
+    }
+
+    /// The resolved C functions.
+    pub fn functions(&self) -> &Functions {
+        &self.shared.functions
+    }
+
+    /// This instance's logger environment.
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    /// The recent messages (the last 64).
+    pub fn messages(&self) -> Vec<Message> {
+        self.env.messages_since(0)
+    }
+
+    /// Runs a call and turns its status into a result with the messages it logged.
+    fn call(
+        &mut self,
+        function: &'static str,
+        call: impl FnOnce(&Functions, Component) -> RawStatus,
+    ) -> Result<()> {
+        let seq = self.env.count();
+        let status = Status::from_raw(call(&self.shared.functions, self.c));
+        status.check(function, || self.env.texts_since(seq))
+    }
+
+    /// `fmi2SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
+        let names = categories
+            .iter()
+            .map(|c| CString::new(*c).map_err(|_| Error::Usage("a category contains a NUL byte".into())))
+            .collect::<Result<Vec<_>>>()?;
+        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        // SAFETY: `ptrs` holds `ptrs.len()` valid strings.
+        self.call("fmi2SetDebugLogging", |f, c| unsafe {
+            (f.set_debug_logging)(c, Boolean::from(on), ptrs.len(), ptrs.as_ptr())
+        })
+    }
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<()> {
+        // SAFETY: plain values.
+        self.call("fmi2SetupExperiment", |f, c| unsafe {
+            (f.setup_experiment)(
+                c,
+                Boolean::from(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        })
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi2EnterInitializationMode", |f, c| unsafe {
+            (f.enter_initialization_mode)(c)
+        })
+    }
+
+    /// `fmi2ExitInitializationMode`.
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi2ExitInitializationMode", |f, c| unsafe {
+            (f.exit_initialization_mode)(c)
+        })
+    }
+
+    /// Setup, enter and exit initialization mode, with no tolerance.
+    pub fn initialize(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
+        self.setup_experiment(None, start, stop)?;
+        self.enter_initialization_mode()?;
+        self.exit_initialization_mode()
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi2Terminate", |f, c| unsafe { (f.terminate)(c) })
+    }
+
+    /// `fmi2Reset`.
+    pub fn reset(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi2Reset", |f, c| unsafe { (f.reset)(c) })
+    }
+
+    fn same_length(vrs: usize, values: usize) -> Result<()> {
+        if vrs == values {
+            Ok(())
+        } else {
+            Err(Error::Usage(format!(
+                "{vrs} value references but {values} values"
+            )))
+        }
+    }
+
+    /// `fmi2GetReal` into `out` (as long as `vrs`).
+    pub fn get_real_into(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        Self::same_length(vrs.len(), out.len())?;
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2GetReal", |f, c| unsafe {
+            (f.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        })
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32]) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; vrs.len()];
+        self.get_real_into(vrs, &mut out)?;
+        Ok(out)
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        Self::same_length(vrs.len(), values.len())?;
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2SetReal", |f, c| unsafe {
+            (f.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        })
+    }
+
+    /// `fmi2GetInteger` (Integer and Enumeration variables).
+    pub fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>> {
+        let mut out = vec![0; vrs.len()];
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2GetInteger", |f, c| unsafe {
+            (f.get_integer)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        })?;
+        Ok(out)
+    }
+
+    /// `fmi2SetInteger` (Integer and Enumeration variables).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        Self::same_length(vrs.len(), values.len())?;
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2SetInteger", |f, c| unsafe {
+            (f.set_integer)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        })
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32]) -> Result<Vec<bool>> {
+        let mut out: Vec<Boolean> = vec![0; vrs.len()];
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2GetBoolean", |f, c| unsafe {
+            (f.get_boolean)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        })?;
+        Ok(out.into_iter().map(|b| b != 0).collect())
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
+        Self::same_length(vrs.len(), values.len())?;
+        let raw: Vec<Boolean> = values.iter().map(|&b| Boolean::from(b)).collect();
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi2SetBoolean", |f, c| unsafe {
+            (f.set_boolean)(c, vrs.as_ptr(), vrs.len(), raw.as_ptr())
+        })
+    }
+
+    /// `fmi2DoStep` with noSetFMUStatePriorToCurrentPoint = true, as fmpy calls it. A failed
+    /// step is an [`Error::Call`] whose [`Error::status`] says Discard or Error.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        // SAFETY: plain values.
+        self.call("fmi2DoStep", |f, c| unsafe { (f.do_step)(c, t, h, 1) })
+    }
+
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
+    pub fn last_successful_time(&mut self) -> Result<f64> {
+        let mut t = f64::NAN;
+        // SAFETY: `t` is a valid out-parameter.
+        self.call("fmi2GetRealStatus", |f, c| unsafe {
+            (f.get_real_status)(c, ffi::LAST_SUCCESSFUL_TIME, &mut t)
+        })?;
+        Ok(t)
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`.
+    pub fn terminated(&mut self) -> Result<bool> {
+        let mut b: Boolean = 0;
+        // SAFETY: `b` is a valid out-parameter.
+        self.call("fmi2GetBooleanStatus", |f, c| unsafe {
+            (f.get_boolean_status)(c, ffi::TERMINATED, &mut b)
+        })?;
+        Ok(b != 0)
+    }
+
+    fn state_ptr(&self, state: &FmuState) -> Result<ffi::FmuState> {
+        if state.instance != self.id {
+            return Err(Error::Usage("the FMU state belongs to another instance".into()));
+        }
+        self.states
+            .get(&state.key)
+            .copied()
+            .ok_or_else(|| Error::Usage("the FMU state was freed".into()))
+    }
+
+    fn track(&mut self, p: ffi::FmuState) -> FmuState {
+        self.next_state += 1;
+        self.states.insert(self.next_state, p);
+        FmuState {
+            instance: self.id,
+            key: self.next_state,
+        }
+    }
+
+    /// `fmi2GetFMUstate` into a new state.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState> {
+        let mut p: ffi::FmuState = std::ptr::null_mut();
+        // SAFETY: `p` is a valid out-parameter, NULL asks for a new state.
+        self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+        Ok(self.track(p))
+    }
+
+    /// `fmi2GetFMUstate` into an existing state (the FMU may reuse its memory).
+    pub fn update_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+        let mut p = self.state_ptr(state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+        self.states.insert(state.key, p);
+        Ok(())
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+        let p = self.state_ptr(state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi2SetFMUstate", |f, c| unsafe { (f.set_fmu_state)(c, p) })
+    }
+
+    /// `fmi2FreeFMUstate`. If the FMU refuses, the state stays with the instance and is tried
+    /// again when the instance is dropped.
+    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<()> {
+        let mut p = self.state_ptr(&state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi2FreeFMUstate", |f, c| unsafe {
+            (f.free_fmu_state)(c, &mut p)
+        })?;
+        self.states.remove(&state.key);
+        Ok(())
+    }
+
+    /// `fmi2SerializedFMUstateSize`, then `fmi2SerializeFMUstate`.
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
+        let p = self.state_ptr(state)?;
+        let mut size = 0usize;
+        // SAFETY: `size` is a valid out-parameter.
+        self.call("fmi2SerializedFMUstateSize", |f, c| unsafe {
+            (f.serialized_fmu_state_size)(c, p, &mut size)
+        })?;
+        let mut bytes = vec![0u8; size];
+        // SAFETY: `bytes` has `size` bytes.
+        self.call("fmi2SerializeFMUstate", |f, c| unsafe {
+            (f.serialize_fmu_state)(c, p, bytes.as_mut_ptr() as *mut c_char, size)
+        })?;
+        Ok(bytes)
+    }
+
+    /// `fmi2DeSerializeFMUstate` into a new state.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
+        let mut p: ffi::FmuState = std::ptr::null_mut();
+        // SAFETY: `bytes` has `bytes.len()` bytes; `p` is a valid out-parameter.
+        self.call("fmi2DeSerializeFMUstate", |f, c| unsafe {
+            (f.deserialize_fmu_state)(c, bytes.as_ptr() as *const c_char, bytes.len(), &mut p)
+        })?;
+        Ok(self.track(p))
+    }
+
+    /// The FMU states this instance still holds.
+    pub fn live_fmu_states(&self) -> usize {
+        self.states.len()
+    }
+
+    /// `fmi2FreeInstance` (also done by dropping).
+    pub fn free(self) {}
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        let f = self.shared.functions;
+        for (_, mut p) in self.states.drain() {
+            // SAFETY: a live state of this live instance.
+            unsafe { (f.free_fmu_state)(self.c, &mut p) };
+        }
+        // SAFETY: the instance is live and freed once; the environment is dropped after this.
+        unsafe { (f.free_instance)(self.c) };
+    }
+}

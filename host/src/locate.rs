@@ -1,0 +1,38 @@
+//! Where an FMU's files are: the packaged FMUs' folder, and the root of one FMU (an extracted
+//! directory as it is, a `.fmu` unpacked into a temporary one).
+
+use std::path::{Path, PathBuf};
+
+use crate::archive::{self, TempDir};
+use crate::{Error, Result};
+
+pub use facts::fmu_dir;
+
+/// The packaged `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that says how to
+/// build it.
+pub fn packaged(identifier: &str) -> Result<PathBuf> {
+    let path = fmu_dir().join(format!("{identifier}.fmu"));
+    if path.is_file() {
+        Ok(path)
+    } else {
+        Err(Error::Load(format!(
+            "{} does not exist: build the FMUs first with `cargo run --release -p packaging` \
+             (DUALARM_FMU_DIR selects another directory)",
+            path.display()
+        )))
+    }
+}
+
+/// The root directory of the FMU at `path`, and the temporary directory to remove with it when
+/// `path` is a `.fmu` that had to be unpacked.
+pub(crate) fn root(path: &Path) -> Result<(PathBuf, Option<TempDir>), String> {
+    if path.is_dir() {
+        Ok((path.to_path_buf(), None))
+    } else if path.is_file() {
+        let dir = TempDir::new("fmu-host")?;
+        archive::extract(path, dir.path())?;
+        Ok((dir.path().to_path_buf(), Some(dir)))
+    } else {
+        Err("no such file or directory".into())
+    }
+}

@@ -1,0 +1,76 @@
+//! One variable of an FMU's interface as the host sees it: name, value reference, base type,
+//! causality, variability and start value.
+
+use model_description::{Causality, ScalarVariable, Variability, VariableKind};
+
+/// The base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Type {
+    /// `Real`.
+    Real,
+    /// `Integer`.
+    Integer,
+    /// `Boolean`.
+    Boolean,
+    /// `String`.
+    String,
+    /// `Enumeration` (read and written as Integer).
+    Enumeration,
+}
+
+/// A start value from modelDescription.xml.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    /// Real.
+    Real(f64),
+    /// Integer or Enumeration.
+    Integer(i32),
+    /// Boolean.
+    Boolean(bool),
+    /// String.
+    String(String),
+}
+
+/// One variable of the FMU's interface.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    /// Its name.
+    pub name: String,
+    /// Its value reference.
+    pub vr: u32,
+    /// Its base type.
+    pub ty: Type,
+    /// Its causality (`local` when the attribute is absent).
+    pub causality: Causality,
+    /// Its variability (`continuous` when absent).
+    pub variability: Variability,
+    /// Its start value, if it has one.
+    pub start: Option<Value>,
+}
+
+impl Variable {
+    pub(crate) fn from_scalar(v: &ScalarVariable) -> Variable {
+        use VariableKind as K;
+        let (ty, start) = match &v.kind {
+            K::Real(a) => (Type::Real, a.start.map(Value::Real)),
+            K::Integer(a) => (Type::Integer, a.start.map(Value::Integer)),
+            K::Boolean(a) => (Type::Boolean, a.start.map(Value::Boolean)),
+            K::String(a) => (Type::String, a.start.clone().map(Value::String)),
+            K::Enumeration(a) => (Type::Enumeration, a.start.map(Value::Integer)),
+        };
+        Variable {
+            name: v.name.clone(),
+            vr: v.value_reference,
+            ty,
+            causality: v.causality.unwrap_or(Causality::Local),
+            variability: v.variability.unwrap_or(Variability::Continuous),
+            start,
+        }
+    }
+}
+
+/// The names `prefix[1]` to `prefix[n]`: the elements of an array, as FMI's structured naming
+/// convention spells them.
+pub fn array_names(prefix: &str, n: usize) -> Vec<String> {
+    (1..=n).map(|j| format!("{prefix}[{j}]")).collect()
+}

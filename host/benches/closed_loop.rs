@@ -70,6 +70,8 @@ struct ClosedLoop {
     p_grasp: [u32; 1],
     c_grasp: [u32; 1],
     law: [u32; 1],
+    /// The `law` item SMC.
+    smc: i32,
     gamma: Vec<u32>,
     /// One row per communication point, as master.py records them.
     rec_p: Vec<f64>,
@@ -93,6 +95,7 @@ impl ClosedLoop {
             p_grasp: [one(&plant, "grasp")?],
             c_grasp: [one(&controller, "grasp")?],
             law: [one(&controller, "law")?],
+            smc: controller.variable_item("law", "SMC")?,
             gamma: controller.vrs(&names("Gamma", 4))?,
             rec_p: vec![0.0; (STEPS + 1) * p_out.len()],
             rec_c: vec![0.0; (STEPS + 1) * c_out.len()],
@@ -117,7 +120,7 @@ impl ClosedLoop {
             inst.setup_experiment(None, 0.0, Some(STOP))?;
             inst.enter_initialization_mode()?;
         }
-        ctrl.set_integer(&self.law, &[2])?;
+        ctrl.set_integer(&self.law, &[self.smc])?;
         ctrl.set_real(&self.gamma, &[1000.0; 4])?;
         let mut grasp: [Boolean; 1] = [0];
         plant.exit_initialization_mode()?;

@@ -1,10 +1,11 @@
 //! A small FMI 2.0 Co-Simulation host for tests and benches.
 //!
 //! It loads an FMU's shared library the way a master does (`dlopen`, then every one of the 34
-//! `fmi2*` symbols, failing with the missing names if one is absent), reads the GUID and the value
-//! references from modelDescription.xml, and passes a C logger that formats messages with
-//! `vsnprintf` like fmpy does. The wrappers are safe: slices instead of pointer and length, FMU
-//! states as handles owned by their instance, and every instance freed when dropped.
+//! `fmi2*` symbols, failing with the missing names if one is absent), reads the GUID, the value
+//! references and the enumeration items from modelDescription.xml, and passes a C logger that
+//! formats messages with `vsnprintf` like fmpy does. The wrappers are safe: slices instead of
+//! pointer and length, FMU states as handles owned by their instance, and every instance freed
+//! when dropped. An enumeration is set by its item's name, the value read from TypeDefinitions.
 //!
 //! ```no_run
 //! # fn main() -> Result<(), fmu_host::Error> {
@@ -24,6 +25,7 @@ pub mod logger;
 mod archive;
 mod error;
 mod instance;
+mod items;
 mod library;
 mod locate;
 mod variable;

@@ -37,6 +37,8 @@ fn closed_loop(plant_lib: &Library, ctrl_lib: &Library, name: &str) -> Vec<u64> 
         vrs(plant_lib, &["grasp".into()]),
         vrs(ctrl_lib, &["grasp".into()]),
     );
+    let law = vrs(ctrl_lib, &["law".into()]);
+    let smc = ctrl_lib.variable_item("law", "SMC").unwrap();
 
     let mut plant = plant_lib.instantiate(&format!("{name}.plant")).unwrap();
     let mut ctrl = ctrl_lib.instantiate(&format!("{name}.controller")).unwrap();
@@ -44,6 +46,7 @@ fn closed_loop(plant_lib: &Library, ctrl_lib: &Library, name: &str) -> Vec<u64> 
         inst.setup_experiment(None, 0.0, Some(STEPS as f64 * H)).unwrap();
         inst.enter_initialization_mode().unwrap();
     }
+    ctrl.set_integer(&law, &[smc]).unwrap();
     plant.exit_initialization_mode().unwrap();
     let mut y = plant.get_real(&p_meas).unwrap();
     ctrl.set_real(&c_meas, &y).unwrap();

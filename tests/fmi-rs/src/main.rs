@@ -1,23 +1,24 @@
-//! `fmi-rs-master [--fmu-dir DIR] [--law N] [--scale X] [--stop T] [--step H]`: runs the dual-arm
+//! `fmi-rs-master [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H]`: runs the dual-arm
 //! closed loop through the `fmi` crate and prints the recorded signals as CSV on stdout.
 
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use fmi_rs_master::{default_signals, run_closed_loop, LAW_SMC};
+use fmi_rs_master::{default_signals, run_closed_loop};
 
-const USAGE: &str = "usage: fmi-rs-master [--fmu-dir DIR] [--law N] [--scale X] [--stop T] [--step H]
+const USAGE: &str = "usage: fmi-rs-master [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H]
   --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu
                  (default: $DUALARM_FMU_DIR, else target/fmu)
-  --law N        1 PID, 2 SMC, 3 SMC_sign (default 2)
+  --law NAME     the control law, an item of the controller's law: PID, SMC or SMC_sign
+                 (default SMC; the item's value is taken too)
   --scale X      Kp (PID) or Gamma (SMC, SMC_sign) relative to the paper's (default 1)
   --stop T       stop time, s (default 5)
   --step H       communication step, s (default 1e-4)";
 
 struct Options {
     fmu_dir: PathBuf,
-    law: i32,
+    law: String,
     scale: f64,
     stop: f64,
     step: f64,
@@ -26,7 +27,7 @@ struct Options {
 fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
     let mut o = Options {
         fmu_dir: facts::fmu_dir(),
-        law: LAW_SMC,
+        law: "SMC".into(),
         scale: 1.0,
         stop: 5.0,
         step: 1e-4,
@@ -39,7 +40,7 @@ fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
         let bad = |e: &dyn std::fmt::Display| format!("{flag} {value}: {e}");
         match flag.as_str() {
             "--fmu-dir" => o.fmu_dir = PathBuf::from(&value),
-            "--law" => o.law = value.parse().map_err(|e| bad(&e))?,
+            "--law" => o.law = value,
             "--scale" => o.scale = value.parse().map_err(|e| bad(&e))?,
             "--stop" => o.stop = value.parse().map_err(|e| bad(&e))?,
             "--step" => o.step = value.parse().map_err(|e| bad(&e))?,
@@ -71,7 +72,7 @@ fn main() -> ExitCode {
 
 fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
     let signals = default_signals();
-    let rec = run_closed_loop(&o.fmu_dir, o.law, o.scale, o.stop, o.step, &signals)?;
+    let rec = run_closed_loop(&o.fmu_dir, &o.law, o.scale, o.stop, o.step, &signals)?;
     let mut out = BufWriter::new(std::io::stdout().lock());
     writeln!(out, "time,{}", rec.names.join(","))?;
     // `{:e}` prints the shortest digits that parse back to the same f64.

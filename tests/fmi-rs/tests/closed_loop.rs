@@ -11,12 +11,14 @@ use std::collections::HashSet;
 use std::path::PathBuf;
 
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::schema::{Causality, Fmi2ModelDescription, ScalarVariableElement, Variability};
+use fmi::fmi2::schema::{
+    Causality, Fmi2ModelDescription, ScalarVariableElement, SimpleTypeElement, Variability,
+};
 use fmi::import::peek_descr_path;
 use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 use fmi_rs_master::{
-    default_signals, fmu_path, import, run_closed_loop, CONTROLLER, LAW_PID, LAW_SMC, LAW_SMC_SIGN, PLANT,
+    default_signals, enumeration_items, fmu_path, import, run_closed_loop, Error, Law, CONTROLLER, LAW, PLANT,
 };
 
 use facts::fmu_dir;
@@ -269,7 +271,7 @@ const STOP: f64 = 0.5;
 const STEP: f64 = 1e-4;
 
 /// Runs 0.5 s and checks what must hold for any sane law; returns ise_e at the end per joint.
-fn sane_run(law: i32, max_error: f64) -> [f64; 4] {
+fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
     for model in [PLANT, CONTROLLER] {
         locate(model);
     }
@@ -323,24 +325,24 @@ fn sane_run(law: i32, max_error: f64) -> [f64; 4] {
 
 #[test]
 fn closed_loop_pid() {
-    sane_run(LAW_PID, 0.02);
+    sane_run("PID", 0.02);
 }
 
 #[test]
 fn closed_loop_smc() {
-    sane_run(LAW_SMC, 0.005);
+    sane_run("SMC", 0.005);
 }
 
 #[test]
 fn closed_loop_smc_sign() {
-    sane_run(LAW_SMC_SIGN, 0.005);
+    sane_run("SMC_sign", 0.005);
 }
 
 /// The paper's ranking: both sliding-mode laws track better than the PID on every joint.
 #[test]
 fn sliding_mode_beats_pid() {
-    let pid = sane_run(LAW_PID, 0.02);
-    for law in [LAW_SMC, LAW_SMC_SIGN] {
+    let pid = sane_run("PID", 0.02);
+    for law in ["SMC", "SMC_sign"] {
         let smc = sane_run(law, 0.005);
         for j in 0..4 {
             assert!(
@@ -357,7 +359,7 @@ fn sliding_mode_beats_pid() {
 #[test]
 fn missing_fmu_names_the_build_command() {
     let dir = std::env::temp_dir().join("fmi-rs-master-no-fmus");
-    let err = run_closed_loop(&dir, LAW_SMC, 1.0, STOP, STEP, &default_signals())
+    let err = run_closed_loop(&dir, "SMC", 1.0, STOP, STEP, &default_signals())
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
@@ -369,6 +371,41 @@ fn missing_fmu_names_the_build_command() {
 
 #[test]
 fn a_bad_stop_time_is_refused() {
-    let err = run_closed_loop(&fmu_dir(), LAW_SMC, 1.0, 0.00015, STEP, &default_signals());
+    let err = run_closed_loop(&fmu_dir(), "SMC", 1.0, 0.00015, STEP, &default_signals());
     assert!(err.is_err());
+}
+
+/// The law's items as this master reads them, named as the options and tests name them; the
+/// fmi crate's own reader sees their enumeration type but keeps none of its items.
+#[test]
+fn the_law_items_come_from_the_type_definitions() {
+    let ctrl = load(CONTROLLER);
+    let items = enumeration_items(&ctrl, CONTROLLER, LAW).unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = items.iter().map(|i| i.name.as_str()).collect();
+    assert_eq!(names, ["PID", "SMC", "SMC_sign"]);
+    let types = &ctrl.model_description().type_definitions;
+    assert!(types
+        .iter()
+        .flat_map(|t| &t.types)
+        .any(|t| t.elem == SimpleTypeElement::Enumeration));
+    for item in &items {
+        let by_value = Law::of(&ctrl, &item.value.to_string()).unwrap();
+        assert_eq!(Law::of(&ctrl, &item.name).unwrap(), by_value);
+        assert_eq!(
+            (by_value.name.as_str(), by_value.value),
+            (item.name.as_str(), item.value)
+        );
+    }
+    for wrong in ["LQR", "0"] {
+        match Law::of(&ctrl, wrong) {
+            Err(e @ Error::UnknownItem { .. }) => {
+                assert!(e.to_string().contains("SMC_sign = "), "{e}")
+            }
+            other => panic!("{wrong}: {other:?}"),
+        }
+    }
+    assert!(matches!(
+        enumeration_items(&ctrl, CONTROLLER, "Kp[1]"),
+        Err(Error::WrongType { .. })
+    ));
 }

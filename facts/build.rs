@@ -26,6 +26,27 @@ fn main() {
             .map(str::to_owned)
             .unwrap_or_else(|| fail(&format!("facts.toml: [{section}] {key} must be a string")))
     };
+    let float = |section: &str, key: &str| {
+        get(section, key)
+            .as_float()
+            .unwrap_or_else(|| fail(&format!("facts.toml: [{section}] {key} must be a float")))
+    };
+    let gains = get("paper", "gains")
+        .as_table()
+        .unwrap_or_else(|| fail("facts.toml: [paper.gains] must be a table"));
+    let mut paper_gains = String::new();
+    for (law, gain) in gains {
+        let name = gain.get("name").and_then(|v| v.as_str());
+        let value = gain.get("value").and_then(|v| v.as_float());
+        match (name, value) {
+            (Some(name), Some(value)) => {
+                paper_gains.push_str(&format!("    ({law:?}, {name:?}, {value:e}),\n"));
+            }
+            _ => fail(&format!(
+                "facts.toml: [paper.gains] {law} needs a name and a float value"
+            )),
+        }
+    }
     let code = format!(
         "/// `[project] author` of facts.toml.\n\
          pub const AUTHOR: &str = {:?};\n\
@@ -40,13 +61,22 @@ fn main() {
          /// `[paths] fmu_idle_dir` of facts.toml.\n\
          pub const FMU_IDLE_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir_env` of facts.toml.\n\
-         pub const FMU_IDLE_DIR_ENV: &str = {:?};\n",
+         pub const FMU_IDLE_DIR_ENV: &str = {:?};\n\
+         /// `[paper] stop_time` of facts.toml, s.\n\
+         pub const PAPER_STOP_TIME: f64 = {:e};\n\
+         /// `[paper] step` of facts.toml, s.\n\
+         pub const PAPER_STEP: f64 = {:e};\n\
+         /// `[paper.gains]` of facts.toml: (law, gain, value).\n\
+         pub const PAPER_GAINS: &[(&str, &str, f64)] = &[\n{}];\n",
         string("project", "author"),
         string("project", "copyright"),
         string("paths", "fmu_dir"),
         string("paths", "fmu_dir_env"),
         string("paths", "fmu_idle_dir"),
         string("paths", "fmu_idle_dir_env"),
+        float("paper", "stop_time"),
+        float("paper", "step"),
+        paper_gains,
     );
     let out = Path::new(&std::env::var("OUT_DIR").unwrap_or_default()).join("facts.rs");
     std::fs::write(&out, code).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));

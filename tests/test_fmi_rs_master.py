@@ -54,10 +54,10 @@ def rust_master():
     _cargo("build", "--release", "-q", "-p", "fmi-rs-master")
     build_seconds = time.perf_counter() - start
 
-    def run(law: int, scale: float = 1.0) -> dict:
+    def run(law: str, scale: float = 1.0) -> dict:
         proc = _cargo(
             "run", "--release", "-q", "-p", "fmi-rs-master", "--",
-            "--fmu-dir", str(facts.fmu_dir()), "--law", str(law), "--scale", repr(scale),
+            "--fmu-dir", str(facts.fmu_dir()), "--law", law, "--scale", repr(scale),
             "--stop", repr(paper.STOP_TIME), "--step", repr(paper.STEP),
         )
         header, _, body = proc.stdout.partition("\n")
@@ -81,7 +81,7 @@ def test_rust_and_fmpy_masters_agree_bit_for_bit(rust_master, fmpy_loop, report,
         report("cargo build of fmi-rs-master", f"{rust_master.build_seconds:.1f} s")
         rust_master.build_seconds = None
     start = time.perf_counter()
-    rust = rust_master(fmpy_loop.laws[law])  # the Rust master takes the item's value
+    rust = rust_master(law)
     report(f"{law}: Rust master, 5 s", f"{time.perf_counter() - start:.1f} s")
     start = time.perf_counter()
     ours = paper.simulate(fmpy_loop, paper.Run(law, law))

@@ -16,6 +16,8 @@ with open(REPO / "facts.toml", "rb") as _f:
     _FACTS = tomllib.load(_f)
 
 SAME_INSTANT: float = _FACTS["time"]["same_instant"]
+# The paper's scenario: stop_time, step, and per law the gain its runs set.
+PAPER: dict = _FACTS["paper"]
 _PATHS = _FACTS["paths"]
 # The environment variable that names another folder of packaged FMUs.
 FMU_DIR_ENV: str = _PATHS["fmu_dir_env"]

@@ -8,11 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import facts
 from .master import ClosedLoop, Result
 from .wiring import JOINTS
 
-STOP_TIME = 5.0
-STEP = 1e-4
+STOP_TIME: float = facts.PAPER["stop_time"]
+STEP: float = facts.PAPER["step"]
 
 # The paper's Tables 1-2 (ISE(e) x 1e-5, ISE(u) x 1e4), rows by run name.
 PAPER_ISE_E = {
@@ -34,7 +35,7 @@ PAPER_ISE_U = {
 
 # The gain each law's runs scale, with the paper's value, by the law's item name in the
 # controller's ControlLaw enumeration (the master takes the item values from the FMU).
-PAPER_GAINS = {"PID": ("Kp", 30000.0), "SMC": ("Gamma", 1000.0), "SMC_sign": ("Gamma", 70.0)}
+PAPER_GAINS = {law: (g["name"], g["value"]) for law, g in facts.PAPER["gains"].items()}
 
 
 @dataclass(frozen=True)

@@ -9,11 +9,6 @@ use crate::{Error, CONTROLLER};
 /// The controller's parameter that selects the control law.
 pub const LAW: &str = "law";
 
-/// The paper's gains (`paper.py`: `PAPER_KP`, `PAPER_GAMMA_SMC`, `PAPER_GAMMA_SIGN`).
-pub const PAPER_KP: f64 = 30000.0;
-pub const PAPER_GAMMA_SMC: f64 = 1000.0;
-pub const PAPER_GAMMA_SIGN: f64 = 70.0;
-
 /// A control law: an item of the controller's `law` enumeration, its value as the controller's
 /// modelDescription.xml declares it.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -23,14 +18,10 @@ pub struct Law {
 }
 
 impl Law {
-    /// The item of the controller's `law` named `law`, or whose value `law` is (as callers that
-    /// pass the number write it).
+    /// The item of the controller's `law` named `law`.
     pub fn of(ctrl: &Fmi2Import, law: &str) -> Result<Law, Error> {
         let items = enumeration_items(ctrl, CONTROLLER, LAW)?;
-        let found = items.iter().find(|i| i.name == law).or_else(|| {
-            let value = law.parse::<i32>().ok()?;
-            items.iter().find(|i| i.value == value)
-        });
+        let found = items.iter().find(|i| i.name == law);
         match found {
             Some(Item { name, value }) => Ok(Law {
                 name: name.clone(),
@@ -49,14 +40,13 @@ impl Law {
     }
 
     /// The gains a paper run sets besides `law`, as `paper.Run.controller_parameters` builds
-    /// them: Kp[1..4] (PID) or Gamma[1..4] (SMC, SMC_sign), the paper's value times `scale`.
+    /// them: the law's gain of `[paper.gains]` in facts.toml (Kp for PID, Gamma for the SMCs),
+    /// times `scale`, on all four joints; none for a law the paper does not run.
     pub fn gains(&self, scale: f64) -> Vec<(String, f64)> {
-        let (name, base) = match self.name.as_str() {
-            "PID" => ("Kp", PAPER_KP),
-            "SMC_sign" => ("Gamma", PAPER_GAMMA_SIGN),
-            // The SMC, and as in paper.py any other law.
-            _ => ("Gamma", PAPER_GAMMA_SMC),
-        };
-        (1..=4).map(|j| (format!("{name}[{j}]"), base * scale)).collect()
+        facts::PAPER_GAINS
+            .iter()
+            .filter(|(law, _, _)| *law == self.name)
+            .flat_map(|(_, name, value)| (1..=4).map(move |j| (format!("{name}[{j}]"), value * scale)))
+            .collect()
     }
 }

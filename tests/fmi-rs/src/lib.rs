@@ -19,7 +19,7 @@ pub use closed_loop::run_closed_loop;
 pub use enumeration::{enumeration_items, Item};
 pub use error::Error;
 pub use fmu::{fmu_path, import};
-pub use law::{Law, LAW, PAPER_GAMMA_SIGN, PAPER_GAMMA_SMC, PAPER_KP};
+pub use law::{Law, LAW};
 pub use signals::{default_signals, Recording, Side, Signal};
 
 pub const PLANT: &str = "DualArmPlant";

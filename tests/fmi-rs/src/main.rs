@@ -11,7 +11,7 @@ const USAGE: &str = "usage: fmi-rs-master [--fmu-dir DIR] [--law NAME] [--scale 
   --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu
                  (default: $DUALARM_FMU_DIR, else target/fmu)
   --law NAME     the control law, an item of the controller's law: PID, SMC or SMC_sign
-                 (default SMC; the item's value is taken too)
+                 (default SMC)
   --scale X      Kp (PID) or Gamma (SMC, SMC_sign) relative to the paper's (default 1)
   --stop T       stop time, s (default 5)
   --step H       communication step, s (default 1e-4)";
@@ -29,8 +29,8 @@ fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
         fmu_dir: facts::fmu_dir(),
         law: "SMC".into(),
         scale: 1.0,
-        stop: 5.0,
-        step: 1e-4,
+        stop: facts::PAPER_STOP_TIME,
+        step: facts::PAPER_STEP,
     };
     while let Some(flag) = args.next() {
         if flag == "-h" || flag == "--help" {

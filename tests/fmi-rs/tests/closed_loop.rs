@@ -268,7 +268,7 @@ fn wiring_variables_have_the_right_type_and_causality() {
 }
 
 const STOP: f64 = 0.5;
-const STEP: f64 = 1e-4;
+const STEP: f64 = facts::PAPER_STEP;
 
 /// Runs 0.5 s and checks what must hold for any sane law; returns ise_e at the end per joint.
 fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
@@ -389,14 +389,11 @@ fn the_law_items_come_from_the_type_definitions() {
         .flat_map(|t| &t.types)
         .any(|t| t.elem == SimpleTypeElement::Enumeration));
     for item in &items {
-        let by_value = Law::of(&ctrl, &item.value.to_string()).unwrap();
-        assert_eq!(Law::of(&ctrl, &item.name).unwrap(), by_value);
-        assert_eq!(
-            (by_value.name.as_str(), by_value.value),
-            (item.name.as_str(), item.value)
-        );
+        let law = Law::of(&ctrl, &item.name).unwrap();
+        assert_eq!((law.name.as_str(), law.value), (item.name.as_str(), item.value));
     }
-    for wrong in ["LQR", "0"] {
+    // A law is named by its item, never by its value.
+    for wrong in ["LQR", "0", "2"] {
         match Law::of(&ctrl, wrong) {
             Err(e @ Error::UnknownItem { .. }) => {
                 assert!(e.to_string().contains("SMC_sign = "), "{e}")

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::state::State;
 use crate::validate::{join, validate};
-use crate::{Kind, Model};
+use crate::Model;
 
 /// What an FMU state holds: everything of an instance but its host-side settings (logger,
 /// name), so that restoring a state gives back exactly the simulation it was taken from.
@@ -29,32 +29,7 @@ pub struct Core<M> {
 impl<M: Model> Core<M> {
     /// A model as fmi2Instantiate and fmi2Reset leave it: every variable at its start value.
     pub fn fresh() -> Self {
-        let mut model = M::new();
-        for v in M::variables() {
-            match v.kind {
-                Kind::Real {
-                    start: Some(s),
-                    set: Some(set),
-                    ..
-                } => set(&mut model, v.index, s),
-                Kind::Integer {
-                    start: Some(s),
-                    set: Some(set),
-                    ..
-                }
-                | Kind::Enumeration {
-                    start: Some(s),
-                    set: Some(set),
-                    ..
-                } => set(&mut model, v.index, s),
-                Kind::Boolean {
-                    start: Some(s),
-                    set: Some(set),
-                    ..
-                } => set(&mut model, v.index, s),
-                _ => {}
-            }
-        }
+        let model = M::with_start_values();
         Core {
             state: State::Instantiated,
             time: 0.0,

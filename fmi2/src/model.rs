@@ -9,7 +9,7 @@ use serde::{de::DeserializeOwned, Serialize};
 use crate::checks::ParameterError;
 use crate::logging::Log;
 use crate::table::VariableTable;
-use crate::variable::Variable;
+use crate::variable::{Kind, Variable};
 
 /// Identity and capabilities of a model, written into its modelDescription.xml.
 #[derive(Debug, Clone, Copy)]
@@ -75,6 +75,38 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// A model whose values the layer will then set to the start values of the table.
     fn new() -> Self;
+
+    /// The model with every variable at its start value, as fmi2Instantiate and fmi2Reset leave
+    /// it.
+    fn with_start_values() -> Self {
+        let mut model = Self::new();
+        for v in Self::variables() {
+            match v.kind {
+                Kind::Real {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                Kind::Integer {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                }
+                | Kind::Enumeration {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                Kind::Boolean {
+                    start: Some(s),
+                    set: Some(set),
+                    ..
+                } => set(&mut model, v.index, s),
+                _ => {}
+            }
+        }
+        model
+    }
 
     /// Checks the parameters at fmi2ExitInitializationMode beyond the table's range rules
     /// (which the layer applies first), naming each bad variable and value.

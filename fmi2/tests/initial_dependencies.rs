@@ -13,31 +13,8 @@ use model_description::Causality;
 /// that no output agrees with another value by the coincidence of round start values), with
 /// `change` applied to it, initialized at t = 0; its outputs.
 fn initial_outputs<M: Model>(moved: bool, change: impl FnOnce(&mut M)) -> Vec<(String, String)> {
-    let mut m = M::new();
+    let mut m = M::with_start_values();
     for v in M::variables() {
-        match &v.kind {
-            Kind::Real {
-                start: Some(s),
-                set: Some(set),
-                ..
-            } => set(&mut m, v.index, *s),
-            Kind::Integer {
-                start: Some(s),
-                set: Some(set),
-                ..
-            }
-            | Kind::Enumeration {
-                start: Some(s),
-                set: Some(set),
-                ..
-            } => set(&mut m, v.index, *s),
-            Kind::Boolean {
-                start: Some(s),
-                set: Some(set),
-                ..
-            } => set(&mut m, v.index, *s),
-            _ => {}
-        }
         if let (
             true,
             Causality::Parameter,

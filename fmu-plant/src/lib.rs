@@ -167,8 +167,8 @@ impl Model for Plant {
         license: env!("CARGO_PKG_LICENSE"),
         version: env!("CARGO_PKG_VERSION"),
         start_time: 0.0,
-        stop_time: 5.0,
-        step_size: 1e-4,
+        stop_time: facts::PAPER_STOP_TIME,
+        step_size: facts::PAPER_STEP,
         documentation: doc::HTML,
     };
 

@@ -42,10 +42,25 @@ ensure_libclang() {
         || $sudo apt-get install -y -qq libclang-dev >/dev/null
 }
 
+# Packaging writes the licence texts of every crate in the FMUs' libraries with cargo-about
+# (packaging/src/licenses.rs names the same version). Installing it compiles it, once: 7.9 min of
+# CPU time, 18 min on a 2-core machine busy with other builds.
+CARGO_ABOUT_VERSION=0.9.3
+ensure_cargo_about() {
+    local about
+    about="$(command -v cargo-about || echo "${CARGO_HOME:-$HOME/.cargo}/bin/cargo-about")"
+    if [ -x "$about" ] && [ "$("$about" --version)" = "cargo-about $CARGO_ABOUT_VERSION" ]; then
+        return
+    fi
+    step "installing cargo-about $CARGO_ABOUT_VERSION (cargo install, compiles it: some minutes)"
+    cargo install --locked --features cli "cargo-about@$CARGO_ABOUT_VERSION"
+}
+
 # Packaging links the libraries with cargo-zigbuild from the virtual environment, so Python
 # comes first.
 build_fmus() {
     setup_python
+    ensure_cargo_about
     step "building the FMUs (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)
 }

@@ -1,7 +1,9 @@
 //! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode and
 //! writes `target/fmu/<modelIdentifier>.fmu` for each, with its modelDescription.xml (generated
-//! from the model's variable table), `binaries/linux64/<modelIdentifier>.so` and
-//! `documentation/index.html`, and `target/fmu/DualArm.ssp` with the two wired together.
+//! from the model's variable table), `binaries/linux64/<modelIdentifier>.so`,
+//! `documentation/index.html` and `documentation/licenses/` (the licence texts of the FMU and of
+//! every crate in its library, see [`licenses`]; cargo-about writes them, so it must be
+//! installed), and `target/fmu/DualArm.ssp` with the two wired together.
 //!
 //! This binary links the model crates (for their variable tables) but none of the `cdylib`
 //! export crates, so no `fmi2*` symbol is defined twice.
@@ -30,11 +32,14 @@ use std::process::{Command, ExitCode};
 use fmi2::description::{documentation_html, model_description_xml};
 use fmi2::Model;
 
+mod licenses;
 mod ssp;
 
-/// One FMU to package: its export crate, the library that crate builds, and the model.
+/// One FMU to package: its export crate (name and folder), the library that crate builds, and
+/// the model.
 struct Target {
     package: &'static str,
+    dir: &'static str,
     library: &'static str,
     identifier: &'static str,
     xml: fn() -> Result<String, String>,
@@ -45,6 +50,7 @@ fn targets() -> Vec<Target> {
     vec![
         Target {
             package: "fmu-plant-export",
+            dir: "fmu-plant/export",
             library: "libdual_arm_plant.so",
             identifier: fmu_plant::Plant::INFO.model_identifier,
             xml: model_description_xml::<fmu_plant::Plant>,
@@ -52,6 +58,7 @@ fn targets() -> Vec<Target> {
         },
         Target {
             package: "fmu-controller-export",
+            dir: "fmu-controller/export",
             library: "libdual_arm_controller.so",
             identifier: fmu_controller::Controller::INFO.model_identifier,
             xml: model_description_xml::<fmu_controller::Controller>,
@@ -225,6 +232,7 @@ fn run() -> Result<(), String> {
     }
     let targets = targets();
     let link = if host_glibc { Link::Host } else { Link::Zig };
+    let about = licenses::find_cargo_about()?;
     if build_first {
         build(&root, &targets, idle, link)?;
     }
@@ -246,14 +254,17 @@ fn run() -> Result<(), String> {
         let xml = (t.xml)()?;
         let fmu = out.join(format!("{}.fmu", t.identifier));
         let documentation = (t.documentation)();
-        write_zip(
-            &fmu,
-            &[
-                ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-                (format!("binaries/linux64/{}.so", t.identifier), &library, 0o755),
-                ("documentation/index.html".into(), documentation.as_bytes(), 0o644),
-            ],
-        )?;
+        let licenses = licenses::files(&about, &root, t.dir)?;
+        let so = format!("binaries/linux64/{}.so", t.identifier);
+        let mut entries = vec![
+            ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
+            (so, library.as_slice(), 0o755),
+            ("documentation/index.html".into(), documentation.as_bytes(), 0o644),
+        ];
+        for (name, text) in &licenses {
+            entries.push((name.clone(), text.as_slice(), 0o644));
+        }
+        write_zip(&fmu, &entries)?;
         println!("wrote {}", fmu.display());
     }
     if idle {

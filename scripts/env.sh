@@ -42,9 +42,9 @@ ensure_libclang() {
         || $sudo apt-get install -y -qq libclang-dev >/dev/null
 }
 
-# Packaging writes the licence texts of every crate in the FMUs' libraries with cargo-about
-# (packaging/src/licenses.rs names the same version). Installing it compiles it, once: 7.9 min of
-# CPU time, 18 min on a 2-core machine busy with other builds.
+# cargo-about writes the licence notices of the FMUs (scripts/licenses.sh; packaging/src/licenses.rs
+# names the same version). Installing it compiles it, once: 7.9 min of CPU time, 18 min on a
+# 2-core machine busy with other builds.
 CARGO_ABOUT_VERSION=0.9.3
 ensure_cargo_about() {
     local about
@@ -60,7 +60,6 @@ ensure_cargo_about() {
 # comes first.
 build_fmus() {
     setup_python
-    ensure_cargo_about
     step "building the FMUs (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)
 }

@@ -112,8 +112,13 @@ def test_the_fmu_carries_its_licences(where, model_identifier, package, linked):
     }
     crates = linked[package]
     assert len(crates) > 10, "the dependency tree came out implausibly small"
-    # Every crate of the tree, and no other (say, a dev or build dependency).
-    assert listed == {(krate["name"], krate["version"]) for krate in crates}
+    # Every crate of the tree, and no other (say, a dev or build dependency). The notices are
+    # committed: one that no longer matches the tree is written anew by scripts/licenses.sh.
+    tree = {(krate["name"], krate["version"]) for krate in crates}
+    assert listed == tree, (
+        f"packaging/licenses/{model_identifier}.txt is out of date (run `bash scripts/licenses.sh`): "
+        f"missing {sorted(tree - listed)}, not in the library {sorted(listed - tree)}"
+    )
     for krate in crates:
         key = (krate["name"], krate["version"])
         if krate["source"] is not None:

@@ -1,8 +1,13 @@
 //! Each FMU's `documentation/licenses/`: the project's `LICENSE-MIT` and `LICENSE-APACHE`, and
-//! `license.txt` (the entry point FMI 3.0 names for this folder), which cargo-about writes from
-//! the export crate's dependency tree with the workspace's `about.toml` and the template
-//! `packaging/license.txt.hbs`: every crate compiled into the FMU's library, each third-party
-//! one with its licence text and copyright lines.
+//! `license.txt` (the entry point FMI 3.0 names for this folder): every crate compiled into the
+//! FMU's library, each third-party one with its licence text and copyright lines.
+//!
+//! cargo-about writes `license.txt` from the export crate's dependency tree with the workspace's
+//! `about.toml` and the template `packaging/license.txt.hbs`, into
+//! `packaging/licenses/<modelIdentifier>.txt` (`packaging --write-licenses`, which
+//! `scripts/licenses.sh` runs). The notices are committed: building an FMU then needs no
+//! cargo-about, whose installation compiles 155 crates, and `tests/test_licenses.py` fails when
+//! a notice no longer lists exactly the crates of its library's dependency tree.
 //!
 //! Plain text rather than HTML: the licence texts are plain text, it reads the same in any
 //! viewer, and nothing in it needs escaping.
@@ -39,8 +44,7 @@ pub fn find_cargo_about() -> Result<PathBuf, String> {
         .ok_or_else(|| {
             format!(
                 "cargo-about not found (on PATH or in ~/.cargo/bin): it writes the licence texts of \
-                 the crates in each FMU's library into documentation/licenses/license.txt. Install it \
-                 with `{}` (scripts/run.sh and scripts/test.sh do)",
+                 the crates in each FMU's library. Install it with `{}` (scripts/licenses.sh does)",
                 install_command()
             )
         })
@@ -74,14 +78,37 @@ fn notice(about: &Path, root: &Path, crate_dir: &str) -> Result<Vec<u8>, String>
     Ok(output.stdout)
 }
 
-/// The files of `documentation/licenses/` in the FMU built from the export crate in
-/// `crate_dir`: (path in the archive, contents).
-pub fn files(about: &Path, root: &Path, crate_dir: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
-    let mut files = vec![(format!("{FOLDER}/license.txt"), notice(about, root, crate_dir)?)];
+/// The committed notice of the FMU `identifier`.
+fn notice_path(root: &Path, identifier: &str) -> PathBuf {
+    root.join("packaging").join("licenses").join(format!("{identifier}.txt"))
+}
+
+/// Writes the notice of each (export crate folder, model identifier) with cargo-about.
+pub fn write_notices(root: &Path, crates: &[(&str, &str)]) -> Result<(), String> {
+    let about = find_cargo_about()?;
+    for (crate_dir, identifier) in crates {
+        let path = notice_path(root, identifier);
+        let text = notice(&about, root, crate_dir)?;
+        std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// The files of `documentation/licenses/` in the FMU `identifier`: (path in the archive,
+/// contents).
+pub fn files(root: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let read = |path: PathBuf| {
+        std::fs::read(&path).map_err(|e| {
+            format!(
+                "cannot read {}: {e} (packaging --write-licenses writes the notices)",
+                path.display()
+            )
+        })
+    };
+    let mut files = vec![(format!("{FOLDER}/license.txt"), read(notice_path(root, identifier))?)];
     for name in OWN {
-        let path = root.join(name);
-        let text = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        files.push((format!("{FOLDER}/{name}"), text));
+        files.push((format!("{FOLDER}/{name}"), read(root.join(name))?));
     }
     Ok(files)
 }

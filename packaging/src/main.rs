@@ -206,8 +206,15 @@ fn run() -> Result<(), String> {
             "--idle" => idle = true,
             "--host-glibc" => host_glibc = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
+            "--write-licenses" => {
+                let crates: Vec<(&str, &str)> = targets().iter().map(|t| (t.dir, t.identifier)).collect();
+                return licenses::write_notices(&root, &crates);
+            }
             "-h" | "--help" => {
-                println!("usage: packaging [--no-build] [--idle] [--host-glibc] [--out DIR]");
+                println!(
+                    "usage: packaging [--no-build] [--idle] [--host-glibc] [--out DIR]\n       \
+                     packaging --write-licenses   (the licence notices, with cargo-about)"
+                );
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
@@ -232,7 +239,6 @@ fn run() -> Result<(), String> {
     }
     let targets = targets();
     let link = if host_glibc { Link::Host } else { Link::Zig };
-    let about = licenses::find_cargo_about()?;
     if build_first {
         build(&root, &targets, idle, link)?;
     }
@@ -254,7 +260,7 @@ fn run() -> Result<(), String> {
         let xml = (t.xml)()?;
         let fmu = out.join(format!("{}.fmu", t.identifier));
         let documentation = (t.documentation)();
-        let licenses = licenses::files(&about, &root, t.dir)?;
+        let licenses = licenses::files(&root, t.identifier)?;
         let so = format!("binaries/linux64/{}.so", t.identifier);
         let mut entries = vec![
             ("modelDescription.xml".into(), xml.as_bytes(), 0o644),

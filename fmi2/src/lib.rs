@@ -26,6 +26,8 @@ pub mod per_load;
 pub mod snapshot;
 pub mod state;
 pub mod table;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod units;
 pub mod uri;
 mod validate;

@@ -55,7 +55,7 @@ impl Cases {
         assert_eq!(errors.len(), 1, "{label}: {function} ({fragment}): {records:?}");
         let e = errors[0];
         assert_eq!(e.category, "logStatusError");
-        assert_eq!(e.instance, NAME);
+        assert_eq!(e.instance, INSTANCE_NAME);
         assert!(
             e.message.starts_with(&format!("{function}: ")) && e.message.contains(fragment),
             "{label}: {function}: expected a message about \"{fragment}\", got \"{}\"",
@@ -126,7 +126,7 @@ for_each_subject!(
 fn null_arrays_and_zero_counts<S: Subject>() {
     let k = Cases::default();
     let inst = running::<S>();
-    let c = inst.c;
+    let c = inst.c();
     let one = [S::real_outputs()[0].vr];
     let input = S::real_input().var.vr;
     let int = integer_var::<S>().vr;
@@ -313,10 +313,10 @@ fn value_references<S: Subject>() {
     let not_a_string = format!("value reference {} is not a String", outs[0].vr);
     k.refused(&inst, "fmi2GetString", &not_a_string, || unsafe {
         let mut s: [FmiString; 1] = [null()];
-        api::get_string::<S>(inst.c, [outs[0].vr].as_ptr(), 1, s.as_mut_ptr())
+        api::get_string::<S>(inst.c(), [outs[0].vr].as_ptr(), 1, s.as_mut_ptr())
     });
     k.refused(&inst, "fmi2SetString", &not_a_string, || unsafe {
-        api::set_string::<S>(inst.c, [outs[0].vr].as_ptr(), 1, [c"abc".as_ptr()].as_ptr())
+        api::set_string::<S>(inst.c(), [outs[0].vr].as_ptr(), 1, [c"abc".as_ptr()].as_ptr())
     });
     // An Enumeration is read and written as an Integer.
     if let Some(e) = S::enumeration() {
@@ -572,12 +572,12 @@ fn strings<S: Subject>() {
     for bytes in [&bad[..], &overlong[..]] {
         k.refused(&inst, "fmi2SetString", "not valid UTF-8", || unsafe {
             let v = [bytes.as_ptr() as *const c_char];
-            api::set_string::<S>(inst.c, [vr].as_ptr(), 1, v.as_ptr())
+            api::set_string::<S>(inst.c(), [vr].as_ptr(), 1, v.as_ptr())
         });
     }
     k.refused(&inst, "fmi2SetString", "a string value is NULL", || unsafe {
         let v: [FmiString; 1] = [null()];
-        api::set_string::<S>(inst.c, [vr].as_ptr(), 1, v.as_ptr())
+        api::set_string::<S>(inst.c(), [vr].as_ptr(), 1, v.as_ptr())
     });
     k.report::<S>("strings");
 }
@@ -585,7 +585,7 @@ fn strings<S: Subject>() {
 fn fmu_state_pointers<S: Subject>() {
     let k = Cases::default();
     let inst = running::<S>();
-    let c = inst.c;
+    let c = inst.c();
     let mut saved = null_mut();
     assert_eq!(inst.get_state(&mut saved), Status::Ok);
     let bytes = inst.serialize(saved);
@@ -679,7 +679,7 @@ fn step_arguments<S: Subject>() {
 fn setup_experiment_arguments<S: Subject>() {
     let k = Cases::default();
     let inst = Inst::<S>::new();
-    let c = inst.c;
+    let c = inst.c();
     unsafe {
         k.refused(&inst, "fmi2SetupExperiment", "stopTime", || {
             api::setup_experiment::<S>(c, 0, 0.0, 2.0, TRUE, 1.0)
@@ -707,7 +707,7 @@ fn setup_experiment_arguments<S: Subject>() {
 fn status_arguments<S: Subject>() {
     let k = Cases::default();
     let inst = running::<S>();
-    let c = inst.c;
+    let c = inst.c();
     k.refused(&inst, "fmi2GetRealStatus", "status kind 0", || {
         inst.real_status(DO_STEP_STATUS).0
     });
@@ -734,7 +734,7 @@ fn status_arguments<S: Subject>() {
 fn debug_logging_categories<S: Subject>() {
     let k = Cases::default();
     let inst = running::<S>();
-    let c = inst.c;
+    let c = inst.c();
     k.refused(
         &inst,
         "fmi2SetDebugLogging",
@@ -818,7 +818,7 @@ fn messages_carry_their_category() {
             other => panic!("undeclared category {other}"),
         };
         assert_eq!(r.status, expected, "{r:?}");
-        assert_eq!(r.instance, NAME);
+        assert_eq!(r.instance, INSTANCE_NAME);
     }
 }
 
@@ -904,7 +904,8 @@ struct Attempt {
 fn attempt<S: Subject>(name: FmiString, fmu_type: i32, guid: FmiString, resources: FmiString) -> Attempt {
     let host = HostLog::new();
     let cb = host.callbacks();
-    let c = instantiate_raw::<S>(name, fmu_type, guid, resources, &cb, true);
+    // SAFETY: the strings are NULL or NUL-terminated; the host log outlives the instance.
+    let c = unsafe { instantiate_raw::<S>(name, fmu_type, guid, resources, &cb, true) };
     Attempt { c, host }
 }
 
@@ -924,7 +925,8 @@ fn failed(a: Attempt, fragment: &str) {
 /// Instantiation worked and the instance runs.
 fn works<S: Subject>(a: Attempt) -> Inst<S> {
     assert!(!a.c.is_null(), "{:?}", a.host.records());
-    let inst = Inst::adopt(a.c, a.host);
+    // SAFETY: instantiated with callbacks into `a.host`, and owned by nothing else.
+    let inst = unsafe { Inst::adopt(a.c, a.host) };
     inst.init(0.0, None);
     assert_eq!(inst.step(0.0, S::H), Status::Ok);
     inst
@@ -933,7 +935,7 @@ fn works<S: Subject>(a: Attempt) -> Inst<S> {
 fn instantiate_arguments<S: Subject>() {
     let mut cases = 0;
     let mut case = || cases += 1;
-    let name = CString::new(NAME).unwrap();
+    let name = CString::new(INSTANCE_NAME).unwrap();
     let g = guid::<S>();
     let n = name.as_ptr();
 
@@ -985,7 +987,8 @@ fn instantiate_arguments<S: Subject>() {
 
     // No callbacks at all: nothing to report through, NULL.
     case();
-    let c = instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), null(), true);
+    // SAFETY (here and below): valid strings; callbacks NULL or without a logger.
+    let c = unsafe { instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), null(), true) };
     assert!(c.is_null());
 
     // A NULL logger: works, silently, also when refusing calls.
@@ -997,15 +1000,16 @@ fn instantiate_arguments<S: Subject>() {
         step_finished: None,
         component_environment: null_mut(),
     };
-    let c = instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), &silent, true);
+    let c = unsafe { instantiate_raw::<S>(n, CO_SIMULATION, g.as_ptr(), null(), &silent, true) };
     assert!(!c.is_null());
-    let inst = Inst::<S>::adopt(c, HostLog::new());
+    // SAFETY: just instantiated, logging nowhere.
+    let inst = unsafe { Inst::<S>::adopt(c, HostLog::new()) };
     inst.init(0.0, None);
     assert_eq!(inst.step(3.0, S::H), Status::Error);
     assert_eq!(inst.step(0.0, S::H), Status::Ok);
     drop(inst);
     case();
-    let c = instantiate_raw::<S>(n, CO_SIMULATION, c"{bad}".as_ptr(), null(), &silent, true);
+    let c = unsafe { instantiate_raw::<S>(n, CO_SIMULATION, c"{bad}".as_ptr(), null(), &silent, true) };
     assert!(c.is_null());
 
     // resourceLocation: no model needs resources, so any value is accepted.
@@ -1043,10 +1047,14 @@ fn instance_name_is_copied() {
     let cb = host.callbacks();
     let mut name = CString::new("first-name").unwrap().into_bytes_with_nul();
     let g = guid::<PointMass>();
-    let c = instantiate_raw::<PointMass>(name.as_ptr().cast(), CO_SIMULATION, g.as_ptr(), null(), &cb, true);
+    // SAFETY: valid strings; the host log outlives the instance.
+    let c = unsafe {
+        instantiate_raw::<PointMass>(name.as_ptr().cast(), CO_SIMULATION, g.as_ptr(), null(), &cb, true)
+    };
     name.fill(b'X');
     drop(name);
-    let inst = Inst::<PointMass>::adopt(c, host);
+    // SAFETY: instantiated with callbacks into `host`.
+    let inst = unsafe { Inst::<PointMass>::adopt(c, host) };
     assert_eq!(inst.step(0.0, 0.1), Status::Error);
     let r = inst.records();
     assert!(r.iter().all(|r| r.instance == "first-name"), "{r:?}");
@@ -1075,7 +1083,7 @@ fn instance_of_another_model_is_refused<S: Subject>() {
     drive(&other, State::StepComplete);
     other.take();
     let before = other.peek();
-    let c = other.c;
+    let c = other.c();
     let t = other.time();
     let input = S::real_input().var.vr;
     let out = S::real_outputs()[0].vr;

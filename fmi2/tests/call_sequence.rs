@@ -147,7 +147,7 @@ fn every_function_in_every_reachable_state<S: Subject>() {
                 refused += 1;
                 assert_eq!(result.status, Status::Error, "{what}");
                 let expected = Record {
-                    instance: NAME.into(),
+                    instance: INSTANCE_NAME.into(),
                     status: Status::Error,
                     category: "logStatusError".into(),
                     message: format!("{}: illegal call sequence in state {}", f.name(), state.name()),

@@ -217,11 +217,11 @@ fn guid_is_a_fingerprint_of_the_interface() {
     assert_ne!(heavy.guid, a.guid, "one start value differs");
     assert_ne!(other.guid, a.guid);
     assert_eq!(
-        PointMass::fmu().guid().unwrap(),
+        fmu::<PointMass>().guid().unwrap(),
         a.guid,
         "the FMU checks the GUID it describes"
     );
-    assert_eq!(PointMassHeavy::fmu().guid().unwrap(), heavy.guid);
+    assert_eq!(fmu::<PointMassHeavy>().guid().unwrap(), heavy.guid);
     // The GUID is in the {8-4-4-4-12} form.
     let g = a.guid.trim_start_matches('{').trim_end_matches('}');
     let groups: Vec<usize> = g.split('-').map(str::len).collect();

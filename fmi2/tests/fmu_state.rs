@@ -236,8 +236,9 @@ fn serialize_needs_room() {
     for size in [0, 1, good.len() / 2, good.len() - 1] {
         let mut buf = vec![0xA5u8; good.len() + 8];
         inst.take();
-        let status =
-            unsafe { fmi2::api::serialize_fmu_state::<PointMass>(inst.c, s, buf.as_mut_ptr().cast(), size) };
+        let status = unsafe {
+            fmi2::api::serialize_fmu_state::<PointMass>(inst.c(), s, buf.as_mut_ptr().cast(), size)
+        };
         assert_eq!(status, Status::Error, "size {size}");
         let e = inst.errors();
         assert!(
@@ -248,8 +249,9 @@ fn serialize_needs_room() {
     }
     // More room than needed is fine; only the state's bytes are written.
     let mut buf = vec![0xA5u8; good.len() + 8];
-    let status =
-        unsafe { fmi2::api::serialize_fmu_state::<PointMass>(inst.c, s, buf.as_mut_ptr().cast(), buf.len()) };
+    let status = unsafe {
+        fmi2::api::serialize_fmu_state::<PointMass>(inst.c(), s, buf.as_mut_ptr().cast(), buf.len())
+    };
     assert_eq!(status, Status::Ok);
     assert_eq!(&buf[..good.len()], &good[..]);
     assert!(buf[good.len()..].iter().all(|&b| b == 0xA5));

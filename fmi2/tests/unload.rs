@@ -18,7 +18,7 @@ use fmi2::{api, Model, Status};
 
 #[test]
 fn unload_frees_the_guid_and_the_variable_table_when_no_instance_is_alive() {
-    let fmu = UnloadedIdle::fmu();
+    let fmu = fmu::<UnloadedIdle>();
     {
         let inst = Inst::<UnloadedIdle>::new();
         inst.init(0.0, None);
@@ -37,7 +37,7 @@ fn unload_frees_the_guid_and_the_variable_table_when_no_instance_is_alive() {
 
 #[test]
 fn unload_keeps_what_a_live_instance_uses() {
-    let fmu = UnloadedBusy::fmu();
+    let fmu = fmu::<UnloadedBusy>();
     let inst = Inst::<UnloadedBusy>::new();
     inst.init(0.0, None);
     // SAFETY: as at process exit with an instance alive; unload must leave its data alone.
@@ -57,9 +57,10 @@ fn unload_keeps_what_a_live_instance_uses() {
 fn refused_after_unload<M: Subject>() {
     let host = HostLog::new();
     let cb = host.callbacks();
-    let name = CString::new(NAME).unwrap();
+    let name = CString::new(INSTANCE_NAME).unwrap();
     let guid = CString::new("any").unwrap();
-    let c = instantiate_raw::<M>(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), null(), &cb, true);
+    // SAFETY: valid strings; the host log outlives the call.
+    let c = unsafe { instantiate_raw::<M>(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), null(), &cb, true) };
     assert!(c.is_null());
     let messages: Vec<String> = host.records().into_iter().map(|r| r.message).collect();
     assert!(

@@ -4,60 +4,19 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::*;
-use fmi2::instance::Outcome;
 use fmi2::state::State;
-use fmi2::{Fmu, Instance, Kind, Log, Status};
+use fmi2::testing::{
+    configured, get, get_boolean, get_elements, initialized, set, set_elements, step, try_set, vr, DEFAULTS,
+};
+use fmi2::{Instance, Kind, Status};
 use planar_arm::Pose;
 use trajectory::{blend, joint_reference, Plan};
-
-static FMU: Fmu<Controller> = Fmu::new();
 
 /// The paper's initial joint angles.
 const THETA0: [f64; 4] = [0.0, FRAC_PI_2, PI, -FRAC_PI_2];
 
-fn vr(name: &str) -> u32 {
-    let i = Controller::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable named {name}"));
-    i as u32
-}
-
-fn try_set(inst: &mut Instance<Controller>, name: &str, value: f64) -> Outcome {
-    let r = vr(name);
-    match Controller::variables()[r as usize].kind {
-        Kind::Real { .. } => inst.set_real(&[r], &[value]),
-        Kind::Integer { .. } | Kind::Enumeration { .. } => inst.set_integer(&[r], &[value as i32]),
-        Kind::Boolean { .. } => inst.set_boolean(&[r], &[value != 0.0]),
-    }
-}
-
-fn set(inst: &mut Instance<Controller>, name: &str, value: f64) {
-    try_set(inst, name, value).unwrap_or_else(|e| panic!("{name} = {value} refused: {}", e.message));
-}
-
-fn set4(inst: &mut Instance<Controller>, name: &str, values: [f64; 4]) {
-    for (j, v) in values.iter().enumerate() {
-        set(inst, &format!("{name}[{}]", j + 1), *v);
-    }
-}
-
-fn get(inst: &mut Instance<Controller>, name: &str) -> f64 {
-    let mut v = [f64::NAN];
-    inst.get_real(&[vr(name)], &mut v)
-        .unwrap_or_else(|e| panic!("get {name}: {}", e.message));
-    v[0]
-}
-
 fn get4(inst: &mut Instance<Controller>, name: &str) -> [f64; 4] {
-    std::array::from_fn(|j| get(inst, &format!("{name}[{}]", j + 1)))
-}
-
-fn grasp(inst: &mut Instance<Controller>) -> bool {
-    let mut v = [false];
-    inst.get_boolean(&[vr("grasp")], &mut v)
-        .unwrap_or_else(|e| panic!("get grasp: {}", e.message));
-    v[0]
+    get_elements(inst, name)
 }
 
 /// Every Real output, in value-reference order.
@@ -74,29 +33,6 @@ fn real_outputs(inst: &mut Instance<Controller>) -> Vec<f64> {
     inst.get_real(&vrs, &mut out)
         .unwrap_or_else(|e| panic!("get outputs: {}", e.message));
     out
-}
-
-fn configured(start: f64, params: &[(&str, f64)]) -> Instance<Controller> {
-    let guid = FMU.guid().unwrap_or_else(|e| panic!("GUID: {e}"));
-    let mut inst = Instance::new(guid, Log::silent());
-    inst.setup_experiment(None, start, None).unwrap();
-    inst.enter_initialization_mode().unwrap();
-    for &(name, value) in params {
-        set(&mut inst, name, value);
-    }
-    inst
-}
-
-fn initialized(start: f64, params: &[(&str, f64)]) -> Instance<Controller> {
-    let mut inst = configured(start, params);
-    inst.exit_initialization_mode()
-        .unwrap_or_else(|e| panic!("exit initialization: {}", e.message));
-    inst
-}
-
-fn step(inst: &mut Instance<Controller>, t: f64, h: f64) {
-    inst.do_step(t, h)
-        .unwrap_or_else(|e| panic!("step {t} + {h}: {}", e.message));
 }
 
 fn close(a: f64, b: f64, tol: f64) -> bool {
@@ -283,7 +219,7 @@ fn reference_starts_at_the_plant_initial_angles() {
     });
     assert_eq!(plant_theta0, THETA0);
     for law in [1.0, 2.0, 3.0] {
-        let mut inst = initialized(0.0, &[("law", law)]);
+        let mut inst = initialized::<Controller>(0.0, &[("law", law)]);
         assert_eq!(
             get4(&mut inst, "theta"),
             plant_theta0,
@@ -295,7 +231,7 @@ fn reference_starts_at_the_plant_initial_angles() {
         for u in get4(&mut inst, "u") {
             assert!(u.abs() < 1e-9, "law {law}: u = {u}");
         }
-        assert!(!grasp(&mut inst));
+        assert!(!get_boolean(&mut inst, "grasp"));
         assert_eq!(
             [get(&mut inst, "load_ref.x"), get(&mut inst, "load_ref.y")],
             [0.0, 1.5]
@@ -307,12 +243,16 @@ fn reference_starts_at_the_plant_initial_angles() {
 
 #[test]
 fn grasp_is_true_from_t_grasp_on_despite_summed_steps() {
-    let mut inst = initialized(0.0, &[]);
+    let mut inst = initialized::<Controller>(0.0, DEFAULTS);
     let mut t = 0.0;
     for k in 1..=50 {
         step(&mut inst, t, 0.1);
         t += 0.1;
-        assert_eq!(grasp(&mut inst), k >= 20, "after {k} steps, t = {t}");
+        assert_eq!(
+            get_boolean(&mut inst, "grasp"),
+            k >= 20,
+            "after {k} steps, t = {t}"
+        );
         let load = [get(&mut inst, "load_ref.x"), get(&mut inst, "load_ref.y")];
         if k >= 20 {
             assert!((get(&mut inst, "tip1_ref.x") - (load[0] + 0.1)).abs() < 1e-15);
@@ -360,10 +300,10 @@ struct Measured {
 /// Runs a few samples with steps `hs` (the first sample is the initial one) and checks the torque
 /// of each against `expect`.
 fn check_samples(params: &[(&str, f64)], hs: &[f64], mut expect: impl FnMut(&Measured) -> [f64; 4]) {
-    let mut inst = configured(0.0, params);
+    let mut inst = configured::<Controller>(0.0, params);
     let (theta, omega) = measurement(0, THETA0);
-    set4(&mut inst, "theta", theta);
-    set4(&mut inst, "omega", omega);
+    set_elements(&mut inst, "theta", theta);
+    set_elements(&mut inst, "omega", omega);
     inst.exit_initialization_mode().unwrap();
     let mut t = 0.0;
     let (mut ise_e, mut ise_u) = ([0.0; 4], [0.0; 4]);
@@ -372,8 +312,8 @@ fn check_samples(params: &[(&str, f64)], hs: &[f64], mut expect: impl FnMut(&Mea
         let (theta, omega) = if let Some(h) = h {
             // The measurement at t + h; the reference there is the one this step publishes.
             let (theta, omega) = measurement(k, get4(&mut inst, "theta_ref"));
-            set4(&mut inst, "theta", theta);
-            set4(&mut inst, "omega", omega);
+            set_elements(&mut inst, "theta", theta);
+            set_elements(&mut inst, "omega", omega);
             step(&mut inst, t, h);
             t += h;
             (theta, omega)
@@ -566,7 +506,7 @@ fn filter_estimate_tracks_a_constant_applied_torque_in_the_fmu() {
     // a constant rate error the PID torque is the constant Kp tau_d edot (I stays 0), and u_eq
     // follows it as u (1 - exp(-n h / tau)).
     let tau = [1e-3, 2e-3, 5e-4, 1e-3];
-    let mut inst = configured(
+    let mut inst = configured::<Controller>(
         1.5,
         &[
             ("law", 1.0),
@@ -578,8 +518,8 @@ fn filter_estimate_tracks_a_constant_applied_torque_in_the_fmu() {
         ],
     );
     let theta_ref = get4(&mut inst, "theta_ref");
-    set4(&mut inst, "theta", theta_ref);
-    set4(&mut inst, "omega", [-0.1, 0.2, -0.05, 0.3]);
+    set_elements(&mut inst, "theta", theta_ref);
+    set_elements(&mut inst, "omega", [-0.1, 0.2, -0.05, 0.3]);
     inst.exit_initialization_mode().unwrap();
     let u = get4(&mut inst, "u");
     assert_close4(
@@ -628,12 +568,12 @@ fn law_selects_the_torque_as_the_equations_say() {
     ];
     let mut torques = vec![];
     for (law, want) in [1.0, 2.0, 3.0].into_iter().zip(expected) {
-        let mut inst = configured(0.0, &[("law", law)]);
-        set4(&mut inst, "theta", theta);
-        set4(&mut inst, "omega", omega);
+        let mut inst = configured::<Controller>(0.0, &[("law", law)]);
+        set_elements(&mut inst, "theta", theta);
+        set_elements(&mut inst, "omega", omega);
         inst.exit_initialization_mode().unwrap();
         let mut v = [0];
-        inst.get_integer(&[vr("law")], &mut v).unwrap();
+        inst.get_integer(&[vr::<Controller>("law")], &mut v).unwrap();
         assert_eq!(v[0], law as i32);
         let u = get4(&mut inst, "u");
         assert_close4(&format!("law {law}: u"), u, want, 1e-10);
@@ -641,23 +581,23 @@ fn law_selects_the_torque_as_the_equations_say() {
     }
     assert!(torques[0] != torques[1] && torques[1] != torques[2]);
     // Not an item: refused, nothing changes.
-    let mut inst = configured(0.0, &[]);
+    let mut inst = configured::<Controller>(0.0, DEFAULTS);
     assert!(try_set(&mut inst, "law", 4.0).is_err());
     assert!(try_set(&mut inst, "law", 0.0).is_err());
     let mut v = [0];
-    inst.get_integer(&[vr("law")], &mut v).unwrap();
+    inst.get_integer(&[vr::<Controller>("law")], &mut v).unwrap();
     assert_eq!(v[0], 2);
 }
 
 #[test]
 fn law_and_gains_are_tunable_between_steps() {
-    let mut inst = initialized(0.0, &[("law", 2.0)]);
+    let mut inst = initialized::<Controller>(0.0, &[("law", 2.0)]);
     let h = 1e-3;
     let mut t = 0.0;
     for _ in 0..5 {
         let (theta, omega) = measurement(1, get4(&mut inst, "theta_ref"));
-        set4(&mut inst, "theta", theta);
-        set4(&mut inst, "omega", omega);
+        set_elements(&mut inst, "theta", theta);
+        set_elements(&mut inst, "omega", omega);
         step(&mut inst, t, h);
         t += h;
     }
@@ -667,8 +607,8 @@ fn law_and_gains_are_tunable_between_steps() {
     set(&mut inst, "law", 1.0);
     set(&mut inst, "Kp[3]", 12000.0);
     let (theta, omega) = measurement(2, get4(&mut inst, "theta_ref"));
-    set4(&mut inst, "theta", theta);
-    set4(&mut inst, "omega", omega);
+    set_elements(&mut inst, "theta", theta);
+    set_elements(&mut inst, "omega", omega);
     step(&mut inst, t, h);
     t += h;
     let (theta_ref, omega_ref) = (get4(&mut inst, "theta_ref"), get4(&mut inst, "omega_ref"));
@@ -734,13 +674,13 @@ fn unreachable_target_discards_the_step_and_changes_nothing() {
         ("load.xf", 0.4),
         ("load.yf", 1.1),
     ];
-    let mut inst = initialized(0.0, &params);
+    let mut inst = initialized::<Controller>(0.0, &params);
     let (mut t, h) = (0.0, 1e-3);
     let failure = loop {
         assert!(t < 1.0, "no failure before t = {t}");
         let before = model(&inst).clone();
         let outputs = real_outputs(&mut inst);
-        let grasp_before = grasp(&mut inst);
+        let grasp_before = get_boolean(&mut inst, "grasp");
         match inst.do_step(t, h) {
             Ok(()) => t += h,
             Err(failure) => {
@@ -752,7 +692,7 @@ fn unreachable_target_discards_the_step_and_changes_nothing() {
                         .collect::<Vec<_>>(),
                     outputs.iter().map(|v| v.to_bits()).collect::<Vec<_>>()
                 );
-                assert_eq!(grasp(&mut inst), grasp_before);
+                assert_eq!(get_boolean(&mut inst, "grasp"), grasp_before);
                 break failure;
             }
         }
@@ -789,7 +729,7 @@ fn singular_reference_discards_the_step() {
 #[test]
 fn parameters_are_checked_with_names_and_values() {
     let refused = |params: &[(&str, f64)]| {
-        let mut inst = configured(0.0, params);
+        let mut inst = configured::<Controller>(0.0, params);
         let e = inst
             .exit_initialization_mode()
             .expect_err("invalid parameters accepted");
@@ -823,7 +763,7 @@ fn parameters_are_checked_with_names_and_values() {
         assert!(m.contains(name), "{name} not in {m}");
     }
     // Zero gains and masses are legal.
-    initialized(
+    initialized::<Controller>(
         0.0,
         &[
             ("Kp[1]", 0.0),
@@ -839,7 +779,7 @@ fn parameters_are_checked_with_names_and_values() {
 
 #[test]
 fn initial_torques_follow_the_inputs_set_in_initialization_mode() {
-    let mut inst = configured(0.0, &[("law", 1.0)]);
+    let mut inst = configured::<Controller>(0.0, &[("law", 1.0)]);
     assert_eq!(get4(&mut inst, "u"), [0.0; 4]);
     set(&mut inst, "theta[2]", FRAC_PI_2 + 0.001);
     let u = get4(&mut inst, "u");
@@ -946,7 +886,7 @@ fn interface_value_references_are_stable() {
 #[test]
 fn variable_steps_and_restored_states_give_the_same_run() {
     let run = |hs: &[f64], restore_at: Option<usize>| {
-        let mut inst = initialized(0.0, &[("law", 2.0)]);
+        let mut inst = initialized::<Controller>(0.0, &[("law", 2.0)]);
         let mut t = 0.0;
         let mut saved = None;
         let mut restored = false;
@@ -956,8 +896,8 @@ fn variable_steps_and_restored_states_give_the_same_run() {
                 saved = Some((inst.save(), t, k));
             }
             let (theta, omega) = measurement(k % 3, get4(&mut inst, "theta_ref"));
-            set4(&mut inst, "theta", theta);
-            set4(&mut inst, "omega", omega);
+            set_elements(&mut inst, "theta", theta);
+            set_elements(&mut inst, "omega", omega);
             step(&mut inst, t, hs[k]);
             t += hs[k];
             k += 1;

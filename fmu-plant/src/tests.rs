@@ -4,14 +4,12 @@
 
 use super::*;
 use crate::dynamics::Segment;
-use fmi2::instance::Outcome;
 use fmi2::state::State;
-use fmi2::{Fmu, Instance, Kind, Log, Status};
+use fmi2::testing::{configured, get, get_elements, initialized, set, step, DEFAULTS};
+use fmi2::{Instance, Kind, Log, Status};
 use nalgebra::SMatrix;
 use planar_arm::Elbow;
 use std::f64::consts::{FRAC_PI_2, PI};
-
-static FMU: Fmu<Plant> = Fmu::new();
 
 type Params = Vec<(String, f64)>;
 
@@ -27,63 +25,8 @@ fn array(name: &str, values: [f64; 4]) -> Params {
         .collect()
 }
 
-fn vr(name: &str) -> u32 {
-    let i = Plant::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable named {name}"));
-    i as u32
-}
-
-/// Sets a variable of any type by name (Integer and Boolean values given as numbers).
-fn try_set(inst: &mut Instance<Plant>, name: &str, value: f64) -> Outcome {
-    let r = vr(name);
-    match Plant::variables()[r as usize].kind {
-        Kind::Real { .. } => inst.set_real(&[r], &[value]),
-        Kind::Integer { .. } | Kind::Enumeration { .. } => inst.set_integer(&[r], &[value as i32]),
-        Kind::Boolean { .. } => inst.set_boolean(&[r], &[value != 0.0]),
-    }
-}
-
-fn set(inst: &mut Instance<Plant>, name: &str, value: f64) {
-    try_set(inst, name, value).unwrap_or_else(|e| panic!("{name} = {value} refused: {}", e.message));
-}
-
-fn get(inst: &mut Instance<Plant>, name: &str) -> f64 {
-    let mut v = [f64::NAN];
-    inst.get_real(&[vr(name)], &mut v)
-        .unwrap_or_else(|e| panic!("get {name}: {}", e.message));
-    v[0]
-}
-
 fn get_w(inst: &mut Instance<Plant>) -> [f64; 4] {
-    std::array::from_fn(|i| get(inst, &format!("w[{}]", i + 1)))
-}
-
-/// An instance in initialization mode with the given values set.
-fn configured(start: f64, params: &[(String, f64)]) -> Instance<Plant> {
-    let guid = FMU.guid().unwrap_or_else(|e| panic!("GUID: {e}"));
-    let mut inst = Instance::new(guid, Log::silent());
-    inst.setup_experiment(None, start, None)
-        .unwrap_or_else(|e| panic!("setup: {}", e.message));
-    inst.enter_initialization_mode()
-        .unwrap_or_else(|e| panic!("enter initialization: {}", e.message));
-    for (name, value) in params {
-        set(&mut inst, name, *value);
-    }
-    inst
-}
-
-fn initialized(start: f64, params: &[(String, f64)]) -> Instance<Plant> {
-    let mut inst = configured(start, params);
-    inst.exit_initialization_mode()
-        .unwrap_or_else(|e| panic!("exit initialization: {}", e.message));
-    inst
-}
-
-fn step(inst: &mut Instance<Plant>, t: f64, h: f64) {
-    inst.do_step(t, h)
-        .unwrap_or_else(|e| panic!("step {t} + {h}: {}", e.message));
+    get_elements(inst, "w")
 }
 
 fn model(inst: &Instance<Plant>) -> &Plant {
@@ -113,7 +56,7 @@ fn simpson(f: &[f64], h: f64) -> f64 {
 /// The paper's grasp pose: tips at (0.1, 1.5) and (-0.1, 1.5), by the arm crate's inverse
 /// kinematics on the paper's elbow branches, continuous with the initial angles.
 fn grasp_pose() -> [f64; 4] {
-    let inst = initialized(0.0, &[]);
+    let inst = initialized::<Plant>(0.0, DEFAULTS);
     let arms = model(&inst).arms();
     let ik = |a: usize, target: [f64; 2], elbow, near: [f64; 2]| {
         arms[a]
@@ -173,7 +116,7 @@ fn odd_links() -> Params {
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_is_the_kinetic_energy_of_the_links() {
     for params in [Params::new(), odd_links()] {
-        let inst = initialized(0.0, &params);
+        let inst = initialized::<Plant>(0.0, &params);
         let plant = model(&inst);
         let mut worst: f64 = 0.0;
         for a in 0..2 {
@@ -223,7 +166,7 @@ fn energy_samples(
     h: f64,
     power: impl Fn(&Plant) -> f64,
 ) -> (Vec<f64>, Vec<f64>) {
-    let mut inst = initialized(0.0, params);
+    let mut inst = initialized::<Plant>(0.0, params);
     let n = (t_end / h).round() as usize;
     let mut te = vec![model(&inst).kinetic_energy()];
     let mut pw = vec![power(model(&inst))];
@@ -302,7 +245,7 @@ fn contact_torques_are_the_finite_difference_jacobian_transposed_times_the_tip_f
         ContactForces::new(1.4, [-2.5, 7.0], 0.5, 9.81),
     ];
     for params in [Params::new(), odd_links()] {
-        let inst = initialized(0.0, &params);
+        let inst = initialized::<Plant>(0.0, &params);
         let plant = model(&inst);
         for pose in &poses {
             let mut x = [0.0; STATES];
@@ -390,7 +333,7 @@ fn a_load_held_still_by_torques_cancelling_the_static_contact_stays_still_across
     let q = grasp_pose();
     let mut params = named(&[("noise.sigma", 0.0), ("load.t_mass", t_mass), ("grasp", 1.0)]);
     params.extend(array("theta0", q));
-    let mut inst = initialized(0.0, &params);
+    let mut inst = initialized::<Plant>(0.0, &params);
     let p = model(&inst).p.clone();
     // u = -J^T f_static from the paper's equations, not from the plant's own code.
     let cancel =
@@ -437,7 +380,7 @@ fn the_load_acceleration_is_the_filtered_mean_tip_acceleration() {
     let mut params = named(&[("noise.sigma", 0.0), ("grasp", 1.0), ("solver.h_max", h)]);
     params.extend(array("theta0", grasp_pose()));
     params.extend(array("u", [30.0, -12.0, 25.0, 8.0]));
-    let mut inst = initialized(0.0, &params);
+    let mut inst = initialized::<Plant>(0.0, &params);
     let mut pos = vec![];
     let mut acc = vec![];
     for k in 0..3000 {
@@ -479,7 +422,7 @@ fn final_state(params: &[(String, f64)], h_max: f64, t_end: f64) -> [f64; STATES
     let mut p = params.to_vec();
     p.push(("solver.h_max".to_string(), h_max));
     let hc = 8e-3;
-    let mut inst = initialized(0.0, &p);
+    let mut inst = initialized::<Plant>(0.0, &p);
     // a_x starts at 0 (the filter is reset at the grasp); RK4 then samples one branch only.
     let mut ax_sign = 0.0;
     for k in 0..(t_end / hc).round() as usize {
@@ -562,7 +505,7 @@ fn regular_steps(h: f64) -> impl Fn(f64, f64) -> Vec<f64> {
 type Trace = Vec<([f64; STATES], [f64; 4], [f64; 2])>;
 
 fn trace(params: &[(String, f64)], steps: &dyn Fn(f64, f64) -> Vec<f64>) -> Trace {
-    let mut inst = initialized(0.0, params);
+    let mut inst = initialized::<Plant>(0.0, params);
     let mut out = vec![];
     let mut t0 = 0.0;
     for k in 1..=10 {
@@ -724,7 +667,7 @@ fn the_disturbance_output_is_held_over_each_period_and_follows_the_seed() {
             ("w_ext[2]", w_ext),
         ]);
         params.extend(array("omega0", [0.1; 4]));
-        let mut inst = initialized(start, &params);
+        let mut inst = initialized::<Plant>(start, &params);
         let h = 1e-4;
         let mut w = vec![get_w(&mut inst)];
         for k in 0..50 {
@@ -761,7 +704,7 @@ fn the_disturbance_output_is_held_over_each_period_and_follows_the_seed() {
 #[test]
 fn the_load_mass_steps_exactly_at_t_mass() {
     let params = named(&[("load.m0", 1.25), ("load.m1", 3.5), ("noise.sigma", 0.0)]);
-    let mut inst = initialized(2.0, &params);
+    let mut inst = initialized::<Plant>(2.0, &params);
     assert_eq!(get(&mut inst, "load.m"), 1.25);
     let mut t = 2.0;
     for _ in 0..10 {
@@ -776,21 +719,21 @@ fn the_load_mass_steps_exactly_at_t_mass() {
     assert_eq!(get(&mut inst, "load.m"), 3.5);
 
     // Landing on 2.1 from 0 in steps of 0.3 (7 x 0.3 = 2.0999999999999996), and 1 us short.
-    let mut inst = initialized(0.0, &params);
+    let mut inst = initialized::<Plant>(0.0, &params);
     for k in 0..7 {
         step(&mut inst, k as f64 * 0.3, 0.3);
     }
     assert_eq!(get(&mut inst, "load.m"), 3.5);
-    let mut inst = initialized(2.0, &params);
+    let mut inst = initialized::<Plant>(2.0, &params);
     step(&mut inst, 2.0, 0.1 - 1e-6);
     assert_eq!(get(&mut inst, "load.m"), 1.25);
     step(&mut inst, 2.1 - 1e-6, 1e-6);
     assert_eq!(get(&mut inst, "load.m"), 3.5);
     // A step across the mass step, and a start on it.
-    let mut inst = initialized(2.05, &params);
+    let mut inst = initialized::<Plant>(2.05, &params);
     step(&mut inst, 2.05, 0.1);
     assert_eq!(get(&mut inst, "load.m"), 3.5);
-    let mut inst = initialized(2.1, &params);
+    let mut inst = initialized::<Plant>(2.1, &params);
     assert_eq!(get(&mut inst, "load.m"), 3.5);
 }
 
@@ -815,7 +758,7 @@ fn absurd_torques_discard_the_step_and_keep_every_output_finite() {
     for grasp in [false, true] {
         let mut params = named(&[("grasp", if grasp { 1.0 } else { 0.0 })]);
         params.extend(array("theta0", grasp_pose()));
-        let mut inst = initialized(0.0, &params);
+        let mut inst = initialized::<Plant>(0.0, &params);
         let h = 1e-3;
         for k in 0..5 {
             step(&mut inst, k as f64 * h, h);
@@ -845,7 +788,7 @@ fn absurd_torques_discard_the_step_and_keep_every_output_finite() {
 fn a_step_that_would_take_too_many_internal_steps_is_refused_at_once() {
     // Positive, so accepted as parameters, but a 1e-3 s step would take 1e9 internal steps.
     for (name, value) in [("solver.h_max", 1e-12), ("noise.period", 1e-12)] {
-        let mut inst = initialized(0.0, &named(&[(name, value)]));
+        let mut inst = initialized::<Plant>(0.0, &named(&[(name, value)]));
         let before = model(&inst).state().to_owned();
         let failure = inst
             .do_step(0.0, 1e-3)
@@ -857,7 +800,7 @@ fn a_step_that_would_take_too_many_internal_steps_is_refused_at_once() {
         assert_eq!(model(&inst).state(), &before);
     }
     // At the limit's side of reasonable: 1e5 internal steps are taken.
-    let mut inst = initialized(0.0, &named(&[("solver.h_max", 1e-8)]));
+    let mut inst = initialized::<Plant>(0.0, &named(&[("solver.h_max", 1e-8)]));
     step(&mut inst, 0.0, 1e-3);
 }
 
@@ -866,7 +809,7 @@ fn a_failure_inside_a_step_reports_the_time_reached() {
     // 1e20 N m survives the first internal RK4 step (the Coriolis terms grow like the eighth
     // power of u over its stages) and overflows in the next: the plant keeps the last finite
     // state, on its internal grid.
-    let mut inst = initialized(0.0, &array("u", [1e20, 0.0, 0.0, 0.0]));
+    let mut inst = initialized::<Plant>(0.0, &array("u", [1e20, 0.0, 0.0, 0.0]));
     let mut plant = model(&inst).clone();
     let direct = Model::do_step(&mut plant, 0.0, 1e-3, &Log::silent());
     let failure = inst
@@ -909,7 +852,7 @@ fn invalid_parameters_are_refused_by_name_and_value_and_can_be_corrected() {
         ("solver.h_max", 0.0, "solver.h_max = 0", 1e-4),
     ];
     for (name, bad, text, good) in cases {
-        let mut inst = configured(0.0, &named(&[(name, bad)]));
+        let mut inst = configured::<Plant>(0.0, &named(&[(name, bad)]));
         let failure = inst
             .exit_initialization_mode()
             .err()
@@ -940,7 +883,7 @@ fn stiffness_behind_the_chosen_steps() {
             params.extend(array("theta0", grasp_pose()));
         }
         params.extend(extra);
-        let inst = initialized(0.0, &params);
+        let inst = initialized::<Plant>(0.0, &params);
         let plant = model(&inst);
         let mut x = *plant.state();
         if grasp {

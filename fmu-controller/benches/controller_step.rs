@@ -4,40 +4,25 @@
 //! the reference a little behind, as the closed loop's do.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi2::{Core, Fmu, Instance, Log, Model};
+use fmi2::testing::{initialized, vr};
+use fmi2::{Core, Instance};
 use fmu_controller::{Controller, Law};
 use std::hint::black_box;
-
-static FMU: Fmu<Controller> = Fmu::new();
-
-fn vr(name: &str) -> u32 {
-    Controller::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_default() as u32
-}
 
 /// The value references of the four-element arrays `names`, in order.
 fn arrays(names: &[&str]) -> Vec<u32> {
     names
         .iter()
-        .flat_map(|p| (1..=4).map(move |j| vr(&format!("{p}[{j}]"))))
+        .flat_map(|p| (1..=4).map(move |j| vr::<Controller>(&format!("{p}[{j}]"))))
         .collect()
 }
 
 /// An instance initialized at `start`, with `law` set through the Instance API.
 fn instance(law: Law, start: f64) -> Instance<Controller> {
-    let guid = FMU.guid().unwrap_or_default();
-    let mut inst = Instance::<Controller>::new(guid, Log::silent());
-    let gamma = arrays(&["Gamma"]);
-    let gamma_value = if law == Law::SmcSign { 70.0 } else { 1000.0 };
-    let ok = inst.setup_experiment(None, start, None).is_ok()
-        && inst.enter_initialization_mode().is_ok()
-        && inst.set_integer(&[vr("law")], &[law as i32]).is_ok()
-        && inst.set_real(&gamma, &[gamma_value; 4]).is_ok()
-        && inst.exit_initialization_mode().is_ok();
-    assert!(ok, "initialization failed");
-    inst
+    let gamma = if law == Law::SmcSign { 70.0 } else { 1000.0 };
+    let mut values = vec![("law".to_string(), f64::from(law as i32))];
+    values.extend((1..=4).map(|j| (format!("Gamma[{j}]"), gamma)));
+    initialized(start, &values)
 }
 
 /// The reference angles and rates (theta_ref, omega_ref) of the `steps` samples after `start`.

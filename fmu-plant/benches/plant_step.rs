@@ -2,29 +2,15 @@
 //! fmi2DoStep), before and after the grasp, with the paper's defaults (noise on).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi2::{Fmu, Instance, Log, Model};
+use fmi2::testing::initialized;
+use fmi2::Instance;
 use fmu_plant::Plant;
 use std::hint::black_box;
 
-static FMU: Fmu<Plant> = Fmu::new();
-
-fn vr(name: &str) -> u32 {
-    Plant::variables()
-        .iter()
-        .position(|v| v.name == name)
-        .unwrap_or_default() as u32
-}
-
+/// An instance initialized at t = 0, the load grasped or not, two joints driven.
 fn instance(grasp: bool) -> Instance<Plant> {
-    let guid = FMU.guid().unwrap_or_default();
-    let mut inst = Instance::<Plant>::new(guid, Log::silent());
-    let ok = inst.setup_experiment(None, 0.0, None).is_ok()
-        && inst.enter_initialization_mode().is_ok()
-        && inst.set_boolean(&[vr("grasp")], &[grasp]).is_ok()
-        && inst.set_real(&[vr("u[1]"), vr("u[3]")], &[5.0, -5.0]).is_ok()
-        && inst.exit_initialization_mode().is_ok();
-    assert!(ok, "initialization failed");
-    inst
+    let grasp = if grasp { 1.0 } else { 0.0 };
+    initialized(0.0, &[("grasp", grasp), ("u[1]", 5.0), ("u[3]", -5.0)])
 }
 
 fn bench(c: &mut Criterion) {

@@ -1,5 +1,7 @@
-//! Drivers of a model's unit tests on [`Instance`] directly: variables set and read by name,
-//! an instance configured or initialized at a start time, a step; each failure a panic.
+//! Drivers of a model's unit tests on [`Instance`] directly, each failure a panic.
+//!
+//! Variables set and read by name, an instance configured or initialized at a start time with
+//! values by name, a step.
 
 use super::{fmu, vr};
 use crate::instance::Outcome;

@@ -18,7 +18,7 @@ pub const INSTANCE_NAME: &str = "toy1";
 /// the C symbols; the white-box reads look at the instance itself.
 pub struct Inst<M: Model> {
     c: Component,
-    pub host: Box<HostLog>,
+    host: Box<HostLog>,
     _model: PhantomData<M>,
 }
 

@@ -10,6 +10,7 @@ use fmi2::Status;
 
 use super::{boolean_var, integer_var, settable_integers, Subject};
 
+/// Every function that takes an instance, except fmi2FreeInstance.
 pub const INSTANCE_FUNCTIONS: [Function; 30] = [
     Function::SetDebugLogging,
     Function::SetupExperiment,

@@ -1,8 +1,9 @@
-//! Shared by the test binaries: toy models exported through the layer, the subjects of the
-//! shared suites (the toys and the two real FMUs, the plant and the controller), the toy
-//! scenario and the call matrix, on the test host of `fmi2::testing` (which calls the generic
-//! functions of `fmi2::api`, the code behind the C symbols of `export_fmu!`, and records every
-//! message per instance).
+//! What only the layer's integration tests share, on the test host of `fmi2::testing`.
+//!
+//! The toy models exported through the layer, the subjects of the shared suites (the toys and
+//! the two real FMUs, the plant and the controller), the toy scenario and the call matrix. The
+//! host of `fmi2::testing` calls the generic functions of `fmi2::api` (the code behind the C
+//! symbols of `export_fmu!`) and records every message per instance.
 #![allow(dead_code, unused_macros, unused_imports)]
 
 mod drive;

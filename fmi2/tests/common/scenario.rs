@@ -1,5 +1,6 @@
-//! A toy scenario run step by step: inputs and tunable parameters changed on the way, every
-//! output read back bit for bit.
+//! A toy scenario run step by step, every output read back bit for bit.
+//!
+//! Inputs change at every step, tunable parameters at fixed steps.
 
 use fmi2::testing::Inst;
 use fmi2::Status;

@@ -1,5 +1,7 @@
-//! What the shared suites (call sequence, bad arguments) need to know of a model they run
-//! against, and a `#[test]` per subject for each generic test.
+//! [`Subject`]: what the shared suites need to know of a model they run against.
+//!
+//! The suites are the call sequence and the bad arguments; `for_each_subject!` makes a
+//! `#[test]` per subject of each generic test.
 
 use std::ffi::CString;
 
@@ -75,6 +77,8 @@ pub trait Subject: Model {
     }
 }
 
+/// One `#[test]` per subject for each generic test `fn name<S: Subject>()`: `name::toy`,
+/// `name::plant`, `name::controller`.
 macro_rules! for_each_subject {
     ($($test:ident),+ $(,)?) => {$(
         mod $test {

@@ -1,5 +1,6 @@
-//! The toy model of the layer's tests: a damped point mass m x'' = gain F - c x', its state,
-//! units and variable table.
+//! The toy model of the layer's tests, a damped point mass m x'' = gain F - c x'.
+//!
+//! Its state, units and variable table; `toys.rs` makes model types of it.
 
 use fmi2::units::{Unit, KG, M, M_PER_S2, N};
 use fmi2::{Checks, EnumType, Field, Log, ParameterError, StepFailure, Table, Variable};
@@ -7,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::Subject;
 
+/// Value references: positions in the variable table.
 pub mod vr {
     pub const F: u32 = 0;
     pub const FAIL: u32 = 1;

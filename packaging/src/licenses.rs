@@ -80,7 +80,9 @@ fn notice(about: &Path, root: &Path, crate_dir: &str) -> Result<Vec<u8>, String>
 
 /// The committed notice of the FMU `identifier`.
 fn notice_path(root: &Path, identifier: &str) -> PathBuf {
-    root.join("packaging").join("licenses").join(format!("{identifier}.txt"))
+    root.join("packaging")
+        .join("licenses")
+        .join(format!("{identifier}.txt"))
 }
 
 /// Writes the notice of each (export crate folder, model identifier) with cargo-about.
@@ -106,7 +108,10 @@ pub fn files(root: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>, St
             )
         })
     };
-    let mut files = vec![(format!("{FOLDER}/license.txt"), read(notice_path(root, identifier))?)];
+    let mut files = vec![(
+        format!("{FOLDER}/license.txt"),
+        read(notice_path(root, identifier))?,
+    )];
     for name in OWN {
         files.push((format!("{FOLDER}/{name}"), read(root.join(name))?));
     }

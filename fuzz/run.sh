@@ -63,7 +63,7 @@ for target in call_sequence deserialize; do
     fi
     runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)"
     echo "$target: ${runs:-?} executions in $duration s, $result"
-    # The layer's guard catching a model panic on a crafted state (see src/lib.rs).
+    # The layer's guard catching a model panic on a crafted state (see src/model_panic.rs).
     grep '^note: ' "$log" || true
     if [ "$result" = FAILED ]; then
         grep -v '^#[0-9]' "$log" | tail -n 60

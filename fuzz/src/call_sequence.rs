@@ -1,0 +1,294 @@
+//! The call-sequence target's driver: fuzzed calls, and the promises checked after each.
+//!
+//! A run makes up to two instances sharing a pool of FMU states; every call is checked against
+//! what the layer promises for every call (the operations check what is particular to them).
+
+use std::ffi::{c_int, CString};
+use std::ptr::{null, null_mut};
+
+use fmi2::ffi::{Component, FmuState};
+use fmi2::state::Function;
+use fmi2::{Fmu, Model, Status};
+use fmu_host::logger::Environment;
+
+use crate::host::{callbacks, check_messages};
+use crate::input::Input;
+use crate::inspect::{encoded, state_of};
+use crate::op::{slot_of, Op};
+use crate::ops::{Checked, Effect, On};
+use crate::regressions;
+
+/// A live instance and its logger environment.
+pub(crate) struct Slot {
+    pub(crate) c: Component,
+    pub(crate) env: Box<Environment>,
+    pub(crate) logger: bool,
+}
+
+/// One fuzzed run of calls on up to two instances of `M` sharing a pool of FMU states.
+pub struct CallSequence<M: Model> {
+    pub(crate) fmu: &'static Fmu<M>,
+    pub(crate) guid: CString,
+    pub(crate) slots: [Option<Slot>; 2],
+    pub(crate) states: [FmuState; 4],
+    /// What each state holds, serialized, as the layer must give it back.
+    pub(crate) expected: [Option<Vec<u8>>; 4],
+    /// Serialized states seen, for fmi2DeSerializeFMUstate.
+    pub(crate) serialized: Vec<Vec<u8>>,
+}
+
+impl<M: Model> CallSequence<M> {
+    pub fn new(fmu: &'static Fmu<M>) -> Self {
+        let guid = CString::new(fmu.guid().expect("the GUID builds")).expect("no NUL in the GUID");
+        CallSequence {
+            fmu,
+            guid,
+            slots: [None, None],
+            states: [null_mut(); 4],
+            expected: [None, None, None, None],
+            serialized: Vec::new(),
+        }
+    }
+
+    /// Runs calls until the input is used up, then frees everything. The first instance exists
+    /// from the start, so that the fuzzer spends its bytes on what follows.
+    pub fn run(fmu: &'static Fmu<M>, data: &[u8]) {
+        let mut s = Self::new(fmu);
+        let mut input = Input::new(data);
+        // The first byte: loggingOn of the first instance, and whether the warm start follows.
+        let start = input.byte();
+        s.instantiate(&mut Input::new(&regressions::first_instance(start & 1 != 0)));
+        assert!(s.slots[0].is_some(), "the first instance");
+        if start & 2 != 0 {
+            for call in regressions::warm_start() {
+                s.call(&mut Input::new(&call));
+            }
+        }
+        let mut calls = 0;
+        while !input.is_empty() && calls < 200 {
+            s.call(&mut input);
+            calls += 1;
+        }
+        s.finish();
+    }
+
+    fn component(&self, which: Option<usize>) -> Component {
+        match which.and_then(|k| self.slots[k].as_ref()) {
+            Some(slot) => slot.c,
+            None => null_mut(),
+        }
+    }
+
+    fn slot(&self, c: Component) -> Option<&Slot> {
+        self.slots.iter().flatten().find(|s| s.c == c && !c.is_null())
+    }
+
+    /// Performs one call chosen by the input and checks the layer's promises about it.
+    pub(crate) fn call(&mut self, input: &mut Input) {
+        let op = Op::decode(input.byte());
+        let which = slot_of(input.byte());
+        // The harness's own moves check what they do themselves; the rest are checked below.
+        // `None`: the status family.
+        let function = match op {
+            Op::Instantiate => return self.instantiate(input),
+            Op::Call(Function::FreeInstance) => return self.free_instance(which),
+            Op::MasterStart => return self.master_start(which),
+            Op::StateAsInstance => return self.state_as_instance(input),
+            Op::Call(function) => Some(function),
+            Op::Status => None,
+        };
+        let c = self.component(which);
+        let other = self.component(Some(1 - which.unwrap_or(1)));
+        let other = if other == c { null_mut() } else { other };
+        let on = On {
+            c,
+            before: (!c.is_null()).then(|| (state_of::<M>(c), encoded::<M>(c))),
+        };
+        let other_before = (!other.is_null()).then(|| encoded::<M>(other));
+        let seq = self.slot(c).map_or(0, |s| s.env.count());
+        // SAFETY: `c` is NULL or a live instance of `M`; every operation passes pointers that
+        // are NULL or point to live memory of the size the standard asks for.
+        let checked = unsafe {
+            match function {
+                Some(function) => self.perform(function, input, &on),
+                None => Self::status(input, &on),
+            }
+        };
+        self.check(on, other, other_before, seq, checked);
+    }
+
+    /// Calls `function` with arguments from the input.
+    ///
+    /// # Safety
+    /// `on.c` is NULL or a live instance of `M`.
+    unsafe fn perform(&mut self, function: Function, input: &mut Input, on: &On) -> Checked {
+        match function {
+            Function::SetDebugLogging => Self::set_debug_logging(input, on),
+            Function::SetupExperiment => Self::setup_experiment(input, on),
+            Function::EnterInitializationMode => Self::enter_initialization_mode(on),
+            Function::ExitInitializationMode => Self::exit_initialization_mode(on),
+            Function::Terminate => Self::terminate(on),
+            Function::Reset => Self::reset(on),
+            Function::GetReal => Self::get_real(input, on),
+            Function::GetInteger => Self::get_integer(input, on),
+            Function::GetBoolean => Self::get_boolean(input, on),
+            Function::GetString => Self::get_string(input, on),
+            Function::SetReal => Self::set_real(input, on),
+            Function::SetInteger => Self::set_integer(input, on),
+            Function::SetBoolean => Self::set_boolean(input, on),
+            Function::SetString => Self::set_string(input, on),
+            Function::GetFmuState => self.get_fmu_state(input, on),
+            Function::SetFmuState => self.set_fmu_state(input, on),
+            Function::FreeFmuState => self.free_fmu_state(input, on),
+            Function::SerializedFmuStateSize => self.serialized_fmu_state_size(input, on),
+            Function::SerializeFmuState => self.serialize_fmu_state(input, on),
+            Function::DeSerializeFmuState => self.deserialize_fmu_state(input, on),
+            Function::GetDirectionalDerivative
+            | Function::SetRealInputDerivatives
+            | Function::GetRealOutputDerivatives => Self::derivative(function, on),
+            Function::DoStep => Self::do_step(input, on),
+            Function::CancelStep => Self::cancel_step(on),
+            Function::FreeInstance
+            | Function::GetStatus
+            | Function::GetRealStatus
+            | Function::GetIntegerStatus
+            | Function::GetBooleanStatus
+            | Function::GetStringStatus => {
+                unreachable!("{} is not an Op::Call of its own", function.name())
+            }
+        }
+    }
+
+    /// The promises every call keeps.
+    fn check(&self, on: On, other: Component, other_before: Option<Vec<u8>>, seq: u64, checked: Checked) {
+        let Checked {
+            function,
+            status,
+            effect,
+        } = checked;
+        let On { c, before } = on;
+        if trace() {
+            let state = |c: Component| (!c.is_null()).then(|| state_of::<M>(c).name());
+            eprintln!(
+                "{} on {c:?}: {status:?}, {:?} -> {:?}",
+                function.name(),
+                before.as_ref().map(|b| b.0.name()),
+                state(c)
+            );
+        }
+        assert!(
+            status != Status::Fatal,
+            "{} returned fmi2Fatal: a panic inside the FMU",
+            function.name()
+        );
+        assert!(
+            status != Status::Pending,
+            "{} returned fmi2Pending",
+            function.name()
+        );
+        if let (false, Some(b)) = (other.is_null(), other_before) {
+            assert!(
+                encoded::<M>(other) == b,
+                "{} on one instance changed another",
+                function.name()
+            );
+        }
+        let Some((state, bytes)) = before else {
+            assert_eq!(
+                status,
+                Status::Error,
+                "{} accepted a NULL instance",
+                function.name()
+            );
+            return;
+        };
+        let unchanged = encoded::<M>(c) == bytes;
+        if !function.allowed_in(state) {
+            assert_eq!(
+                status,
+                Status::Error,
+                "{} allowed in state {}",
+                function.name(),
+                state.name()
+            );
+            assert!(
+                unchanged,
+                "{} refused in state {} changed the instance",
+                function.name(),
+                state.name()
+            );
+        }
+        match effect {
+            Effect::None => assert!(unchanged, "{} changed the instance", function.name()),
+            Effect::OnSuccess if status >= Status::Discard => {
+                assert!(
+                    unchanged,
+                    "{} failed with {status:?} but changed the instance",
+                    function.name()
+                )
+            }
+            _ => {}
+        }
+        if let Some(slot) = self.slot(c) {
+            let messages = slot.env.messages_since(seq);
+            if slot.logger && status >= Status::Discard {
+                let want = fmu_host::Status::from_raw(status as c_int);
+                assert!(
+                    messages.iter().any(|m| m.status == want),
+                    "{} returned {status:?} without a message",
+                    function.name()
+                );
+            }
+            check_messages(&slot.env, &messages);
+        }
+    }
+
+    /// Frees every state (with a live instance, made for that if need be) and every instance.
+    fn finish(&mut self) {
+        if self.states.iter().any(|s| !s.is_null()) {
+            if self.slots.iter().all(Option::is_none) {
+                let env = Environment::new("cleanup", false, None);
+                let cb = callbacks(&env, true);
+                // SAFETY: valid arguments.
+                let c = unsafe {
+                    fmi2::api::instantiate::<M>(
+                        self.fmu,
+                        c"cleanup".as_ptr(),
+                        1,
+                        self.guid.as_ptr(),
+                        null(),
+                        &cb,
+                        0,
+                        0,
+                    )
+                };
+                assert!(!c.is_null());
+                self.slots[0] = Some(Slot { c, env, logger: true });
+            }
+            let c = self
+                .slots
+                .iter()
+                .flatten()
+                .next()
+                .map(|s| s.c)
+                .expect("a live instance");
+            for s in &mut self.states {
+                if !s.is_null() {
+                    // SAFETY: a live state of this model.
+                    let status = unsafe { fmi2::api::free_fmu_state::<M>(c, s) };
+                    assert_eq!(status, Status::Ok, "a state could not be freed");
+                }
+            }
+        }
+        for slot in self.slots.iter_mut().filter_map(Option::take) {
+            // SAFETY: a live instance, freed once.
+            unsafe { fmi2::api::free_instance::<M>(slot.c) };
+        }
+    }
+}
+
+/// `FUZZ_TRACE=1` prints every call (to replay a crash: `FUZZ_TRACE=1 cargo fuzz run TARGET FILE`).
+fn trace() -> bool {
+    static TRACE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *TRACE.get_or_init(|| std::env::var_os("FUZZ_TRACE").is_some())
+}

@@ -1,3 +1,6 @@
+//! Tests of the controller: each law and the reference against hand computations of the paper's
+//! equations, the filter's exact discretisation, the inverse kinematics, the parameter checks.
+
 // Index loops over joints read like the equations they check.
 #![allow(clippy::needless_range_loop)]
 

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import facts
 from .fmus import CONTROLLER, PLANT, Instance, Unpacked, fmu_path
 from .loops import STEPPERS
 from .wiring import Grid, Wiring
@@ -63,8 +64,8 @@ class ClosedLoop:
 
     def run(
         self,
-        stop_time: float = 5.0,
-        step: float = 1e-4,
+        stop_time: float = facts.PAPER["stop_time"],
+        step: float = facts.PAPER["step"],
         plant_parameters: dict | None = None,
         controller_parameters: dict | None = None,
         record_plant=(),
@@ -80,8 +81,8 @@ class ClosedLoop:
 
     def steps(
         self,
-        stop_time: float = 5.0,
-        step: float = 1e-4,
+        stop_time: float = facts.PAPER["stop_time"],
+        step: float = facts.PAPER["step"],
         plant_parameters: dict | None = None,
         controller_parameters: dict | None = None,
         record_plant=(),

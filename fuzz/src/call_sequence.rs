@@ -8,12 +8,13 @@ use std::ptr::{null, null_mut};
 
 use fmi2::ffi::{Component, FmuState};
 use fmi2::state::Function;
+use fmi2::testing::instantiate_raw;
+use fmi2::testing::white_box::{encoded, state_of};
 use fmi2::{Fmu, Model, Status};
 use fmu_host::logger::Environment;
 
 use crate::host::{callbacks, check_messages};
 use crate::input::Input;
-use crate::inspect::{encoded, state_of};
 use crate::op::{slot_of, Op};
 use crate::ops::{Checked, Effect, On};
 use crate::regressions;
@@ -27,7 +28,9 @@ pub(crate) struct Slot {
 
 /// One fuzzed run of calls on up to two instances of `M` sharing a pool of FMU states.
 pub struct CallSequence<M: Model> {
+    /// `M`'s library in this process.
     pub(crate) fmu: &'static Fmu<M>,
+    /// `M`'s GUID, the one [`crate::ops::Guid::Right`] passes.
     pub(crate) guid: CString,
     pub(crate) slots: [Option<Slot>; 2],
     pub(crate) states: [FmuState; 4],
@@ -38,11 +41,10 @@ pub struct CallSequence<M: Model> {
 }
 
 impl<M: Model> CallSequence<M> {
-    pub fn new(fmu: &'static Fmu<M>) -> Self {
-        let guid = CString::new(fmu.guid().expect("the GUID builds")).expect("no NUL in the GUID");
+    fn new() -> Self {
         CallSequence {
-            fmu,
-            guid,
+            fmu: fmi2::testing::fmu::<M>(),
+            guid: fmi2::testing::guid::<M>(),
             slots: [None, None],
             states: [null_mut(); 4],
             expected: [None, None, None, None],
@@ -52,8 +54,8 @@ impl<M: Model> CallSequence<M> {
 
     /// Runs calls until the input is used up, then frees everything. The first instance exists
     /// from the start, so that the fuzzer spends its bytes on what follows.
-    pub fn run(fmu: &'static Fmu<M>, data: &[u8]) {
-        let mut s = Self::new(fmu);
+    pub fn run(data: &[u8]) {
+        let mut s = Self::new();
         let mut input = Input::new(data);
         // The first byte: loggingOn of the first instance, and whether the warm start follows.
         let start = input.byte();
@@ -100,11 +102,13 @@ impl<M: Model> CallSequence<M> {
         let c = self.component(which);
         let other = self.component(Some(1 - which.unwrap_or(1)));
         let other = if other == c { null_mut() } else { other };
+        // SAFETY (the white-box reads here and in `check`): `c` and `other` are NULL (not read)
+        // or live instances of `M`, and no call runs during a read.
         let on = On {
             c,
-            before: (!c.is_null()).then(|| (state_of::<M>(c), encoded::<M>(c))),
+            before: (!c.is_null()).then(|| unsafe { (state_of::<M>(c), encoded::<M>(c)) }),
         };
-        let other_before = (!other.is_null()).then(|| encoded::<M>(other));
+        let other_before = (!other.is_null()).then(|| unsafe { encoded::<M>(other) });
         let seq = self.slot(c).map_or(0, |s| s.env.count());
         // SAFETY: `c` is NULL or a live instance of `M`; every operation passes pointers that
         // are NULL or point to live memory of the size the standard asks for.
@@ -168,7 +172,7 @@ impl<M: Model> CallSequence<M> {
         } = checked;
         let On { c, before } = on;
         if trace() {
-            let state = |c: Component| (!c.is_null()).then(|| state_of::<M>(c).name());
+            let state = |c: Component| (!c.is_null()).then(|| unsafe { state_of::<M>(c) }.name());
             eprintln!(
                 "{} on {c:?}: {status:?}, {:?} -> {:?}",
                 function.name(),
@@ -188,7 +192,7 @@ impl<M: Model> CallSequence<M> {
         );
         if let (false, Some(b)) = (other.is_null(), other_before) {
             assert!(
-                encoded::<M>(other) == b,
+                unsafe { encoded::<M>(other) } == b,
                 "{} on one instance changed another",
                 function.name()
             );
@@ -202,7 +206,7 @@ impl<M: Model> CallSequence<M> {
             );
             return;
         };
-        let unchanged = encoded::<M>(c) == bytes;
+        let unchanged = unsafe { encoded::<M>(c) } == bytes;
         if !function.allowed_in(state) {
             assert_eq!(
                 status,
@@ -251,16 +255,7 @@ impl<M: Model> CallSequence<M> {
                 let cb = callbacks(&env, true);
                 // SAFETY: valid arguments.
                 let c = unsafe {
-                    fmi2::api::instantiate::<M>(
-                        self.fmu,
-                        c"cleanup".as_ptr(),
-                        1,
-                        self.guid.as_ptr(),
-                        null(),
-                        &cb,
-                        0,
-                        0,
-                    )
+                    instantiate_raw::<M>(c"cleanup".as_ptr(), 1, self.guid.as_ptr(), null(), &cb, false)
                 };
                 assert!(!c.is_null());
                 self.slots[0] = Some(Slot { c, env, logger: true });

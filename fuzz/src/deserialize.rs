@@ -9,12 +9,13 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::FmuState;
 use fmi2::state::{Function, State};
-use fmi2::{Fmu, Kind, Model, Status};
+use fmi2::testing::instantiate_raw;
+use fmi2::testing::white_box::{encoded, instance, state_of};
+use fmi2::{Kind, Model, Status};
 use fmu_host::logger::Environment;
 
 use crate::host::{callbacks, check_messages};
 use crate::input::Input;
-use crate::inspect::{encoded, instance, state_of};
 use crate::model_panic::{panics_caught_by_the_layer, report_model_panic, strict};
 
 /// The deserialize harness: bytes into fmi2DeSerializeFMUstate on an initialized instance.
@@ -25,16 +26,17 @@ use crate::model_panic::{panics_caught_by_the_layer, report_model_panic, strict}
 /// state, reframed. Whatever happens the instance must be unchanged, and an accepted state must
 /// be usable: it can be set, serialized back to the same bytes, stepped (or the step refused
 /// cleanly) and reset.
-pub fn deserialize<M: Model>(fmu: &'static Fmu<M>, data: &[u8]) {
+pub fn deserialize<M: Model>(data: &[u8]) {
     let mut input = Input::new(data);
     let mode = input.byte();
     let steps = input.byte() % 4;
-    let guid = CString::new(fmu.guid().expect("the GUID builds")).expect("no NUL in the GUID");
+    let guid = fmi2::testing::guid::<M>();
     let env = Environment::new("fmu", false, None);
     let cb = callbacks(&env, true);
-    // SAFETY (for every api call below): valid pointers and a live instance.
+    // SAFETY (for every api call and white-box read below): valid pointers and a live
+    // instance, no call running during a read.
     unsafe {
-        let c = api::instantiate::<M>(fmu, c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+        let c = instantiate_raw::<M>(c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, false);
         assert!(!c.is_null());
         assert_eq!(api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
         assert_eq!(api::enter_initialization_mode::<M>(c), Status::Ok);
@@ -146,7 +148,7 @@ pub fn deserialize<M: Model>(fmu: &'static Fmu<M>, data: &[u8]) {
                 assert_eq!(api::reset::<M>(c), Status::Error);
                 report_model_panic(&logged);
                 // Only a live instance frees states: a second one, as the first is Fatal.
-                let c2 = api::instantiate::<M>(fmu, c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, 0, 0);
+                let c2 = instantiate_raw::<M>(c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, false);
                 assert_eq!(api::free_fmu_state::<M>(c2, &mut state), Status::Ok);
                 api::free_instance::<M>(c2);
             } else {

@@ -1,6 +1,10 @@
 //! The host side of the harness: the logger, the callbacks, what every message must be.
 //!
-//! The logger is the C logger of `fmu-host`, declared as the layer declares it.
+//! The logger is the C logger of `fmu-host`, declared as the layer declares it, and not the
+//! recording logger of `fmi2::testing`: that one takes the layer's `"%s"` argument as it comes,
+//! while a host formats the message with `vsnprintf`. This one does, as fmpy does, and notes what
+//! [`check_messages`] checks: an instanceName other than the instance's, a message `vsnprintf`
+//! could not format or that is not UTF-8, and the length `vsnprintf` reported.
 
 use std::ffi::c_char;
 
@@ -30,13 +34,7 @@ pub fn logger() -> CallbackLogger {
 
 /// The callbacks for an instance logging to `env`, without a logger if `with_logger` is false.
 pub(crate) fn callbacks(env: &Environment, with_logger: bool) -> CallbackFunctions {
-    CallbackFunctions {
-        logger: if with_logger { logger() } else { None },
-        allocate_memory: None,
-        free_memory: None,
-        step_finished: None,
-        component_environment: env.as_ptr(),
-    }
+    fmi2::testing::callbacks(if with_logger { logger() } else { None }, env.as_ptr())
 }
 
 /// What every message must be: from this instance, UTF-8, under the length hosts cut at.

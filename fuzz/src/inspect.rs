@@ -1,29 +1,18 @@
-//! The harness's look inside an instance: its state, and its core serialized.
+//! A fresh instance core, serialized: what fmi2Instantiate and fmi2Reset must give.
 //!
-//! The `fmi2Component` is a `*mut fmi2::Instance<M>`; its core, serialized, compares every field
-//! bit for bit.
+//! Compared with `fmi2::testing::white_box::encoded`, which serializes the same way, so equal
+//! bytes mean equal cores, NaN payloads included.
 
 use fmi2::ffi::Component;
-use fmi2::state::State;
-use fmi2::{Core, Instance, Model};
-
-/// The instance behind a live component.
-pub(crate) fn instance<'a, M: Model>(c: Component) -> &'a Instance<M> {
-    // SAFETY: only called with components returned by api::instantiate and not yet freed.
-    unsafe { &*(c as *const Instance<M>) }
-}
-
-/// The instance's core, serialized: equal bytes mean equal cores, NaN payloads included.
-pub(crate) fn encoded<M: Model>(c: Component) -> Vec<u8> {
-    let inst = instance::<M>(c);
-    fmi2::snapshot::encode(inst.guid(), inst.core()).expect("a core always encodes")
-}
+use fmi2::testing::white_box::instance;
+use fmi2::{Core, Model};
 
 /// A fresh core (as fmi2Instantiate and fmi2Reset make it) for the instance `c`, serialized.
-pub(crate) fn fresh<M: Model>(c: Component) -> Vec<u8> {
-    fmi2::snapshot::encode(instance::<M>(c).guid(), &Core::<M>::fresh()).expect("a core always encodes")
-}
-
-pub(crate) fn state_of<M: Model>(c: Component) -> State {
-    instance::<M>(c).core().state()
+///
+/// # Safety
+/// As for [`instance`]: `c` is a live instance of `M`.
+pub(crate) unsafe fn fresh<M: Model>(c: Component) -> Vec<u8> {
+    // SAFETY: the caller's contract.
+    let guid = unsafe { instance::<M>(c) }.guid();
+    fmi2::snapshot::encode(guid, &Core::<M>::fresh()).expect("a core always encodes")
 }

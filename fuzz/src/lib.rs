@@ -6,8 +6,8 @@
 //! Everything goes through `fmi2::api::*::<M>`, the exact functions behind the C ABI, with the
 //! C logger of `fmu-host` (which runs every message through `vsnprintf`, as fmpy does). After
 //! each call the harness checks what the layer promises, reading the instance's core directly
-//! (the `fmi2Component` is a `*mut fmi2::Instance<M>`) and comparing it through its serialized
-//! form, which covers every field bit for bit.
+//! (the `fmi2Component` is a `*mut fmi2::Instance<M>`: `fmi2::testing::white_box`) and comparing
+//! it through its serialized form, which covers every field bit for bit.
 //!
 //! The call-sequence target reads its input as operations ([`op::Op`], one byte each, decoded
 //! in [`op`]), each followed by the instance it is called on and its arguments; the programs it

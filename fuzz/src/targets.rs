@@ -1,13 +1,11 @@
 //! The targets' entry points, as `fuzz_targets/` calls them: the first byte picks the model.
 //!
-//! One line per model.
+//! One line per model; each model's library is `fmi2::testing::fmu`, one per process.
 
-use fmi2::Fmu;
+use fmu_controller::Controller;
+use fmu_plant::Plant;
 
 use crate::CallSequence;
-
-static PLANT: Fmu<fmu_plant::Plant> = Fmu::new();
-static CONTROLLER: Fmu<fmu_controller::Controller> = Fmu::new();
 
 /// The `call_sequence` target.
 pub fn call_sequence(data: &[u8]) {
@@ -15,8 +13,8 @@ pub fn call_sequence(data: &[u8]) {
         return;
     };
     match model % 2 {
-        0 => CallSequence::run(&PLANT, data),
-        _ => CallSequence::run(&CONTROLLER, data),
+        0 => CallSequence::<Plant>::run(data),
+        _ => CallSequence::<Controller>::run(data),
     }
 }
 
@@ -26,7 +24,7 @@ pub fn deserialize(data: &[u8]) {
         return;
     };
     match model % 2 {
-        0 => crate::deserialize::deserialize(&PLANT, data),
-        _ => crate::deserialize::deserialize(&CONTROLLER, data),
+        0 => crate::deserialize::deserialize::<Plant>(data),
+        _ => crate::deserialize::deserialize::<Controller>(data),
     }
 }

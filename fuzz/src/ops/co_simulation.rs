@@ -7,12 +7,12 @@ use std::ptr::null_mut;
 
 use fmi2::api;
 use fmi2::state::{Function, State};
+use fmi2::testing::white_box::{encoded, instance, time_of};
 use fmi2::{Model, Status};
 
 use super::{Checked, Effect, On};
 use crate::call_sequence::CallSequence;
 use crate::input::{Encode, Encoder, Input};
-use crate::inspect::{encoded, instance};
 use crate::pools::{REALS, STEPS};
 
 /// fmi2DoStep's currentCommunicationPoint, by where it is against the FMU's time.
@@ -79,11 +79,7 @@ impl<M: Model> CallSequence<M> {
     }
 
     pub(crate) unsafe fn do_step(input: &mut Input, on: &On) -> Checked {
-        let time = if on.live() {
-            instance::<M>(on.c).core().time()
-        } else {
-            0.0
-        };
+        let time = if on.live() { time_of::<M>(on.c) } else { 0.0 };
         let step = Step::decode(input);
         let t = match step.t {
             StepTime::Later => time + 1.0,

@@ -9,12 +9,12 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::FmuState;
 use fmi2::state::Function;
+use fmi2::testing::white_box::encoded;
 use fmi2::{Model, Status};
 
 use super::{Checked, Effect, On};
 use crate::call_sequence::CallSequence;
 use crate::input::{Encode, Encoder, Input};
-use crate::inspect::encoded;
 
 /// A state of the pool, and whether the call's out-parameter (the state's place, or the size)
 /// is NULL instead.

@@ -9,6 +9,7 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::CallbackFunctions;
 use fmi2::state::{Function, State};
+use fmi2::testing::white_box::{encoded, state_of, time_of};
 use fmi2::{Model, Status};
 use fmu_host::logger::Environment;
 
@@ -16,7 +17,7 @@ use super::{Checked, Effect, On};
 use crate::call_sequence::{CallSequence, Slot};
 use crate::host::{callbacks, check_messages};
 use crate::input::{Encode, Encoder, Input};
-use crate::inspect::{encoded, fresh, instance, state_of};
+use crate::inspect::fresh;
 use crate::pools::{CATEGORIES, FMU_TYPES, NAMES, REALS, RESOURCES, START_TIMES, STOP_TIMES};
 use crate::regressions;
 
@@ -192,6 +193,7 @@ impl<M: Model> CallSequence<M> {
         let name_ptr = c_name.as_ref().map_or(null(), |n| n.as_ptr());
         // SAFETY: valid or NULL pointers.
         let c = unsafe {
+            // Not `fmi2::testing::instantiate_raw`: `visible` is fuzzed too.
             api::instantiate::<M>(
                 self.fmu,
                 name_ptr,
@@ -221,8 +223,11 @@ impl<M: Model> CallSequence<M> {
             }
             return;
         }
-        assert_eq!(state_of::<M>(c), State::Instantiated);
-        assert!(encoded::<M>(c) == fresh::<M>(c), "a new instance is not fresh");
+        // SAFETY: a live instance of `M`, no call running.
+        unsafe {
+            assert_eq!(state_of::<M>(c), State::Instantiated);
+            assert!(encoded::<M>(c) == fresh::<M>(c), "a new instance is not fresh");
+        }
         self.slots[k] = Some(Slot {
             c,
             env,
@@ -276,7 +281,7 @@ impl<M: Model> CallSequence<M> {
             a.stop,
         );
         if status == Status::Ok {
-            assert_eq!(instance::<M>(on.c).core().time().to_bits(), a.start.to_bits());
+            assert_eq!(time_of::<M>(on.c).to_bits(), a.start.to_bits());
         }
         Checked::new(Function::SetupExperiment, status, Effect::OnSuccess)
     }

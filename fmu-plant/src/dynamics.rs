@@ -50,8 +50,13 @@ impl ContactForces {
 /// The joint torques J^T f that the contact forces put on each arm, N m: the contact terms of
 /// Eqs. (3)-(6).
 pub fn contact_torques(arms: &[Arm; 2], poses: &[Pose; 2], forces: &ContactForces) -> [Vector2<f64>; 2] {
+    jacobian_transposed_times(&std::array::from_fn(|a| arms[a].jacobian(&poses[a])), forces)
+}
+
+/// J^T f for each arm's tip Jacobian `jacobians[a]` and the forces on its tip.
+fn jacobian_transposed_times(jacobians: &[Matrix2<f64>; 2], forces: &ContactForces) -> [Vector2<f64>; 2] {
     let f = forces.on_tips();
-    std::array::from_fn(|a| arms[a].jacobian(&poses[a]).transpose() * f[a])
+    std::array::from_fn(|a| jacobians[a].transpose() * f[a])
 }
 
 /// Everything held constant over one integration segment (between two time events).
@@ -90,9 +95,11 @@ impl Plant {
         poses: &[Pose; 2],
         seg: &Segment,
     ) -> [f64; STATES] {
+        // The tip Jacobians serve the contact torques and the tip accelerations.
+        let jacobians: [Matrix2<f64>; 2] = std::array::from_fn(|a| self.arms[a].jacobian(&poses[a]));
         let contact = self.grasped.then(|| {
             let forces = ContactForces::new(seg.load_m, [x[8], x[9]], self.p.mu, self.p.g);
-            contact_torques(&self.arms, poses, &forces)
+            jacobian_transposed_times(&jacobians, &forces)
         });
         let mut dx = [0.0; STATES];
         let mut tip_acc = Vector2::zeros();
@@ -112,7 +119,7 @@ impl Plant {
             dx[j] = qd[1];
             dx[4 + i] = qdd[0];
             dx[4 + j] = qdd[1];
-            tip_acc += arm.jacobian(pose) * qdd + arm.jacobian_dot_qdot(pose, &qd);
+            tip_acc += jacobians[a] * qdd + arm.jacobian_dot_qdot(pose, &qd);
         }
         if self.grasped {
             dx[8] = (0.5 * tip_acc[0] - x[8]) * seg.filter_rate;

@@ -16,7 +16,7 @@ import zipfile
 
 import pytest
 
-from conftest import REPO, fmu_dir, locate
+from conftest import REPO, locate
 
 try:
     import tomllib
@@ -76,10 +76,7 @@ def fmu_bytes(where: str, model_identifier: str) -> bytes:
     """The FMU as packaging wrote it (`fmu`) or as DualArm.ssp carries it (`ssp`)."""
     if where == "fmu":
         return locate(model_identifier).read_bytes()
-    ssp = fmu_dir() / "DualArm.ssp"
-    if not ssp.is_file():
-        pytest.fail(f"{ssp} not found: build it with `cargo run --release -p packaging`", pytrace=False)
-    with zipfile.ZipFile(ssp) as archive:
+    with zipfile.ZipFile(locate("DualArm", ".ssp")) as archive:
         return archive.read(f"resources/{model_identifier}.fmu")
 
 

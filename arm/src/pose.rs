@@ -76,7 +76,9 @@ impl Pose {
     }
 
     /// Debug check of [`Pose::moved`]: its sines and cosines are those of the angles q + dq to a
-    /// few units in the last place, plus what rounding q + dq itself loses (zero under the
+    /// few units in the last place of the angles (the trigonometric functions reduce a large
+    /// argument only that well: at q = 1.3e5 rad, a state a fuzzed FMU state can hold, moved and
+    /// fresh poses differ by 1e-11), plus what rounding q + dq itself loses (zero under the
     /// calling rule of `moved`).
     #[cfg(debug_assertions)]
     fn check_against_fresh(&self, q: [f64; 2], dq: &Vector2<f64>) {
@@ -87,7 +89,8 @@ impl Pose {
             let bb = s - a;
             ((a - (s - bb)) + (b - bb)).abs()
         };
-        let tolerance = 16.0 * f64::EPSILON + lost(q[0], dq[0]) + lost(q[1], dq[1]);
+        let size = 1.0 + q[0].abs() + dq[0].abs() + q[1].abs() + dq[1].abs();
+        let tolerance = 16.0 * f64::EPSILON * size + lost(q[0], dq[0]) + lost(q[1], dq[1]);
         let pairs = [
             (self.s1, fresh.s1),
             (self.c1, fresh.c1),

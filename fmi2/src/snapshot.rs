@@ -156,9 +156,13 @@ pub fn decode<T: DeserializeOwned>(guid: &str, bytes: &[u8]) -> Result<T, String
     let guid_len = r.u32("GUID length")? as usize;
     let their_guid = r.take(guid_len, "GUID")?;
     if their_guid != guid.as_bytes() {
+        // A GUID is 38 characters; a corrupted state's field can be any length and any bytes,
+        // so the message quotes at most a GUID's length of it (hosts cut messages at 2000).
+        let shown = &their_guid[..their_guid.len().min(guid.len())];
+        let more = if their_guid.len() > shown.len() { "..." } else { "" };
         return Err(format!(
-            "serialized state belongs to the FMU with GUID {}, not to this one ({guid})",
-            String::from_utf8_lossy(their_guid)
+            "serialized state belongs to the FMU with GUID {:?}{more}, not to this one ({guid})",
+            String::from_utf8_lossy(shown)
         ));
     }
     let payload_len = usize::try_from(r.u64("payload length")?).map_err(|_| "payload length overflows")?;

@@ -2,7 +2,7 @@
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
+use rand_distr::{Distribution, Open01};
 
 use crate::Plant;
 
@@ -11,15 +11,24 @@ const EVENT_SLACK: f64 = 1e-7;
 
 /// Disturbance sample `k` for all four joints, N(0, 1) each: a pure function of the seed and
 /// the sample index (ChaCha8 with the index as stream), so any step size, any restart and any
-/// platform see the same sequence. One caveat, to the last bit: rand_distr's ziggurat takes `exp`
-/// and `log` from the host's C library in its slow paths; `exp` only decides between two
-/// candidates against a uniform draw (a rounding difference cannot change the outcome but with
-/// a probability of order 1e-16), `log` gives the value of a tail draw (about 6 of the 20,000
-/// draws of a 5 s run), which a C library that rounds `log` differently changes in the last bit.
+/// platform see the same sequence, to the last bit. The Box-Muller transform turns each pair of
+/// uniforms on (0, 1) into a pair of independent normals, with `log` and `sincos` from the libm
+/// crate, compiled in, and `sqrt` (exact in IEEE 754): no bit of a draw comes from the host's C
+/// library, whose `exp` and `log` differ in the last bit between glibc, Windows and macOS (a
+/// ziggurat sampler takes them in its slow paths). The largest draw is sqrt(-2 ln 2^-53) = 8.6.
 pub fn standard_noise(seed: i32, k: u64) -> [f64; 4] {
     let mut rng = ChaCha8Rng::seed_from_u64(seed as i64 as u64);
     rng.set_stream(k);
-    std::array::from_fn(|_| StandardNormal.sample(&mut rng))
+    let mut z = [0.0; 4];
+    for pair in z.chunks_exact_mut(2) {
+        let u1: f64 = Open01.sample(&mut rng);
+        let u2: f64 = Open01.sample(&mut rng);
+        let r = (-2.0 * libm::log(u1)).sqrt();
+        let (s, c) = libm::sincos(std::f64::consts::TAU * u2);
+        pair[0] = r * c;
+        pair[1] = r * s;
+    }
+    z
 }
 
 impl Plant {

@@ -32,9 +32,9 @@ a_x &lt; 0:  F1 = S &minus; m a_x,  F2 = S           (Eqs. 15, 16)</pre>
 <p>w = w<sub>noise</sub> + <code>w_ext</code>. w<sub>noise</sub> is zero-mean Gaussian with standard
 deviation <code>noise.sigma</code> per joint, held over <code>noise.period</code>. Sample k is a pure
 function of (<code>noise.seed</code>, k) (ChaCha8 with stream k): the sequence is the same for any
-communication step, after any restore, on any platform (to the last bit wherever the host's C
-library rounds <code>log</code> alike: the normal sampler takes it from there for its rare tail draws,
-about 6 of the 20,000 of a 5 s run). The output <code>w[i]</code> is the value in effect at the output
+communication step, after any restore, on any platform, to the last bit: the Box-Muller
+transform of two uniforms per pair of joints, with <code>log</code> and <code>sincos</code> compiled
+into the FMU (the libm crate), none from the host's C library. The output <code>w[i]</code> is the value in effect at the output
 time.</p>
 
 <h3>Numerics and co-simulation</h3>

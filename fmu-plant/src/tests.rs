@@ -633,6 +633,12 @@ fn noise_samples_are_reproducible_and_standard_normal() {
         (within - 0.6827).abs() < 4.0 * (0.6827f64 * 0.3173 / n).sqrt(),
         "P(|z| < 1) = {within}"
     );
+    // The tails, which a sampler's rare paths draw: P(|z| > 2.5) = 0.01242, four standard errors.
+    let tail = all.iter().filter(|x| x.abs() > 2.5).count() as f64 / n;
+    assert!(
+        (tail - 0.01242).abs() < 4.0 * (0.01242f64 * 0.98758 / n).sqrt(),
+        "P(|z| > 2.5) = {tail}"
+    );
     // Independent over time and across joints: correlations within 4 / sqrt(5000) = 0.057.
     let corr = |x: &dyn Fn(usize) -> f64, y: &dyn Fn(usize) -> f64, len: usize| {
         let (sx, sy, sxy, sxx, syy) = (0..len).fold((0.0, 0.0, 0.0, 0.0, 0.0), |s, k| {

@@ -47,6 +47,7 @@ fn main() {
             )),
         }
     }
+    let platforms = platforms(&facts);
     let code = format!(
         "/// `[project] author` of facts.toml.\n\
          pub const AUTHOR: &str = {:?};\n\
@@ -67,7 +68,9 @@ fn main() {
          /// `[paper] step` of facts.toml, s.\n\
          pub const PAPER_STEP: f64 = {:e};\n\
          /// `[paper.gains]` of facts.toml: (law, gain, value).\n\
-         pub const PAPER_GAINS: &[(&str, &str, f64)] = &[\n{}];\n",
+         pub const PAPER_GAINS: &[(&str, &str, f64)] = &[\n{}];\n\
+         /// `[[platforms]]` of facts.toml.\n\
+         pub const PLATFORMS: &[Platform] = &[\n{}];\n",
         string("project", "author"),
         string("project", "copyright"),
         string("paths", "fmu_dir"),
@@ -77,9 +80,59 @@ fn main() {
         float("paper", "stop_time"),
         float("paper", "step"),
         paper_gains,
+        platforms,
     );
     let out = Path::new(&std::env::var("OUT_DIR").unwrap_or_default()).join("facts.rs");
     std::fs::write(&out, code).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
+}
+
+/// `[[platforms]]` as the items of a `&[Platform]`.
+fn platforms(facts: &toml::Table) -> String {
+    let list = facts
+        .get("platforms")
+        .and_then(|p| p.as_array())
+        .unwrap_or_else(|| fail("facts.toml: [[platforms]] is missing"));
+    let mut code = String::new();
+    for (i, platform) in list.iter().enumerate() {
+        let text = |key: &str| {
+            platform
+                .get(key)
+                .and_then(|v| v.as_str())
+                .unwrap_or_else(|| fail(&format!("facts.toml: platform {} needs a string {key}", i + 1)))
+        };
+        let targets = platform
+            .get("targets")
+            .and_then(|t| t.as_array())
+            .filter(|t| !t.is_empty())
+            .unwrap_or_else(|| fail(&format!("facts.toml: platform {} needs a list of targets", i + 1)));
+        let mut items = String::new();
+        for target in targets {
+            let field = |key: &str| match target.get(key) {
+                None => "None".to_owned(),
+                Some(v) => match v.as_str() {
+                    Some(s) => format!("Some({s:?})"),
+                    None => fail(&format!("facts.toml: a target's {key} must be a string")),
+                },
+            };
+            let triple = target.get("triple").and_then(|v| v.as_str()).unwrap_or_else(|| {
+                fail(&format!(
+                    "facts.toml: each target of platform {} needs a triple",
+                    i + 1
+                ))
+            });
+            items.push_str(&format!(
+                "Target {{ triple: {triple:?}, glibc: {}, macos: {} }}, ",
+                field("glibc"),
+                field("macos")
+            ));
+        }
+        code.push_str(&format!(
+            "    Platform {{ folder: {:?}, extension: {:?}, targets: &[{items}] }},\n",
+            text("folder"),
+            text("extension"),
+        ));
+    }
+    code
 }
 
 fn fail(message: &str) -> ! {

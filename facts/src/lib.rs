@@ -6,6 +6,33 @@ use std::path::PathBuf;
 
 include!(concat!(env!("OUT_DIR"), "/facts.rs"));
 
+/// A platform the FMUs carry a library for (`[[platforms]]` of facts.toml).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Platform {
+    /// The folder under `binaries/`, as FMI 2.0 names it.
+    pub folder: &'static str,
+    /// The library's file extension.
+    pub extension: &'static str,
+    /// The Rust targets the library is built for (more than one: a universal library).
+    pub targets: &'static [Target],
+}
+
+/// A Rust target a platform's library is built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Target {
+    /// The Rust target triple.
+    pub triple: &'static str,
+    /// The glibc version whose symbol versions the library is linked against (Linux).
+    pub glibc: Option<&'static str>,
+    /// The oldest macOS version the library loads on (macOS).
+    pub macos: Option<&'static str>,
+}
+
+/// The platform whose `binaries/` folder is `folder`.
+pub fn platform(folder: &str) -> Option<&'static Platform> {
+    PLATFORMS.iter().find(|p| p.folder == folder)
+}
+
 /// The largest difference at which two times near `t` are the same instant, s.
 pub fn same_instant_tolerance(t: f64) -> f64 {
     SAME_INSTANT * t.abs().max(1.0)

@@ -52,12 +52,19 @@ pub(crate) fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
 }
 
 /// `file:///...` for an absolute path, percent-encoding everything but unreserved characters and
-/// `/`, with a trailing `/` as fmpy passes resourceLocation.
+/// `/`, with a trailing `/` as fmpy passes resourceLocation. A Windows path `C:\a\b` becomes
+/// `file:///C:/a/b/` (RFC 8089, appendix E.2).
 pub(crate) fn file_uri(path: &Path) -> String {
     let mut uri = String::from("file://");
-    let text = path.to_string_lossy();
+    let mut text = path.to_string_lossy().into_owned();
+    if cfg!(windows) {
+        text = text.strip_prefix(r"\\?\").unwrap_or(&text).replace('\\', "/");
+        if !text.starts_with('/') {
+            text.insert(0, '/');
+        }
+    }
     for b in text.bytes() {
-        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) {
+        if b.is_ascii_alphanumeric() || b"/-._~".contains(&b) || (cfg!(windows) && b == b':') {
             uri.push(b as char);
         } else {
             uri.push_str(&format!("%{b:02X}"));

@@ -19,6 +19,7 @@
 //! ```
 
 pub mod cli;
+pub mod closed_loop;
 pub mod ffi;
 pub mod logger;
 
@@ -34,6 +35,6 @@ pub use model_description::{Causality, ModelDescription, Variability};
 
 pub use error::{Error, Result, Status};
 pub use instance::{FmuState, Instance, Options};
-pub use library::Library;
+pub use library::{binary_path, Library, PLATFORM};
 pub use locate::{fmu_dir, packaged};
 pub use variable::{array_names, Type, Value, Variable};

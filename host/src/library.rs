@@ -34,8 +34,14 @@ pub struct Library {
     shared: Arc<Shared>,
 }
 
-/// The platform directory of `binaries/`.
-const PLATFORM: &str = "linux64";
+/// The platform folder of `binaries/` whose library this build of the host loads.
+pub const PLATFORM: &str = if cfg!(windows) {
+    "win64"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else {
+    "linux64"
+};
 
 impl Library {
     /// Loads a `.fmu` archive (extracted to a temporary directory, removed when the library and
@@ -68,20 +74,9 @@ impl Library {
             .as_ref()
             .map(|cs| cs.model_identifier.clone())
             .ok_or_else(|| load("modelDescription.xml has no <CoSimulation> element".into()))?;
-        let so = root
-            .join("binaries")
-            .join(PLATFORM)
-            .join(format!("{identifier}.so"));
-        // Resolve everything now, as Python's ctypes (fmpy) does: an unresolved dependency fails
-        // here and not in the middle of a simulation.
-        let mut flags = libc::RTLD_NOW | libc::RTLD_LOCAL;
-        if resident {
-            flags |= libc::RTLD_NODELETE;
-        }
-        // SAFETY: loading runs the library's initializers; an FMU is meant to be loaded this way.
-        let library = unsafe { libloading::os::unix::Library::open(Some(&so), flags) }
-            .map(libloading::Library::from)
-            .map_err(|e| load(format!("cannot load {}: {e}", so.display())))?;
+        let so = binary_path(&root, &identifier);
+        let library =
+            open_library(&so, resident).map_err(|e| load(format!("cannot load {}: {e}", so.display())))?;
         // SAFETY: an FMU exports the FMI 2.0 functions with the types of the standard's headers.
         let functions =
             unsafe { Functions::resolve(&library) }.map_err(|e| load(format!("{}: {e}", so.display())))?;
@@ -234,6 +229,46 @@ impl Library {
             });
         }
         Ok(Instance::new(self.shared.clone(), c, env))
+    }
+}
+
+/// The library of the FMU extracted to `root` that this build of the host loads:
+/// `binaries/<PLATFORM>/<identifier>.<extension>`.
+pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
+    let extension = facts::platform(PLATFORM).map_or("so", |p| p.extension);
+    root.join("binaries")
+        .join(PLATFORM)
+        .join(format!("{identifier}.{extension}"))
+}
+
+/// Opens the shared library `path`, resolving everything now as Python's ctypes (fmpy) does:
+/// an unresolved dependency fails here and not in the middle of a simulation. `resident` keeps
+/// it mapped after it is closed (`RTLD_NODELETE`; on Windows it is not unmapped early anyway
+/// for a leak checker, which Windows hosts do not run).
+fn open_library(path: &Path, resident: bool) -> std::result::Result<libloading::Library, libloading::Error> {
+    #[cfg(unix)]
+    {
+        let mut flags = libc::RTLD_NOW | libc::RTLD_LOCAL;
+        if resident {
+            flags |= libc::RTLD_NODELETE;
+        }
+        // SAFETY: loading runs the library's initializers; an FMU is meant to be loaded this way.
+        unsafe { libloading::os::unix::Library::open(Some(path), flags) }.map(libloading::Library::from)
+    }
+    #[cfg(windows)]
+    {
+        let _ = resident;
+        // The FMI 2.0 standard (section 2.1.1): the DLL's own folder is searched for the DLLs it
+        // depends on, as LoadLibraryEx with LOAD_WITH_ALTERED_SEARCH_PATH does for an absolute path.
+        let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        // SAFETY: as above.
+        unsafe {
+            libloading::os::windows::Library::load_with_flags(
+                absolute,
+                libloading::os::windows::LOAD_WITH_ALTERED_SEARCH_PATH,
+            )
+        }
+        .map(libloading::Library::from)
     }
 }
 

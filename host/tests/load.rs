@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fmu_host::{Error, Library, Status};
+use fmu_host::{binary_path, Error, Library, Status};
 
 fn plant() -> Library {
     Library::load_packaged("DualArmPlant").unwrap_or_else(|e| panic!("{e}"))
@@ -18,7 +18,7 @@ impl Scratch {
     fn new(name: &str) -> Scratch {
         let dir = std::env::temp_dir().join(format!("fmu-host-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(dir.join("binaries/linux64")).unwrap();
+        std::fs::create_dir_all(dir.join("binaries").join(fmu_host::PLATFORM)).unwrap();
         Scratch(dir)
     }
 }
@@ -31,11 +31,7 @@ impl Drop for Scratch {
 
 fn copy_fmu(from: &Path, to: &Path) {
     std::fs::copy(from.join("modelDescription.xml"), to.join("modelDescription.xml")).unwrap();
-    std::fs::copy(
-        from.join("binaries/linux64/DualArmPlant.so"),
-        to.join("binaries/linux64/DualArmPlant.so"),
-    )
-    .unwrap();
+    std::fs::copy(binary_path(from, "DualArmPlant"), binary_path(to, "DualArmPlant")).unwrap();
 }
 
 #[test]
@@ -65,6 +61,8 @@ fn the_extraction_directory_goes_with_the_last_user() {
     assert!(!root.exists());
 }
 
+// Linux only: it borrows the C library the test runs with from /proc/self/maps.
+#[cfg(target_os = "linux")]
 #[test]
 fn a_library_without_the_fmi_functions_is_refused_with_their_names() {
     // Any shared library without fmi2* symbols: the C library this test runs with.
@@ -80,7 +78,7 @@ fn a_library_without_the_fmi_functions_is_refused_with_their_names() {
         .expect("libc in /proc/self/maps");
     let scratch = Scratch::new("nosymbols");
     copy_fmu(plant().root(), &scratch.0);
-    let so = scratch.0.join("binaries/linux64/DualArmPlant.so");
+    let so = binary_path(&scratch.0, "DualArmPlant");
     std::fs::remove_file(&so).unwrap();
     std::os::unix::fs::symlink(libc, &so).unwrap();
     let Err(Error::Load(e)) = Library::load(&scratch.0) else {

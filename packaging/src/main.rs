@@ -1,43 +1,53 @@
-//! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode and
-//! writes `target/fmu/<modelIdentifier>.fmu` for each, with its modelDescription.xml (generated
-//! from the model's variable table), `binaries/linux64/<modelIdentifier>.so`,
-//! `documentation/index.html` and `documentation/licenses/` (the licence texts of the FMU and of
-//! every crate in its library, see [`licenses`]; cargo-about writes them, so it must be
-//! installed), and `target/fmu/DualArm.ssp` with the two wired together.
+//! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode, for
+//! every platform of facts.toml's `[[platforms]]` (x86-64 Linux, x86-64 Windows, and macOS as
+//! one universal x86_64 + arm64 library), and writes `target/fmu/<modelIdentifier>.fmu` for each,
+//! with its modelDescription.xml (generated from the model's variable table), one library per
+//! platform in `binaries/<platform>/`, `documentation/index.html` and `documentation/licenses/`
+//! (the licence texts of the FMU and of every crate in its library, see [`licenses`]), and
+//! `target/fmu/DualArm.ssp` with the two wired together.
 //!
 //! This binary links the model crates (for their variable tables) but none of the `cdylib`
-//! export crates, so no `fmi2*` symbol is defined twice.
+//! export crates, so no `fmi2*` symbol is defined twice. It is also the linker of every target
+//! (see [`link`]).
 //!
-//! Options: `--no-build` packages the libraries already built; `--out DIR` writes elsewhere;
-//! `--idle` builds the benchmarks' idle FMUs instead (the export crates' `idle` feature: every
-//! FMI call as usual, but fmi2DoStep computes nothing) into a target directory of their own,
-//! `<target>/idle`, and writes them to `<target>/fmu-idle` (or `--out DIR`, never the normal
-//! FMU folder). Every library is checked for `fmi2::instance::IDLE_MARKER` before it is packaged,
-//! so an idle library never becomes a normal FMU (say, after a build with `--all-features` and
-//! `--no-build`), nor the other way round.
+//! Options: `--platforms LIST` builds only the platforms named (comma-separated folder names,
+//! say `linux64,win64`); a platform that cannot be built stops the build with what is missing,
+//! never a thinner FMU than asked for. `--no-build` packages the libraries already built;
+//! `--out DIR` writes elsewhere; `--idle` builds the benchmarks' idle FMUs instead (the export
+//! crates' `idle` feature: every FMI call as usual, but fmi2DoStep computes nothing) into a
+//! target directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or
+//! `--out DIR`, never the normal FMU folder). Every library is checked for
+//! `fmi2::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
+//! FMU (say, after a build with `--all-features` and `--no-build`), nor the other way round.
+//! `--print-targets` prints the Rust targets of the chosen platforms, one per line (the scripts
+//! install them with rustup).
 //!
-//! The libraries are linked against the symbol versions of glibc 2.17 (those of manylinux2014,
-//! and the oldest glibc Rust supports), so that the FMUs load on any x86-64 Linux with glibc 2.17
-//! or newer, not only on systems as new as the build machine: a plain `cargo build` binds to the
-//! build machine's glibc (on glibc 2.33 or newer, Rust's std then needs GLIBC_2.33), and the FMU
-//! would fail to load on, say, RHEL 8 or Ubuntu 20.04. The link goes through `cargo zigbuild` (cargo-zigbuild and the
-//! zig toolchain, both from PyPI, which `scripts/env.sh` installs into `.venv`); packaging looks
-//! for `cargo-zigbuild` in `$CARGO_ZIGBUILD`, on `PATH` and in the project's virtual environment.
-//! `--host-glibc` links with the build machine's glibc instead (the FMUs then need that glibc).
+//! The Linux library is linked against the symbol versions of glibc 2.17 (those of
+//! manylinux2014, and the oldest glibc Rust supports), so that the FMUs load on any x86-64 Linux
+//! with glibc 2.17 or newer, not only on systems as new as the build machine: a plain `cargo
+//! build` binds to the build machine's glibc (on glibc 2.33 or newer, Rust's std then needs
+//! GLIBC_2.33), and the FMU would fail to load on, say, RHEL 8 or Ubuntu 20.04. `--host-glibc`
+//! links it with the build machine's linker and glibc instead (the FMUs then need that glibc).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::ExitCode;
 
+use compile::{Build, Link};
+use facts::Platform;
 use fmi2::description::{documentation_html, model_description_xml};
 use fmi2::Model;
 
+mod compile;
+mod darwin;
 mod licenses;
+mod link;
 mod ssp;
+mod zig;
 
-/// One FMU to package: its export crate (name and folder), the library that crate builds, and
-/// the model.
-struct Target {
+/// One FMU to package: its export crate (name and folder), the name of the library that crate
+/// builds (`[lib] name`), and the model.
+pub struct Target {
     package: &'static str,
     dir: &'static str,
     library: &'static str,
@@ -46,12 +56,12 @@ struct Target {
     documentation: fn() -> String,
 }
 
-fn targets() -> Vec<Target> {
+pub fn targets() -> Vec<Target> {
     vec![
         Target {
             package: "fmu-plant-export",
             dir: "fmu-plant/export",
-            library: "libdual_arm_plant.so",
+            library: "dual_arm_plant",
             identifier: fmu_plant::Plant::INFO.model_identifier,
             xml: model_description_xml::<fmu_plant::Plant>,
             documentation: documentation_html::<fmu_plant::Plant>,
@@ -59,7 +69,7 @@ fn targets() -> Vec<Target> {
         Target {
             package: "fmu-controller-export",
             dir: "fmu-controller/export",
-            library: "libdual_arm_controller.so",
+            library: "dual_arm_controller",
             identifier: fmu_controller::Controller::INFO.model_identifier,
             xml: model_description_xml::<fmu_controller::Controller>,
             documentation: documentation_html::<fmu_controller::Controller>,
@@ -70,107 +80,6 @@ fn targets() -> Vec<Target> {
 fn workspace_root() -> PathBuf {
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
     here.parent().unwrap_or(here).to_path_buf()
-}
-
-/// The target whose libraries are packaged: x86-64 Linux, glibc 2.17's symbol versions.
-const TRIPLE: &str = "x86_64-unknown-linux-gnu";
-const GLIBC: &str = "2.17";
-
-/// How the libraries are linked.
-#[derive(Clone, Copy)]
-enum Link {
-    /// Through `cargo zigbuild`, against glibc [`GLIBC`].
-    Zig,
-    /// With the build machine's linker and glibc.
-    Host,
-}
-
-/// `cargo-zigbuild`: `$CARGO_ZIGBUILD`, else on `PATH`, else in the project's virtual
-/// environment (`$DUALARM_VENV`, default `.venv`), as the scripts create it.
-fn find_zigbuild(root: &Path) -> Result<PathBuf, String> {
-    if let Some(path) = std::env::var_os("CARGO_ZIGBUILD") {
-        return Ok(PathBuf::from(path));
-    }
-    let venv = std::env::var_os("DUALARM_VENV")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv"));
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path)
-        .chain([venv.join("bin")])
-        .map(|dir| dir.join("cargo-zigbuild"))
-        .find(|candidate| candidate.is_file())
-        .ok_or_else(|| {
-            format!(
-                "cargo-zigbuild not found (on PATH, in $CARGO_ZIGBUILD or in {}): it links the FMU \
-                 libraries against glibc {GLIBC} so that they load on older Linux systems too. \
-                 Install it with `{}/bin/pip install -r requirements.txt` (scripts/run.sh and \
-                 scripts/test.sh do), or pass --host-glibc to link against this machine's glibc",
-                venv.display(),
-                venv.display()
-            )
-        })
-}
-
-/// The target directory of a build: the normal build's is the workspace's, the idle build's
-/// `<target>/idle`.
-fn build_dir(idle: bool) -> PathBuf {
-    let target = facts::target_dir();
-    if idle {
-        target.join("idle")
-    } else {
-        target
-    }
-}
-
-/// Where the libraries of a build are: `release` in its target directory, below the target
-/// triple's folder for the build through `cargo zigbuild`.
-fn release_dir(idle: bool, link: Link) -> PathBuf {
-    match link {
-        Link::Zig => build_dir(idle).join(TRIPLE).join("release"),
-        Link::Host => build_dir(idle).join("release"),
-    }
-}
-
-fn build(root: &Path, targets: &[Target], idle: bool, link: Link) -> Result<(), String> {
-    let mut cmd = match link {
-        Link::Zig => {
-            let zigbuild = find_zigbuild(root)?;
-            let mut cmd = Command::new(&zigbuild);
-            cmd.args(["zigbuild", "--release", "--target", &format!("{TRIPLE}.{GLIBC}")]);
-            // cargo-zigbuild runs zig as `python3 -m ziglang` when zig itself is not on PATH:
-            // the directory it is installed in (a virtual environment's bin) comes first.
-            if let Some(dir) = zigbuild.parent() {
-                let path = std::env::var_os("PATH").unwrap_or_default();
-                let dirs = std::iter::once(dir.to_path_buf()).chain(std::env::split_paths(&path));
-                let joined = std::env::join_paths(dirs).map_err(|e| format!("cannot set PATH: {e}"))?;
-                cmd.env("PATH", joined);
-            }
-            cmd
-        }
-        Link::Host => {
-            let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-            let mut cmd = Command::new(cargo);
-            cmd.args(["build", "--release"]);
-            cmd
-        }
-    };
-    cmd.current_dir(root);
-    for t in targets {
-        cmd.args(["-p", t.package]);
-    }
-    if idle {
-        let features: Vec<String> = targets.iter().map(|t| format!("{}/idle", t.package)).collect();
-        cmd.arg("--features").arg(features.join(","));
-        cmd.arg("--target-dir").arg(build_dir(true));
-    }
-    let status = cmd
-        .status()
-        .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("the build failed ({status})"))
-    }
 }
 
 /// Writes a zip archive of (name, bytes, unix mode) entries. Entries carry a fixed timestamp
@@ -193,32 +102,68 @@ fn write_zip(path: &Path, entries: &[(String, &[u8], u32)]) -> Result<(), String
     Ok(())
 }
 
+/// The platforms of a `--platforms` list (folder names, comma-separated).
+fn parse_platforms(list: &str) -> Result<Vec<&'static Platform>, String> {
+    let known = || {
+        facts::PLATFORMS
+            .iter()
+            .map(|p| p.folder)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut chosen: Vec<&'static Platform> = Vec::new();
+    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        let platform = facts::platform(name)
+            .ok_or_else(|| format!("--platforms: unknown platform {name:?} (known: {})", known()))?;
+        if !chosen.contains(&platform) {
+            chosen.push(platform);
+        }
+    }
+    if chosen.is_empty() {
+        return Err(format!("--platforms needs at least one of {}", known()));
+    }
+    Ok(chosen)
+}
+
 fn run() -> Result<(), String> {
     let root = workspace_root();
     let mut build_first = true;
     let mut idle = false;
     let mut host_glibc = false;
+    let mut print_targets = false;
     let mut out = None;
+    let mut platforms: Vec<&'static Platform> = facts::PLATFORMS.iter().collect();
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--no-build" => build_first = false,
             "--idle" => idle = true,
             "--host-glibc" => host_glibc = true,
+            "--print-targets" => print_targets = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
+            "--platforms" => platforms = parse_platforms(&args.next().ok_or("--platforms needs a list")?)?,
             "--write-licenses" => {
                 let crates: Vec<(&str, &str)> = targets().iter().map(|t| (t.dir, t.identifier)).collect();
                 return licenses::write_notices(&root, &crates);
             }
             "-h" | "--help" => {
                 println!(
-                    "usage: packaging [--no-build] [--idle] [--host-glibc] [--out DIR]\n       \
-                     packaging --write-licenses   (the licence notices, with cargo-about)"
+                    "usage: packaging [--platforms LIST] [--no-build] [--idle] [--host-glibc] [--out DIR]\n       \
+                     packaging [--platforms LIST] --print-targets   (the Rust targets, one per line)\n       \
+                     packaging --write-licenses   (the licence notices, with cargo-about)\n\
+                     platforms: {}",
+                    facts::PLATFORMS.iter().map(|p| p.folder).collect::<Vec<_>>().join(", ")
                 );
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
+    }
+    if print_targets {
+        for target in platforms.iter().flat_map(|p| p.targets) {
+            println!("{}", target.triple);
+        }
+        return Ok(());
     }
     let normal_out = facts::fmu_dir();
     let out = out.unwrap_or_else(|| {
@@ -239,34 +184,34 @@ fn run() -> Result<(), String> {
     }
     let targets = targets();
     let link = if host_glibc { Link::Host } else { Link::Zig };
+    let build = Build {
+        platforms: &platforms,
+        idle,
+        link,
+    };
     if build_first {
-        build(&root, &targets, idle, link)?;
+        build.run(&root, &targets)?;
     }
-    let release = release_dir(idle, link);
     for t in &targets {
-        let lib_path = release.join(t.library);
-        let library =
-            std::fs::read(&lib_path).map_err(|e| format!("cannot read {}: {e}", lib_path.display()))?;
-        let marker = fmi2::instance::IDLE_MARKER.as_bytes();
-        let built_idle = library.windows(marker.len()).any(|w| w == marker);
-        if built_idle != idle {
-            let what = if built_idle {
-                "an idle build, not to be packaged as a normal FMU (build again, without --no-build)"
-            } else {
-                "not an idle build"
-            };
-            return Err(format!("{} is {what}", lib_path.display()));
+        let mut libraries = Vec::new();
+        for platform in &platforms {
+            let library = build.library(t, platform)?;
+            check_idle(&library, idle, t.identifier, platform.folder)?;
+            let name = format!(
+                "binaries/{}/{}.{}",
+                platform.folder, t.identifier, platform.extension
+            );
+            libraries.push((name, library));
         }
         let xml = (t.xml)()?;
         let fmu = out.join(format!("{}.fmu", t.identifier));
         let documentation = (t.documentation)();
         let licenses = licenses::files(&root, t.identifier)?;
-        let so = format!("binaries/linux64/{}.so", t.identifier);
-        let mut entries = vec![
-            ("modelDescription.xml".into(), xml.as_bytes(), 0o644),
-            (so, library.as_slice(), 0o755),
-            ("documentation/index.html".into(), documentation.as_bytes(), 0o644),
-        ];
+        let mut entries = vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
+        for (name, library) in &libraries {
+            entries.push((name.clone(), library.as_slice(), 0o755));
+        }
+        entries.push(("documentation/index.html".into(), documentation.as_bytes(), 0o644));
         for (name, text) in &licenses {
             entries.push((name.clone(), text.as_slice(), 0o644));
         }
@@ -279,6 +224,21 @@ fn run() -> Result<(), String> {
     } else {
         write_ssp(&out)
     }
+}
+
+/// Fails when a library is an idle build and a normal one is packaged, or the other way round.
+fn check_idle(library: &[u8], idle: bool, identifier: &str, folder: &str) -> Result<(), String> {
+    let marker = fmi2::instance::IDLE_MARKER.as_bytes();
+    let built_idle = library.windows(marker.len()).any(|w| w == marker);
+    if built_idle == idle {
+        return Ok(());
+    }
+    let what = if built_idle {
+        "an idle build, not to be packaged as a normal FMU (build again, without --no-build)"
+    } else {
+        "not an idle build"
+    };
+    Err(format!("the {folder} library of {identifier} is {what}"))
 }
 
 /// `DualArm.ssp` from the FMUs just written.
@@ -314,6 +274,9 @@ fn write_ssp(out: &Path) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
+    if let Some(triple) = link::linking_for() {
+        return link::run(&triple);
+    }
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -18,6 +18,9 @@ with open(REPO / "facts.toml", "rb") as _f:
 SAME_INSTANT: float = _FACTS["time"]["same_instant"]
 # The paper's scenario: stop_time, step, and per law the gain its runs set.
 PAPER: dict = _FACTS["paper"]
+# The platforms each FMU carries a library for: folder, extension, targets (Rust triples, with the
+# oldest glibc or macOS each loads on).
+PLATFORMS: list = _FACTS["platforms"]
 _PATHS = _FACTS["paths"]
 # The environment variable that names another folder of packaged FMUs.
 FMU_DIR_ENV: str = _PATHS["fmu_dir_env"]

@@ -15,7 +15,14 @@ fn args() -> Result<(String, usize, usize), String> {
     Ok((fmu, count, steps))
 }
 
+/// Resident set size of this process, bytes (Linux; elsewhere not measured).
+#[cfg(not(target_os = "linux"))]
+fn rss() -> Result<u64, Box<dyn Error>> {
+    Ok(0)
+}
+
 /// Resident set size of this process, bytes.
+#[cfg(target_os = "linux")]
 fn rss() -> Result<u64, Box<dyn Error>> {
     let statm = std::fs::read_to_string("/proc/self/statm")?;
     let pages: u64 = statm

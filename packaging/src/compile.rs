@@ -1,0 +1,154 @@
+//! The build of the export crates for the chosen platforms: one `cargo build --release` for all
+//! their targets, each target linked by [`crate::link`], and each platform's library read back.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use facts::Platform;
+
+use crate::{darwin, link, zig, Target};
+
+/// How the Linux library is linked.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Link {
+    /// Through zig, against the glibc version of facts.toml.
+    Zig,
+    /// With the build machine's linker and glibc.
+    Host,
+}
+
+/// What is built: the platforms, the idle variant or not, and how Linux links.
+pub struct Build<'a> {
+    pub platforms: &'a [&'static Platform],
+    pub idle: bool,
+    pub link: Link,
+}
+
+impl Build<'_> {
+    /// The target directory: the workspace's for the normal build, `<target>/idle` for the idle
+    /// one, so that the two never mix.
+    pub fn dir(&self) -> PathBuf {
+        let target = facts::target_dir();
+        if self.idle {
+            target.join("idle")
+        } else {
+            target
+        }
+    }
+
+    fn triples(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.platforms.iter().flat_map(|p| p.targets).map(|t| t.triple)
+    }
+
+    /// Builds the export crates of `fmus` for every target.
+    pub fn run(&self, root: &Path, fmus: &[Target]) -> Result<(), String> {
+        for triple in self.triples() {
+            check_installed(triple)?;
+        }
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.current_dir(root).args(["build", "--release"]);
+        // What ships is built as described here, whatever flags the caller's environment sets
+        // (they would also replace the per-target flags below); the macOS minimum comes from
+        // facts.toml (see `link`), not from $MACOSX_DEPLOYMENT_TARGET.
+        for var in [
+            "RUSTFLAGS",
+            "CARGO_ENCODED_RUSTFLAGS",
+            "CARGO_BUILD_RUSTFLAGS",
+            "MACOSX_DEPLOYMENT_TARGET",
+        ] {
+            cmd.env_remove(var);
+        }
+        for t in fmus {
+            cmd.args(["-p", t.package]);
+        }
+        if self.idle {
+            let features: Vec<String> = fmus.iter().map(|t| format!("{}/idle", t.package)).collect();
+            cmd.arg("--features").arg(features.join(","));
+        }
+        cmd.arg("--target-dir").arg(self.dir());
+        let linkers = self.dir().join("packaging-link");
+        let mut zigbuild = None;
+        for triple in self.triples() {
+            cmd.args(["--target", triple]);
+            let darwin = triple.ends_with("-apple-darwin");
+            if triple.contains("-linux-") && self.link == Link::Host {
+                continue;
+            }
+            if !darwin && zigbuild.is_none() {
+                zigbuild = Some(zig::find_zigbuild(root)?);
+            }
+            let variable =
+                |what: &str| format!("CARGO_TARGET_{}_{what}", triple.to_uppercase().replace('-', "_"));
+            cmd.env(variable("LINKER"), link::linker_for(triple, &linkers)?);
+            if darwin {
+                cmd.env(variable("RUSTFLAGS"), "-C linker-flavor=ld64.lld");
+            }
+        }
+        if let Some(zigbuild) = &zigbuild {
+            cmd.env(link::ZIGBUILD_ENV, zigbuild);
+        }
+        if self.triples().any(|t| t.ends_with("-apple-darwin")) {
+            let zigbuild = match &zigbuild {
+                Some(z) => z.clone(),
+                None => zig::find_zigbuild(root)?,
+            };
+            let sdk = linkers.join("MacOSX.sdk");
+            darwin::write_stub_sdk(&zigbuild, &sdk)?;
+            cmd.env("SDKROOT", &sdk);
+            cmd.env(darwin::RUST_LLD_ENV, darwin::find_rust_lld()?);
+        }
+        let status = cmd
+            .status()
+            .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+        if status.success() {
+            Ok(())
+        } else {
+            Err(format!("the build failed ({status})"))
+        }
+    }
+
+    /// The library of `fmu` for `platform`, as built: one file, or for macOS the universal
+    /// library of its targets' files.
+    pub fn library(&self, fmu: &Target, platform: &Platform) -> Result<Vec<u8>, String> {
+        let mut slices = Vec::new();
+        for target in platform.targets {
+            let path = self
+                .dir()
+                .join(target.triple)
+                .join("release")
+                .join(file_name(fmu.library, platform));
+            slices.push(std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?);
+        }
+        match slices.len() {
+            1 => Ok(slices.remove(0)),
+            _ => darwin::universal(&slices),
+        }
+    }
+}
+
+/// The file cargo builds for the library `name` on `platform`.
+fn file_name(name: &str, platform: &Platform) -> String {
+    match platform.extension {
+        "dll" => format!("{name}.dll"),
+        ext => format!("lib{name}.{ext}"),
+    }
+}
+
+/// Fails, naming the command that helps, when the standard library for `triple` is missing.
+fn check_installed(triple: &str) -> Result<(), String> {
+    let rustc = std::env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+    let out = Command::new(&rustc)
+        .args(["--print", "target-libdir", "--target", triple])
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", rustc.to_string_lossy()))?;
+    let dir = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    if out.status.success() && dir.is_dir() {
+        Ok(())
+    } else {
+        Err(format!(
+            "the Rust standard library for {triple} is not installed: run `rustup target add \
+             {triple}` (scripts/env.sh does), or leave its platform out (--platforms)"
+        ))
+    }
+}

@@ -56,10 +56,52 @@ ensure_cargo_about() {
     cargo install --locked --features cli "cargo-about@$CARGO_ABOUT_VERSION"
 }
 
+# The Rust targets of every platform the FMUs carry (facts.toml's [[platforms]], as packaging
+# prints them), through rustup.
+ensure_targets() {
+    local targets
+    targets="$(cd "$ROOT" && cargo run --release --quiet -p packaging -- --print-targets)"
+    local installed
+    installed="$(rustup target list --installed)"
+    local missing=()
+    for t in $targets; do
+        grep -qx "$t" <<<"$installed" || missing+=("$t")
+    done
+    if [ "${#missing[@]}" -gt 0 ]; then
+        step "installing the Rust targets ${missing[*]} (rustup)"
+        rustup target add "${missing[@]}"
+    fi
+}
+
 # Packaging links the libraries with cargo-zigbuild from the virtual environment, so Python
 # comes first.
 build_fmus() {
     setup_python
-    step "building the FMUs (cargo run --release -p packaging)"
+    ensure_targets
+    step "building the FMUs for every platform (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)
+}
+
+# Wine (Debian's wine64) and a Wine prefix of the project's own in the target directory, with the
+# stand-in for the bcryptprimitives.dll that Wine 8 lacks (tests/wine/), built with the virtual
+# environment's zig. Exports DUALARM_WINEPREFIX for the tests.
+ensure_wine() {
+    if ! command -v wine >/dev/null; then
+        step "installing Wine (apt: wine64)"
+        local sudo=""
+        [ "$(id -u)" -eq 0 ] || sudo="sudo"
+        $sudo apt-get update -qq
+        $sudo apt-get install -y -qq wine64 >/dev/null
+    fi
+    export DUALARM_WINEPREFIX="${CARGO_TARGET_DIR:-$ROOT/target}/wine"
+    if [ ! -d "$DUALARM_WINEPREFIX/drive_c/windows/system32" ]; then
+        step "creating the Wine prefix $DUALARM_WINEPREFIX"
+        WINEPREFIX="$DUALARM_WINEPREFIX" WINEDEBUG=-all wineboot --init
+        WINEPREFIX="$DUALARM_WINEPREFIX" wineserver --wait
+    fi
+    local dll="$DUALARM_WINEPREFIX/drive_c/windows/system32/bcryptprimitives.dll"
+    if [ ! -f "$dll" ] || [ "$ROOT/tests/wine/bcryptprimitives.c" -nt "$dll" ]; then
+        "$PY" -m ziglang cc -target x86_64-windows-gnu -shared -O2 -o "$dll" \
+            "$ROOT/tests/wine/bcryptprimitives.c" -ladvapi32
+    fi
 }

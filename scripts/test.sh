@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# All tests: formatting and lints, the FMUs built, the Rust tests, valgrind memcheck (instance
-# life cycles, library loads and unloads) and the 1000-instance check on both FMUs, a short
-# fuzzing run, `fmpy validate`, and the pytest suite that drives the FMUs through fmpy.
+# All tests: formatting and lints, the FMUs built for every platform, the Rust tests, valgrind
+# memcheck (instance life cycles, library loads and unloads) and the 1000-instance check on both
+# FMUs, a short fuzzing run, the Windows host's tests under Wine, `fmpy validate`, and the pytest
+# suite (fmpy, the libraries of every platform read back, the closed loop under Wine).
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 ensure_libclang
@@ -32,7 +33,15 @@ done
 
 step "fuzzing (cargo-fuzz, ${DUALARM_FUZZ_SECONDS:-60} s per target)"
 bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-60}"
-setup_python
+step "the Windows host under Wine: its tests against the win64 libraries"
+ensure_wine
+export WINEPREFIX="$DUALARM_WINEPREFIX" WINEDEBUG=-all
+# cargo-zigbuild links the host for Windows (and compiles its C logger); Wine runs what it built.
+ZIGBUILD="$VENV/bin/cargo-zigbuild"
+PATH="$VENV/bin:$PATH" CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUNNER=wine \
+    "$ZIGBUILD" test --quiet --target x86_64-pc-windows-gnu -p fmu-host
+PATH="$VENV/bin:$PATH" "$ZIGBUILD" build --quiet --target x86_64-pc-windows-gnu -p fmu-host --bins
+
 step "fmpy validate"
 for fmu in "$DUALARM_FMU_DIR"/*.fmu; do
     echo "$fmu"

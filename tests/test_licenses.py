@@ -17,6 +17,7 @@ import zipfile
 import pytest
 
 from conftest import REPO, locate
+from dualarm import facts
 
 try:
     import tomllib
@@ -25,7 +26,8 @@ except ModuleNotFoundError:  # Python 3.10
 
 LICENSES = "documentation/licenses"
 OWN = ("LICENSE-MIT", "LICENSE-APACHE")
-TARGET = "x86_64-unknown-linux-gnu"  # the one platform packaging builds the libraries for
+# The Rust targets packaging builds the libraries for: a crate that any of them links is in the FMU.
+TARGETS = [t["triple"] for p in facts.PLATFORMS for t in p["targets"]]
 # (modelIdentifier, export crate): the crate whose dependency tree is in that FMU's library.
 FMUS = [("DualArmPlant", "fmu-plant-export"), ("DualArmController", "fmu-controller-export")]
 
@@ -59,12 +61,13 @@ def metadata() -> dict:
 @pytest.fixture(scope="module")
 def linked(metadata) -> dict[str, list[dict]]:
     """For each export crate, it and every crate it reaches through normal dependencies on the
-    FMUs' platform, as cargo metadata's package records. Build and dev dependencies are left out:
+    FMUs' platforms (any of them), as cargo metadata's package records. Build and dev dependencies are left out:
     neither is in the library. cargo tree gives the crates, with the features a build of that
     crate alone turns on (cargo metadata's graph has those of the whole workspace)."""
     trees = {}
     for _, package in FMUS:
-        tree = cargo("tree", "--locked", "-p", package, "-e", "normal", "--target", TARGET,
+        targets = [a for t in TARGETS for a in ("--target", t)]
+        tree = cargo("tree", "--locked", "-p", package, "-e", "normal", *targets,
                      "--prefix", "none", "--format", "{p}")
         # One "name vVERSION [(path)] [(proc-macro)] [(*)]" a line.
         names = {tuple(m) for m in re.findall(r"^(\S+) v(\S+)", tree, re.MULTILINE)}
@@ -78,6 +81,11 @@ def fmu_bytes(where: str, model_identifier: str) -> bytes:
         return locate(model_identifier).read_bytes()
     with zipfile.ZipFile(locate("DualArm", ".ssp")) as archive:
         return archive.read(f"resources/{model_identifier}.fmu")
+
+
+def test_cargo_about_reads_the_trees_of_every_platform():
+    # about.toml cannot read facts.toml: its target list is checked against it here.
+    assert sorted(_toml("about.toml")["targets"]) == sorted(TARGETS)
 
 
 def test_the_ssp_carries_the_fmus_unchanged():

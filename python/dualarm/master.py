@@ -72,12 +72,14 @@ class ClosedLoop:
         record_controller=(),
         start_time: float = 0.0,
         calls: str = "raw",
+        logger=None,
     ) -> Result:
         """Runs the closed loop from `start_time` to `stop_time` at `step` and returns what it
         recorded: the plant's `record_plant` and the controller's `record_controller` outputs
-        (plus the measurements and torques) at every communication point."""
+        (plus the measurements and torques) at every communication point. `logger`: fmpy
+        callbacks both instances log through (default: fmpy's, which prints)."""
         return drain(self.steps(stop_time, step, plant_parameters, controller_parameters, record_plant,
-                                record_controller, start_time, calls))
+                                record_controller, start_time, calls, logger=logger))
 
     def steps(
         self,
@@ -90,6 +92,7 @@ class ClosedLoop:
         start_time: float = 0.0,
         calls: str = "raw",
         block: int | None = None,
+        logger=None,
     ):
         """`run` as a generator, to step several closed loops in turns: yields the number of
         steps taken, 0 once both FMUs are initialized and then after every `block` steps
@@ -101,9 +104,9 @@ class ClosedLoop:
         wiring = Wiring.build(self.plant, self.controller, record_plant, record_controller, grid.n_steps)
 
         with ExitStack() as stack:
-            plant = Instance(self.plant, "plant")
+            plant = Instance(self.plant, "plant", logger=logger)
             stack.callback(plant.close)
-            ctrl = Instance(self.controller, "controller")
+            ctrl = Instance(self.controller, "controller", logger=logger)
             stack.callback(ctrl.close)
             for inst, params in ((plant, plant_parameters), (ctrl, controller_parameters)):
                 inst.slave.setupExperiment(startTime=start_time, stopTime=stop_time)

@@ -17,6 +17,8 @@ import numpy as np  # noqa: E402
 from .wiring import JOINTS  # noqa: E402
 
 COLORS = {"PID": "tab:blue", "SMC_sign": "tab:orange", "SMC": "tab:green"}
+# The runs the paper's figures compare; a single run (`python -m dualarm run`) draws them for itself.
+LAWS = ("PID", "SMC_sign", "SMC")
 
 
 def arms(parameters: dict) -> tuple:
@@ -31,6 +33,10 @@ def _tips(theta1, theta2, base, lengths):
     x = base[0] + lengths[0] * np.cos(theta1) + lengths[1] * np.cos(theta1 + theta2)
     y = base[1] + lengths[0] * np.sin(theta1) + lengths[1] * np.sin(theta1 + theta2)
     return x, y
+
+
+def _color(name):
+    return COLORS.get(name, "tab:purple")
 
 
 def _save(fig, folder, name):
@@ -77,13 +83,13 @@ def fig6_motion(r, folder):
     return _save(fig, folder, "fig6_motion.png")
 
 
-def fig7_angles(results, folder):
+def fig7_angles(results, folder, names=("PID", "SMC")):
     fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True)
     for j, ax in zip(JOINTS, axes.flat):
-        ref = results["SMC"]
+        ref = results[names[-1]]
         ax.plot(ref.time, np.degrees(ref[f"theta_ref[{j}]"]), "k--", lw=1, label="reference")
-        for name in ("PID", "SMC"):
-            ax.plot(results[name].time, np.degrees(results[name][f"theta[{j}]"]), color=COLORS[name], lw=0.8, label=name)
+        for name in names:
+            ax.plot(results[name].time, np.degrees(results[name][f"theta[{j}]"]), color=_color(name), lw=0.8, label=name)
         ax.set_ylabel(f"theta{j} [deg]")
     axes[1, 0].set_xlabel("t [s]")
     axes[1, 1].set_xlabel("t [s]")
@@ -92,11 +98,11 @@ def fig7_angles(results, folder):
     return _save(fig, folder, "fig7_angles.png")
 
 
-def fig8_joint_errors(results, folder):
+def fig8_joint_errors(results, folder, names=LAWS):
     fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
     for j, ax in zip(JOINTS, axes):
-        for name in ("PID", "SMC_sign", "SMC"):
-            ax.plot(results[name].time, np.degrees(results[name][f"e[{j}]"]), color=COLORS[name], lw=0.6, label=name)
+        for name in names:
+            ax.plot(results[name].time, np.degrees(results[name][f"e[{j}]"]), color=_color(name), lw=0.6, label=name)
         ax.set_ylabel(f"e{j} [deg]")
     axes[0].legend(ncol=3)
     axes[3].set_xlabel("t [s]")
@@ -104,17 +110,17 @@ def fig8_joint_errors(results, folder):
     return _save(fig, folder, "fig8_joint_errors.png")
 
 
-def fig9_tip_errors(results, folder):
+def fig9_tip_errors(results, folder, names=LAWS):
     fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     for arm, ax in enumerate(axes):
-        for name in ("PID", "SMC_sign", "SMC"):
+        for name in names:
             r = results[name]
             # The reference angles are the nominal model's inverse kinematics of the reference
             # tips: its forward kinematics gives them back.
             q1r, q2r = r[f"theta_ref[{2 * arm + 1}]"], r[f"theta_ref[{2 * arm + 2}]"]
             xr, yr = _tips(q1r, q2r, *arms(r.controller_parameters)[arm])
             err = np.hypot(r[f"tip{arm + 1}.x"] - xr, r[f"tip{arm + 1}.y"] - yr)
-            ax.plot(r.time, 1e3 * err, color=COLORS[name], lw=0.6, label=name)
+            ax.plot(r.time, 1e3 * err, color=_color(name), lw=0.6, label=name)
         ax.set_ylabel(f"|tip {arm + 1} error| [mm]")
     axes[0].legend(ncol=3)
     axes[1].set_xlabel("t [s]")
@@ -122,11 +128,11 @@ def fig9_tip_errors(results, folder):
     return _save(fig, folder, "fig9_tip_errors.png")
 
 
-def fig10_forces(results, folder):
+def fig10_forces(results, folder, names=LAWS):
     fig, axes = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
     for force, ax in zip(("F1", "F2"), axes):
-        for name in ("PID", "SMC_sign", "SMC"):
-            ax.plot(results[name].time, results[name][force], color=COLORS[name], lw=0.6, label=name)
+        for name in names:
+            ax.plot(results[name].time, results[name][force], color=_color(name), lw=0.6, label=name)
         ax.set_ylabel(f"{force} [N]")
     axes[0].legend(ncol=3)
     axes[1].set_xlabel("t [s]")
@@ -134,27 +140,28 @@ def fig10_forces(results, folder):
     return _save(fig, folder, "fig10_forces.png")
 
 
-def fig11_torques(results, folder):
-    fig, axes = plt.subplots(4, 3, figsize=(13, 9), sharex=True, sharey="row")
-    for col, name in enumerate(("PID", "SMC_sign", "SMC")):
+def fig11_torques(results, folder, names=LAWS,
+                  title="Applied joint torques: SMC_sign chatters, SMC does not (Fig. 11)"):
+    fig, axes = plt.subplots(4, len(names), figsize=(4.3 * len(names) + 0.1, 9), sharex=True, sharey="row", squeeze=False)
+    for col, name in enumerate(names):
         for j in JOINTS:
             ax = axes[j - 1, col]
-            ax.plot(results[name].time, results[name][f"u[{j}]"], color=COLORS[name], lw=0.4)
+            ax.plot(results[name].time, results[name][f"u[{j}]"], color=_color(name), lw=0.4)
             if col == 0:
                 ax.set_ylabel(f"u{j} [N m]")
         axes[0, col].set_title(name)
         axes[3, col].set_xlabel("t [s]")
-    fig.suptitle("Applied joint torques: SMC_sign chatters, SMC does not (Fig. 11)")
+    fig.suptitle(title)
     return _save(fig, folder, "fig11_torques.png")
 
 
-def fig11_zoom(results, folder):
+def fig11_zoom(results, folder, names=LAWS):
     """A close-up of the torques, where chattering is visible sample by sample."""
     fig, ax = plt.subplots(figsize=(9, 4))
-    for name in ("PID", "SMC_sign", "SMC"):
+    for name in names:
         r = results[name]
         window = (r.time >= 3.0) & (r.time <= 3.05)
-        ax.plot(r.time[window], r["u[1]"][window], color=COLORS[name], lw=0.8, label=name)
+        ax.plot(r.time[window], r["u[1]"][window], color=_color(name), lw=0.8, label=name)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("u1 [N m]")
     ax.legend()
@@ -174,4 +181,20 @@ def all_figures(results: dict, folder: str) -> list:
         fig10_forces(results, folder),
         fig11_torques(results, folder),
         fig11_zoom(results, folder),
+    ]
+
+
+def single_run(result, folder: str, name: str) -> list:
+    """The same figures for one run (`python -m dualarm run`), labelled `name`."""
+    os.makedirs(folder, exist_ok=True)
+    results, names = {name: result}, (name,)
+    return [
+        fig5_disturbances(result, folder),
+        fig6_motion(result, folder),
+        fig7_angles(results, folder, names),
+        fig8_joint_errors(results, folder, names),
+        fig9_tip_errors(results, folder, names),
+        fig10_forces(results, folder, names),
+        fig11_torques(results, folder, names, title=f"Applied joint torques ({name})"),
+        fig11_zoom(results, folder, names),
     ]

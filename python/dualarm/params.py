@@ -15,10 +15,11 @@ import re
 from dataclasses import dataclass
 from typing import Mapping
 
+from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
 
 from . import facts
-from .fmus import enumeration, typed
+from .fmus import CONTROLLER, PLANT, enumeration, fmu_path, typed
 
 FMUS = ("plant", "controller")
 _ELEMENT = re.compile(r"^(?P<base>.+)\[\d+\]$")
@@ -44,6 +45,11 @@ class Names:
         def params(md):
             return {v.name: v for v in md.modelVariables if v.causality == "parameter"}
         return cls(params(plant), params(controller))
+
+    @classmethod
+    def packaged(cls) -> "Names":
+        """The parameters of the packaged FMUs (`fmus.fmu_path`)."""
+        return cls.of(read_model_description(fmu_path(PLANT)), read_model_description(fmu_path(CONTROLLER)))
 
     def by_fmu(self, fmu: str) -> dict:
         return self.plant if fmu == "plant" else self.controller

@@ -51,7 +51,8 @@ REPORT_KEYS = ("compare", "target", "metrics")
 DISTRIBUTIONS = {"uniform": ("uniform", ("low", "high")), "normal": ("normal", ("mean", "std")),
                  "loguniform": (None, ("low", "high")), "integers": ("integers", ("low", "high")),
                  "choice": ("choice", ("values",))}
-TARGETS = {"ise_e": paper.PAPER_ISE_E}
+# The paper tables a [report] target may name: per metric, the rows and their unit.
+TARGETS = {"ise_e": (paper.PAPER_ISE_E, 1e-5), "ise_u": (paper.PAPER_ISE_U, 1e4)}
 
 
 @dataclass(frozen=True)
@@ -223,9 +224,9 @@ def _report(doc, table: dict, cases: list) -> dict:
             raise doc.error("report", "compare", f"{pair!r}: a pair of case names (cases: {', '.join(sorted(names))})")
     target = table.get("target")
     if target is not None and (not isinstance(target, dict) or target.get("metric") not in TARGETS
-                               or target.get("paper") not in TARGETS.get(target.get("metric"), {})):
-        raise doc.error("report", "target", f"{target!r}: {{metric = \"ise_e\", paper = one of "
-                        f"{', '.join(paper.PAPER_ISE_E)}}}")
+                               or target.get("paper") not in TARGETS[target["metric"]][0]):
+        raise doc.error("report", "target", f"{target!r}: {{metric = one of {', '.join(TARGETS)}, "
+                        f"paper = one of {', '.join(paper.PAPER_ISE_E)}}}")
     return table
 
 

@@ -1,0 +1,109 @@
+"""The command line: `paper` (the default: the paper's scenario), `run` (one scenario) and `sweep` (a study).
+
+    python -m dualarm [paper] [--out results] [--jobs N]
+    python -m dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR]
+    python -m dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume]
+
+Bad input (a malformed file, an unknown parameter, a value of the wrong type) is answered before
+any run starts, with the file's line and key and the closest real names; a value the FMU refuses
+becomes that run's status. An interrupted sweep keeps every finished run; `--resume` runs the rest.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+from types import SimpleNamespace
+
+import click
+
+from . import paper
+from .params import ParameterError
+from .store import StoreError
+from .tomlfile import FileError
+
+# What the command line answers with a message and exit status 2, never a traceback.
+BAD_INPUT = (FileError, ParameterError, StoreError, FileNotFoundError)
+INTERRUPTED = 130  # the shell's status for SIGINT
+
+
+class DefaultGroup(click.Group):
+    """A group whose command defaults to `paper`: `python -m dualarm --out DIR` is the paper job."""
+
+    def parse_args(self, ctx, args):
+        if not args or (args[0] not in self.commands and args[0] not in ("--help", "-h")):
+            args = ["paper", *args]
+        return super().parse_args(ctx, args)
+
+
+@click.group(cls=DefaultGroup, context_settings={"help_option_names": ["-h", "--help"]})
+def cli():
+    """Co-simulation of the dual-arm FMUs: the paper's scenario, one scenario, or a study."""
+
+
+@cli.command("paper")
+@click.option("--out", default="results", show_default=True, help="folder for CSV files and figures")
+@click.option("--jobs", type=int, default=os.cpu_count() or 1, help="parallel processes (default: one per core)")
+@click.option("--stop-time", type=float, default=paper.STOP_TIME, show_default=True)
+@click.option("--step", type=float, default=paper.STEP, show_default=True)
+@click.option("--no-csv", is_flag=True, help="skip the CSV files")
+def paper_command(out, jobs, stop_time, step, no_csv):
+    """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
+    from . import paperjob
+
+    sys.exit(paperjob.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv)))
+
+
+@cli.command("run")
+@click.argument("scenario_file", required=False, type=click.Path(exists=True, dir_okay=False))
+@click.option("--set", "sets", multiple=True, metavar="NAME=VALUE",
+              help="a parameter of either FMU by its modelDescription name (law by its item name); repeatable")
+@click.option("--stop-time", type=float, help="s (default: the file's, else the paper's)")
+@click.option("--step", type=float, help="communication step, s (default: the file's, else the paper's)")
+@click.option("--out", default="results/run", show_default=True, help="folder for the outputs")
+@click.option("--name", default=None, help="the run's label in the figures (default: its law)")
+@click.option("--no-animation", is_flag=True, help="skip the GIF")
+def run_command(scenario_file, sets, stop_time, step, out, name, no_animation):
+    """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
+    from . import single
+
+    with _answers():
+        sys.exit(single.main(scenario_file, sets, stop_time, step, out, name, not no_animation))
+
+
+@cli.command("sweep")
+@click.argument("study_file", type=click.Path(exists=True, dir_okay=False))
+@click.option("--out", default=None, help="folder for the results (default: results/<study name>)")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="an existing dask cluster")
+@click.option("--workers", type=int, default=None,
+              help="local worker processes (default: one per core; 0: one after another in this process)")
+@click.option("--resume", is_flag=True, help="run only the runs missing in --out")
+@click.option("--no-progress", is_flag=True, help="no progress bar")
+def sweep_command(study_file, out, scheduler, workers, resume, no_progress):
+    """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
+    from . import sweep
+
+    with _answers():
+        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress))
+
+
+class _answers:
+    """Bad input as a one-line message (exit 2); an interrupt as a note of what was kept."""
+
+    def __enter__(self):
+        self.started = time.perf_counter()
+
+    def __exit__(self, kind, error, tb):
+        if kind is not None and issubclass(kind, BAD_INPUT):
+            click.echo(f"error: {error}", err=True)
+            sys.exit(2)
+        if kind is KeyboardInterrupt:
+            click.echo(f"\ninterrupted after {time.perf_counter() - self.started:.1f} s: the finished runs "
+                       "are on disk (--resume runs the rest)", err=True)
+            sys.exit(INTERRUPTED)
+        return False
+
+
+def main(argv=None) -> int:
+    return cli.main(args=argv, prog_name="python -m dualarm", standalone_mode=True)

@@ -1,0 +1,127 @@
+"""A study's figures: each metric's distribution per case, a metric against each swept axis, and the paper targets."""
+
+from __future__ import annotations
+
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from . import metrics, report  # noqa: E402
+from .figures import COLORS  # noqa: E402
+from .study import TARGETS, Study  # noqa: E402
+from .wiring import JOINTS  # noqa: E402
+
+
+def _save(fig, folder, name):
+    path = os.path.join(folder, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def _grid(n):
+    cols = min(4, n)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(3.4 * cols, 2.8 * rows), squeeze=False)
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    return fig, axes.flat
+
+
+def _log_scale(values) -> bool:
+    v = np.asarray(values, float)
+    return bool(np.all(v > 0) and v.max() / v.min() > 50)
+
+
+def distributions(table, study: Study, folder) -> str:
+    """One box plot per metric, a box per case."""
+    ok = table[table["status"] == metrics.OK]
+    chosen = report.chosen(study)
+    fig, axes = _grid(len(chosen))
+    cases = [c.name for c in study.cases]
+    for ax, m in zip(axes, chosen):
+        data = [ok[ok["case"] == c][m].to_numpy(float) for c in cases]
+        ax.boxplot(data, whis=(5, 95), showfliers=True, flierprops={"markersize": 2})
+        ax.set_xticks(range(1, len(cases) + 1), cases, rotation=30, fontsize=7)
+        ax.set_title(m, fontsize=9)
+        if _log_scale(np.concatenate(data)):
+            ax.set_yscale("log")
+    fig.suptitle(f"{study.name}: distributions per case (whiskers 5-95 %)")
+    return _save(fig, folder, "distributions.png")
+
+
+def against(table, study: Study, axis: str, folder) -> str:
+    """Each chosen metric against `axis`, a line per case (and per value of a second swept axis;
+    over any other axes, and over the seeds, the median, with the 5-95 % band)."""
+    ok = table[table["status"] == metrics.OK]
+    chosen = report.chosen(study)
+    fig, axes = _grid(len(chosen))
+    for ax, m in zip(axes, chosen):
+        for c_i, case in enumerate(study.cases):
+            runs = ok[ok["case"] == case.name]
+            if axis not in study.axes(case) or runs.empty:
+                continue
+            others = [a for a in study.axes(case) if a != axis and a in study.grid | case.grid]
+            second = others[0] if others else None
+            groups = runs.groupby(second) if second else [(None, runs)]
+            for k, (value, part) in enumerate(groups):
+                stats = part.groupby(axis)[m].quantile([0.05, 0.5, 0.95]).unstack()
+                label = case.name if second is None else f"{case.name}, {second} = {value:g}"
+                color = COLORS.get(case.name, f"C{c_i}") if second is None else f"C{k}"
+                style = ["-", "--", ":", "-."][c_i % 4] if second else "-"
+                ax.plot(stats.index, stats[0.5], style, color=color, marker=".", label=label)
+                if len(part) > len(stats):
+                    ax.fill_between(stats.index, stats[0.05], stats[0.95], color=color, alpha=0.2)
+        ax.set_title(m, fontsize=9)
+        ax.set_xlabel(axis, fontsize=8)
+        if _log_scale(ok[axis].dropna()):
+            ax.set_xscale("log")
+        if _log_scale(ok[m].dropna()):
+            ax.set_yscale("log")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=7)
+    fig.suptitle(f"{study.name}: metrics against {axis}")
+    fig.tight_layout(rect=(0, 0.06 + 0.03 * (len(labels) // 4), 1, 1))
+    return _save(fig, folder, f"against_{axis.replace('.', '_').replace('[', '').replace(']', '')}.png")
+
+
+def target_figure(table, study: Study, folder) -> str | None:
+    """Per single-axis case, each joint's metric against the axis with the paper's value."""
+    target = study.report.get("target")
+    if target is None:
+        return None
+    rows, scale = TARGETS[target["metric"]]
+    row = rows[target["paper"]]
+    ok = table[table["status"] == metrics.OK]
+    cases = [c for c in study.cases if len(study.axes(c)) == 1]
+    fig, axes = _grid(len(cases))
+    for ax, case in zip(axes, cases):
+        axis = study.axes(case)[0]
+        runs = ok[ok["case"] == case.name].sort_values(axis)
+        for j, paper_value in zip(JOINTS, row):
+            ax.plot(runs[axis], runs[f"{target['metric']}[{j}]"] / scale, marker=".", color=f"C{j - 1}", label=f"joint {j}")
+            ax.axhline(paper_value, color=f"C{j - 1}", ls=":", lw=1)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(axis)
+        ax.set_title(case.name, fontsize=9)
+    axes[0].set_ylabel(f"{target['metric']} x {scale:g}")
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"{study.name}: ours (lines) and the paper's {target['paper']} row (dotted)")
+    return _save(fig, folder, "targets.png")
+
+
+def all_figures(table, study: Study, folder) -> list[str]:
+    os.makedirs(folder, exist_ok=True)
+    out = [distributions(table, study, folder)]
+    swept = {a for c in study.cases for a in study.grid | c.grid}
+    for axis in [a for a in dict.fromkeys(list(study.grid) + [k for c in study.cases for k in c.grid]) if a in swept]:
+        out.append(against(table, study, axis, folder))
+    if (path := target_figure(table, study, folder)) is not None:
+        out.append(path)
+    return out

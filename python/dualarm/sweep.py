@@ -1,0 +1,60 @@
+"""`python -m dualarm sweep STUDY.toml`: a study's runs on dask (`engine`), its table, report and figures.
+
+Writes to the output folder: runs/<run id>.json as each run finishes, then runs.parquet and
+runs.csv (one row per run, in the study's order), summary.csv, report.txt and the figures.
+"""
+
+from __future__ import annotations
+
+import os
+
+from tqdm import tqdm
+
+from . import engine, metrics, report, study, study_figures
+from .params import Names
+from .store import Store
+
+
+def main(path, out, scheduler, workers, resume, progress) -> int:
+    s = study.load(path)
+    names = Names.packaged()
+    s.check(names)
+    specs = s.runs()
+    payloads = {spec.run_id: spec.payload(names) for spec in specs}
+    out = out or os.path.join("results", s.name)
+    store = Store(out)
+    finished = store.finished(specs, resume)
+    todo = [spec for spec in specs if spec.run_id not in finished]
+    where = ("in this process" if workers == 0 else scheduler
+             or f"{workers or os.cpu_count()} local worker process(es)")
+    print(f"{s.name}: {len(specs)} runs of {s.stop_time} s at h = {s.step} s; {len(finished)} on disk, "
+          f"{len(todo)} to run {where}; results in {out}", flush=True)
+    todo_payloads = [payloads[spec.run_id] for spec in todo]
+    lost = []
+    with tqdm(total=len(todo), disable=not progress or not todo, unit="run", smoothing=0.1) as bar:
+        if workers == 0:
+            engine.run(todo, todo_payloads, store, progress=bar)
+        elif todo:
+            with engine.connect(scheduler, workers) as client:
+                lost = engine.run(todo, todo_payloads, store, client=client, progress=bar)
+    table = store.table(specs, store.read())
+    written = store.save(table)
+    text = report.text(table, s)
+    print()
+    print(text)
+    with open(os.path.join(out, "report.txt"), "w") as f:
+        f.write(text + "\n")
+    report.summary(table, s).to_csv(os.path.join(out, "summary.csv"), index=False, float_format="%.17g")
+    ok = table[table["status"] == metrics.OK]
+    if len(ok):
+        written += study_figures.all_figures(table, s, out)
+    print()
+    for p in written:
+        print("wrote", p)
+    missing = len(specs) - len(table)
+    if missing:
+        for problem in lost:
+            print("lost:", problem)
+        print(f"{missing} runs missing: `--resume` runs them")
+        return 1
+    return 0

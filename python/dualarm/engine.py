@@ -54,7 +54,7 @@ def connect(scheduler: str | None = None, workers: int | None = None):
         client, cluster = Client(scheduler), None
     else:
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=None, silence_logs=logging.ERROR)
+                               processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
         yield client

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import facts
+from . import facts, messages
 from .fmus import CONTROLLER, PLANT, Instance, Unpacked, fmu_path
 from .loops import STEPPERS
 from .wiring import Grid, Wiring
@@ -109,6 +109,8 @@ class ClosedLoop:
             ctrl = Instance(self.controller, "controller", logger=logger)
             stack.callback(ctrl.close)
             for inst, params in ((plant, plant_parameters), (ctrl, controller_parameters)):
+                if logger is not None:
+                    messages.report_failures(inst.slave, inst.unpacked.md)
                 inst.slave.setupExperiment(startTime=start_time, stopTime=stop_time)
                 inst.slave.enterInitializationMode()
                 if params:

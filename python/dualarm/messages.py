@@ -22,8 +22,11 @@ from fmpy.fmi2 import (
 )
 from fmpy.logging import addLoggerProxy
 
-# fmi2Status values from which a message says why a call failed.
-ERROR = 3
+# fmi2Discard: from this status on a message says why a call failed.
+DISCARD = 2
+# The FMI 2.0 log categories of those statuses, switched on in the instances whose messages are
+# collected (the others, such as every call, stay off: they would slow a run down).
+FAILURE_CATEGORIES = ("logStatusDiscard", "logStatusError", "logStatusFatal")
 
 _lock = threading.Lock()
 _open: dict[int, list] = {}
@@ -52,7 +55,7 @@ class Log:
     records: list = field(default_factory=list)
 
     def errors(self) -> list[str]:
-        return [f"{instance}: {text}" for status, instance, text in self.records if status >= ERROR]
+        return [f"{instance}: {text}" for status, instance, text in self.records if status >= DISCARD]
 
     def close(self):
         with _lock:
@@ -63,6 +66,13 @@ class Log:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def report_failures(slave, md) -> None:
+    """Switches on the failure categories that `md` (the instance's modelDescription) declares."""
+    declared = [c.name for c in md.logCategories if c.name in FAILURE_CATEGORIES]
+    if declared:
+        slave.setDebugLogging(True, declared)
 
 
 def collect() -> Log:

@@ -60,6 +60,6 @@ def gif(result, path: str, title: str = "") -> str:
         return [*lines, load, label]
 
     animation = FuncAnimation(fig, draw, frames=frames, blit=False)
-    animation.save(path, writer=PillowWriter(fps=FPS), dpi=60)
+    animation.save(path, writer=PillowWriter(fps=FPS), dpi=80)
     plt.close(fig)
     return path

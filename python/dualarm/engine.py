@@ -23,11 +23,12 @@ from .store import Store
 
 def run_payload(loop, payload: dict) -> dict:
     """One run: its record (metrics row, or the status of a failure) and its timing."""
-    started = time.perf_counter()
+    started, cpu = time.perf_counter(), time.process_time()
     outcome = scenario.simulate(loop, payload["plant"], payload["controller"], payload["stop_time"],
                                 payload["step"], metrics.PLANT_RECORD, metrics.CONTROLLER_RECORD)
     row = metrics.row(outcome.result) if outcome.result is not None else metrics.failed(outcome.status)
-    return {"run_id": payload["run_id"], "row": row, "seconds": time.perf_counter() - started}
+    return {"run_id": payload["run_id"], "row": row, "seconds": time.perf_counter() - started,
+            "cpu": time.process_time() - cpu}
 
 
 def on_worker(payload: dict, plugin: str) -> dict:
@@ -48,13 +49,17 @@ def on_worker(payload: dict, plugin: str) -> dict:
 def connect(scheduler: str | None = None, workers: int | None = None):
     """A dask Client: on the cluster at `scheduler`, else on a new local cluster of `workers`
     processes (default: one per core), closed at the end."""
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler:
         client, cluster = Client(scheduler), None
     else:
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
+        # The workers' statistical profiler samples the running task's stack every 10 ms, which
+        # costs a CPU-bound run time and the GIL: off, for the workers this cluster starts.
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                                   processes=True, dashboard_address=":0", silence_logs=logging.ERROR)
         client = Client(cluster)
     try:
         yield client

@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.colors import LogNorm  # noqa: E402
 
 from . import metrics, report  # noqa: E402
 from .figures import COLORS  # noqa: E402
@@ -90,6 +91,36 @@ def against(table, study: Study, axis: str, folder) -> str:
     return _save(fig, folder, f"against_{axis.replace('.', '_').replace('[', '').replace(']', '')}.png")
 
 
+def heatmaps(table, study: Study, axes2: list, folder) -> str:
+    """Each chosen metric over the two grid axes, a panel per case (the median over any seeds
+    and draws), the value written in each cell."""
+    ok = table[table["status"] == metrics.OK]
+    chosen = report.chosen(study)
+    cases = [c for c in study.cases if [a for a in study.axes(c) if a in study.grid | c.grid] == axes2]
+    fig, panels = plt.subplots(len(chosen), len(cases), figsize=(3.6 * len(cases), 3.0 * len(chosen)), squeeze=False,
+                               layout="constrained")
+    x_axis, y_axis = axes2
+    for row, m in zip(panels, chosen):
+        values = ok[m].astype(float)
+        norm = LogNorm(values[values > 0].min(), values.max()) if _log_scale(values[values > 0]) else None
+        for ax, case in zip(row, cases):
+            grid = ok[ok["case"] == case.name].pivot_table(index=y_axis, columns=x_axis, values=m, aggfunc="median")
+            image = ax.imshow(grid.to_numpy(float), origin="lower", aspect="auto", norm=norm, cmap="viridis")
+            for (i, j), v in np.ndenumerate(grid.to_numpy(float)):
+                ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=5.5, color="w")
+            ax.set_xticks(range(len(grid.columns)), [f"{v:g}" for v in grid.columns], fontsize=7)
+            ax.set_yticks(range(len(grid.index)), [f"{v:g}" for v in grid.index], fontsize=7)
+            ax.set_xlabel(x_axis, fontsize=8)
+            ax.set_ylabel(y_axis, fontsize=8)
+            ax.set_title(f"{case.name}: {m}", fontsize=9)
+        fig.colorbar(image, ax=list(row), shrink=0.8)
+    fig.suptitle(f"{study.name}: metrics over {x_axis} and {y_axis}")
+    path = os.path.join(folder, "heatmaps.png")
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
 def target_figure(table, study: Study, folder) -> str | None:
     """Per single-axis case, each joint's metric against the axis with the paper's value."""
     target = study.report.get("target")
@@ -119,9 +150,12 @@ def target_figure(table, study: Study, folder) -> str | None:
 def all_figures(table, study: Study, folder) -> list[str]:
     os.makedirs(folder, exist_ok=True)
     out = [distributions(table, study, folder)]
-    swept = {a for c in study.cases for a in study.grid | c.grid}
-    for axis in [a for a in dict.fromkeys(list(study.grid) + [k for c in study.cases for k in c.grid]) if a in swept]:
-        out.append(against(table, study, axis, folder))
+    grids = [list(study.grid | c.grid) for c in study.cases]
+    if len(grids[0]) == 2 and all(g == grids[0] for g in grids):
+        out.append(heatmaps(table, study, grids[0], folder))
+    else:
+        for axis in dict.fromkeys(a for g in grids for a in g):
+            out.append(against(table, study, axis, folder))
     if (path := target_figure(table, study, folder)) is not None:
         out.append(path)
     return out

@@ -39,10 +39,11 @@ def _color(name):
     return COLORS.get(name, "tab:purple")
 
 
-def _save(fig, folder, name):
+def save(fig, folder, name, dpi=120):
+    """Writes `fig` to `folder`/`name` as PNG and closes it; returns the path."""
     path = os.path.join(folder, name)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
 
@@ -56,7 +57,7 @@ def fig5_disturbances(r, folder):
     axes[4].set_ylabel("m(t) [kg]")
     axes[4].set_xlabel("t [s]")
     fig.suptitle("Disturbance torques and load mass (Fig. 5)")
-    return _save(fig, folder, "fig5_disturbances_mass.png")
+    return save(fig, folder, "fig5_disturbances_mass.png")
 
 
 def fig6_motion(r, folder):
@@ -80,7 +81,7 @@ def fig6_motion(r, folder):
     ax.set_ylabel("y [m]")
     ax.legend(loc="lower center")
     ax.set_title("Motion of the arms: approach dotted, transport solid (Fig. 6, SMC)")
-    return _save(fig, folder, "fig6_motion.png")
+    return save(fig, folder, "fig6_motion.png")
 
 
 def fig7_angles(results, folder, names=("PID", "SMC")):
@@ -95,7 +96,7 @@ def fig7_angles(results, folder, names=("PID", "SMC")):
     axes[1, 1].set_xlabel("t [s]")
     axes[0, 0].legend()
     fig.suptitle("Reference and actual joint angles (Fig. 7)")
-    return _save(fig, folder, "fig7_angles.png")
+    return save(fig, folder, "fig7_angles.png")
 
 
 def fig8_joint_errors(results, folder, names=LAWS):
@@ -107,7 +108,7 @@ def fig8_joint_errors(results, folder, names=LAWS):
     axes[0].legend(ncol=3)
     axes[3].set_xlabel("t [s]")
     fig.suptitle("Tracking errors of the joint angles (Fig. 8)")
-    return _save(fig, folder, "fig8_joint_errors.png")
+    return save(fig, folder, "fig8_joint_errors.png")
 
 
 def fig9_tip_errors(results, folder, names=LAWS):
@@ -125,7 +126,7 @@ def fig9_tip_errors(results, folder, names=LAWS):
     axes[0].legend(ncol=3)
     axes[1].set_xlabel("t [s]")
     fig.suptitle("Tracking errors of the arm tips (Fig. 9)")
-    return _save(fig, folder, "fig9_tip_errors.png")
+    return save(fig, folder, "fig9_tip_errors.png")
 
 
 def fig10_forces(results, folder, names=LAWS):
@@ -137,7 +138,7 @@ def fig10_forces(results, folder, names=LAWS):
     axes[0].legend(ncol=3)
     axes[1].set_xlabel("t [s]")
     fig.suptitle("Interaction forces (Fig. 10)")
-    return _save(fig, folder, "fig10_forces.png")
+    return save(fig, folder, "fig10_forces.png")
 
 
 def fig11_torques(results, folder, names=LAWS,
@@ -152,7 +153,7 @@ def fig11_torques(results, folder, names=LAWS,
         axes[0, col].set_title(name)
         axes[3, col].set_xlabel("t [s]")
     fig.suptitle(title)
-    return _save(fig, folder, "fig11_torques.png")
+    return save(fig, folder, "fig11_torques.png")
 
 
 def fig11_zoom(results, folder, names=LAWS):
@@ -166,7 +167,7 @@ def fig11_zoom(results, folder, names=LAWS):
     ax.set_ylabel("u1 [N m]")
     ax.legend()
     ax.set_title("Joint 1 torque, 3.00-3.05 s")
-    return _save(fig, folder, "fig11_torques_zoom.png")
+    return save(fig, folder, "fig11_torques_zoom.png")
 
 
 def all_figures(results: dict, folder: str) -> list:

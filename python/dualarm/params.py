@@ -63,12 +63,12 @@ class Names:
         return out
 
     def spellings(self) -> list[str]:
-        """Every name a scenario may use."""
-        out = []
-        for fmu in FMUS:
-            for name in list(self.by_fmu(fmu)) + list(self.arrays(fmu)):
-                out += [name, f"{fmu}.{name}"]
-        return sorted(set(out))
+        """Every name a scenario may use: plain where one FMU has it, else qualified."""
+        names = {fmu: set(self.by_fmu(fmu)) | set(self.arrays(fmu)) for fmu in FMUS}
+        both = names["plant"] & names["controller"]
+        out = {n for fmu in FMUS for n in names[fmu] - both}
+        out |= {f"{fmu}.{n}" for fmu in FMUS for n in both}
+        return sorted(out)
 
     def _targets(self, name: str) -> list[tuple[str, list[str]]]:
         """(fmu, variable names) that `name` sets, for each FMU that has it."""

@@ -40,6 +40,7 @@ import numpy as np
 
 from . import facts, paper
 from .params import Names, ParameterError
+from .scenario import Scenario
 from .tomlfile import Document, FileError
 
 SEED_PARAMETER = "noise.seed"  # the plant's seed of the disturbance sequence
@@ -74,7 +75,6 @@ class RunSpec:
 
     def payload(self, names: Names) -> dict:
         """What a worker needs: plain data only."""
-        from .scenario import Scenario
         plant, controller = Scenario(self.values, self.stop_time, self.step).resolve(names)
         return {"run_id": self.run_id, "index": self.index, "case": self.case, "coords": self.coords,
                 "plant": plant, "controller": controller, "stop_time": self.stop_time, "step": self.step}

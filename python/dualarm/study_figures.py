@@ -12,17 +12,12 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
 from . import metrics, report  # noqa: E402
-from .figures import COLORS  # noqa: E402
+from .figures import COLORS, save  # noqa: E402
 from .study import TARGETS, Study  # noqa: E402
 from .wiring import JOINTS  # noqa: E402
 
-
-def _save(fig, folder, name):
-    path = os.path.join(folder, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+# A study's figures are many panels: a lower resolution keeps them small.
+DPI = 90
 
 
 def _grid(n):
@@ -53,7 +48,7 @@ def distributions(table, study: Study, folder) -> str:
         if _log_scale(np.concatenate(data)):
             ax.set_yscale("log")
     fig.suptitle(f"{study.name}: distributions per case (whiskers 5-95 %)")
-    return _save(fig, folder, "distributions.png")
+    return save(fig, folder, "distributions.png", DPI)
 
 
 def against(table, study: Study, axis: str, folder) -> str:
@@ -84,11 +79,9 @@ def against(table, study: Study, axis: str, folder) -> str:
             ax.set_xscale("log")
         if _log_scale(ok[m].dropna()):
             ax.set_yscale("log")
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=min(4, len(labels)), fontsize=7)
+    axes[0].legend(fontsize=6)
     fig.suptitle(f"{study.name}: metrics against {axis}")
-    fig.tight_layout(rect=(0, 0.06 + 0.03 * (len(labels) // 4), 1, 1))
-    return _save(fig, folder, f"against_{axis.replace('.', '_').replace('[', '').replace(']', '')}.png")
+    return save(fig, folder, f"against_{axis.replace('.', '_').replace('[', '').replace(']', '')}.png", DPI)
 
 
 def heatmaps(table, study: Study, axes2: list, folder) -> str:
@@ -116,7 +109,7 @@ def heatmaps(table, study: Study, axes2: list, folder) -> str:
         fig.colorbar(image, ax=list(row), shrink=0.8)
     fig.suptitle(f"{study.name}: metrics over {x_axis} and {y_axis}")
     path = os.path.join(folder, "heatmaps.png")
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=DPI)  # constrained layout: no tight_layout
     plt.close(fig)
     return path
 
@@ -144,7 +137,7 @@ def target_figure(table, study: Study, folder) -> str | None:
     axes[0].set_ylabel(f"{target['metric']} x {scale:g}")
     axes[0].legend(fontsize=7)
     fig.suptitle(f"{study.name}: ours (lines) and the paper's {target['paper']} row (dotted)")
-    return _save(fig, folder, "targets.png")
+    return save(fig, folder, "targets.png", DPI)
 
 
 def all_figures(table, study: Study, folder) -> list[str]:

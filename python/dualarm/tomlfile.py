@@ -53,7 +53,7 @@ class Document:
             if m := _HEADER.match(text):
                 current = ".".join(_unquote(p) for p in m[2].split("."))
                 first = current.split(".")[0]
-                if m[1] == "[[" :
+                if m[1] == "[[":
                     counts[first] = counts.get(first, -1) + 1
                 if current == table and counts.get(first, 0) == nth:
                     header = number

@@ -12,11 +12,12 @@ one; the speed-up the one-worker wall time against the two-worker one. `growth` 
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import tempfile
 import time
+
+import click
 
 from . import engine, study
 from .params import Names
@@ -85,19 +86,25 @@ def growth(sizes):
                   f"({wall:.2f} s of runs, {1e3 * total / n:.0f} ms per run); {_per_run(recs)}", flush=True)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="python -m dualarm.benchmark", description=__doc__.splitlines()[0])
-    sub = ap.add_subparsers(dest="what", required=True)
-    over = sub.add_parser("overhead")
-    over.add_argument("--runs", type=int, default=12)
-    over.add_argument("--rounds", type=int, default=2)
-    sub.add_parser("growth").add_argument("--sizes", default="25,50,100,200")
-    args = ap.parse_args(argv)
-    if args.what == "overhead":
-        overhead(args.runs, args.rounds)
-    else:
-        growth([int(s) for s in args.sizes.split(",")])
+@click.group()
+def main():
+    """The study engine's cost, measured side by side in one invocation."""
+
+
+@main.command("overhead")
+@click.option("--runs", default=12, show_default=True)
+@click.option("--rounds", default=2, show_default=True, help="alone, 1 worker, 2 workers, in turn this often")
+def overhead_command(runs, rounds):
+    """A run alone against inside a study; one worker against two."""
+    overhead(runs, rounds)
+
+
+@main.command("growth")
+@click.option("--sizes", default="25,50,100,200", show_default=True, help="study sizes, comma-separated")
+def growth_command(sizes):
+    """Whole studies of several sizes on two workers."""
+    growth([int(n) for n in sizes.split(",")])
 
 
 if __name__ == "__main__":
-    main()
+    main(prog_name="python -m dualarm.benchmark")

@@ -143,7 +143,7 @@ def fig10_forces(results, folder, names=LAWS):
 
 def fig11_torques(results, folder, names=LAWS,
                   title="Applied joint torques: SMC_sign chatters, SMC does not (Fig. 11)"):
-    fig, axes = plt.subplots(4, len(names), figsize=(4.3 * len(names) + 0.1, 9), sharex=True, sharey="row", squeeze=False)
+    fig, axes = plt.subplots(4, len(names), figsize=(13 * len(names) / 3, 9), sharex=True, sharey="row", squeeze=False)
     for col, name in enumerate(names):
         for j in JOINTS:
             ax = axes[j - 1, col]

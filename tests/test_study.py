@@ -97,6 +97,7 @@ def test_names_reach_either_fmu_and_ambiguous_ones_must_say_which(names):
      "random.mu", "dist = 'gauss'"),
     ('[study]\nname = "x"\n[seeds]\ncount = -2\n', 4, "seeds.count", "positive integer"),
     ('[studdy]\nname = "x"\n', 1, "studdy", "unknown table"),
+    ('[study]\nname = "x"\n[report]\nmetrics = ["max_eror_deg"]\n', 4, "report.metrics", "closest: max_error_deg"),
 ])
 def test_a_bad_study_file_names_the_line_and_the_key(tmp_path, names, text, line, key, says):
     path = write(tmp_path, text)

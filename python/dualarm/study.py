@@ -24,6 +24,7 @@ disturbance seeds; each combination is one run with a stable id (the study's nam
     [report]
     compare = [["SMC", "PID"]]            # paired ratios, run against run with the same axes
     target = { metric = "ise_e", paper = "SMC" }   # where the paper's Table 1 row is met
+    metrics = ["max_error_deg", "peak_squeeze"]    # the summary's and figures' (default: report.py's)
 
 The order of the runs: cases, then the grid (its keys in file order, the last fastest), then the
 draws, then the seeds.
@@ -31,6 +32,7 @@ draws, then the seeds.
 
 from __future__ import annotations
 
+import difflib
 import hashlib
 import itertools
 import json
@@ -39,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import facts, paper
+from .metrics import COLUMNS
 from .params import Names, ParameterError
 from .scenario import Scenario
 from .tomlfile import Document, FileError
@@ -222,6 +225,11 @@ def _report(doc, table: dict, cases: list) -> dict:
     for pair in table.get("compare", []):
         if not (isinstance(pair, list) and len(pair) == 2 and set(pair) <= names):
             raise doc.error("report", "compare", f"{pair!r}: a pair of case names (cases: {', '.join(sorted(names))})")
+    known = COLUMNS[1:]
+    for name in table.get("metrics", []):
+        if name not in known:
+            near = difflib.get_close_matches(str(name), known, n=3)
+            raise doc.error("report", "metrics", f"no metric {name!r}" + (f"; closest: {', '.join(near)}" if near else ""))
     target = table.get("target")
     if target is not None and (not isinstance(target, dict) or target.get("metric") not in TARGETS
                                or target.get("paper") not in TARGETS[target["metric"]][0]):

@@ -41,9 +41,8 @@ def timed_study(runs, names, folder, client=None):
 
 
 def _per_run(records) -> str:
-    wall = statistics.median(r["seconds"] for r in records)
-    cpu = statistics.median(r["cpu"] for r in records)
-    return f"a run {wall:.3f} s wall, {cpu:.3f} s CPU (medians)"
+    wall, cpu, own = (statistics.median(r[k] for r in records) for k in ("seconds", "cpu", "thread_cpu"))
+    return f"a run {wall:.3f} s wall, {cpu:.3f} s CPU ({own:.3f} s in its thread; medians)"
 
 
 def overhead(n: int, rounds: int):
@@ -67,8 +66,9 @@ def overhead(n: int, rounds: int):
                 label = "alone in one process" if how == "alone" else f"on {how} worker(s)"
                 print(f"round {r + 1}: {n} runs {label}: {wall:6.2f} s; {_per_run(recs)}", flush=True)
     alone, one, two = (sum(walls[k]) for k in ("alone", 1, 2))
-    cost = {k: statistics.median(x["cpu"] for x in records[k]) for k in records}
-    print(f"a run's CPU inside a study (1 worker) against alone: {100 * (cost[1] / cost['alone'] - 1):+.1f} %")
+    for key, what in (("cpu", "CPU"), ("thread_cpu", "CPU in its thread")):
+        cost = {k: statistics.median(x[key] for x in records[k]) for k in records}
+        print(f"a run's {what} inside a study (1 worker) against alone: {100 * (cost[1] / cost['alone'] - 1):+.1f} %")
     print(f"wall, 1 worker against alone (shipping and scheduling included): {100 * (one / alone - 1):+.1f} %")
     print(f"speed-up, 2 workers against 1: {one / two:.2f}x")
 

@@ -22,13 +22,14 @@ from .store import Store
 
 
 def run_payload(loop, payload: dict) -> dict:
-    """One run: its record (metrics row, or the status of a failure) and its timing."""
-    started, cpu = time.perf_counter(), time.process_time()
+    """One run: its record (metrics row, or the status of a failure) and its timing: wall
+    seconds, the CPU seconds of the process (all its threads) and of the thread that ran it."""
+    started, cpu, own = time.perf_counter(), time.process_time(), time.thread_time()
     outcome = scenario.simulate(loop, payload["plant"], payload["controller"], payload["stop_time"],
                                 payload["step"], metrics.PLANT_RECORD, metrics.CONTROLLER_RECORD)
     row = metrics.row(outcome.result) if outcome.result is not None else metrics.failed(outcome.status)
     return {"run_id": payload["run_id"], "row": row, "seconds": time.perf_counter() - started,
-            "cpu": time.process_time() - cpu}
+            "cpu": time.process_time() - cpu, "thread_cpu": time.thread_time() - own}
 
 
 def on_worker(payload: dict, plugin: str) -> dict:

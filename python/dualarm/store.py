@@ -1,7 +1,7 @@
 """A study's results on disk: one JSON file per finished run, written whole or not at all, and the table from them.
 
 A run's file is ``runs/<run id>.json``: the run's key (a digest of what it computes), case, swept
-values, metrics row, and where and how long it ran (wall and CPU seconds, the worker). The table
+values, metrics row, and where and how long it ran (wall and CPU seconds, the worker's address). The table
 holds everything but those, in the order of
 the runs, so it is the same whatever the workers and the order they finished in. JSON writes
 floats as their shortest repr, which reads back to the same bits.

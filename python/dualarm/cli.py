@@ -84,6 +84,9 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from . import sweep
 
+    if scheduler and workers is not None:
+        raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
+
     with _answers():
         sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress))
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: builds the FMUs, sets up Python, and runs the scenario through fmpy.
-# Results go to ./results (or the folder given as first argument).
+# Results go to ./results; the arguments go to `python -m dualarm` (say `--out DIR`, or
+# `sweep studies/robustness.toml`).
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 build_fmus
 setup_python

@@ -5,35 +5,22 @@ Kept free of pytest so that they can be used from scripts too.
 
 from __future__ import annotations
 
-import itertools
-import threading
-from ctypes import byref, c_double, c_uint
+from ctypes import c_double, c_uint
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping, Sequence, Union
 
 import numpy as np
-from fmpy import calloc, free
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    fmi2StepFinishedTYPE,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions
 from fmpy.model_description import ModelDescription, ModelVariable
 
-from dualarm import fmus
+from dualarm import fmus, messages
 
 # --------------------------------------------------------------------------------------------
 # Logging
 #
-# fmpy's native logger proxy (which formats the FMU's printf-style message with vsnprintf)
-# forwards to a single process-wide Python callback: the one of the most recent addLoggerProxy
-# call. So one recording callback serves every instance and tells them apart by the
-# componentEnvironment each was instantiated with, which the FMU must hand back (FMI 2.0,
-# 2.1.5). simulate_fmu must therefore never be given `logger=`: that would redirect the proxy.
+# Every instance's messages go through the one recorder of the process (`dualarm.messages`),
+# which tells instances apart by their componentEnvironment. simulate_fmu must therefore never be
+# given `logger=`: that would redirect fmpy's logger proxy.
 
 
 @dataclass(frozen=True)
@@ -44,44 +31,10 @@ class LogRecord:
     text: str
 
 
-_records: dict[int, list[LogRecord]] = {}
-_records_lock = threading.Lock()
-_environments = itertools.count(1)
-# Messages that arrive with an environment no recorder registered (e.g. fmpy's default
-# callbacks, whose componentEnvironment is NULL, used by simulate_fmu).
-STRAY: list[LogRecord] = []
-
-
-def _record(env, instance_name, status, category, message):
-    rec = LogRecord(
-        instance=(instance_name or b"").decode("utf-8", "replace"),
-        status=int(status),
-        category=(category or b"").decode("utf-8", "replace"),
-        text=(message or b"").decode("utf-8", "replace"),
-    )
-    with _records_lock:
-        _records.get(env or 0, STRAY).append(rec)
-
-
-_LOGGER = fmi2CallbackLoggerTYPE(_record)
-_ALLOCATE = fmi2CallbackAllocateMemoryTYPE(calloc)
-_FREE = fmi2CallbackFreeMemoryTYPE(free)
-
-
 def recording_callbacks() -> tuple[fmi2CallbackFunctions, list[LogRecord]]:
     """Callbacks whose logger appends to a fresh list, returned with it."""
-    env = next(_environments)
-    messages: list[LogRecord] = []
-    with _records_lock:
-        _records[env] = messages
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = _LOGGER
-    callbacks.allocateMemory = _ALLOCATE
-    callbacks.freeMemory = _FREE
-    callbacks.stepFinished = fmi2StepFinishedTYPE()
-    callbacks.componentEnvironment = env
-    addLoggerProxy(byref(callbacks))
-    return callbacks, messages
+    records: list[LogRecord] = []
+    return messages.callbacks(lambda *entry: records.append(LogRecord(*entry))), records
 
 
 def texts(slave) -> list[str]:
@@ -91,8 +44,7 @@ def texts(slave) -> list[str]:
 
 
 def forget_callbacks(callbacks: fmi2CallbackFunctions) -> None:
-    with _records_lock:
-        _records.pop(callbacks.componentEnvironment, None)
+    messages.forget(callbacks)
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,8 +1,9 @@
-"""What the FMUs log during a run, collected so that a failed run's status can carry the FMU's own words.
+"""What the FMUs log, collected per instance: so that a failed run's status can carry the FMU's own words.
 
 fmpy's native logger proxy (it formats the FMU's printf-style message) forwards to one Python
-callback per process, the one of the latest `addLoggerProxy` call; the callback tells runs apart
-by the componentEnvironment each instance was instantiated with, which the FMU hands back.
+callback per process, the one of the latest `addLoggerProxy` call. So this module holds the one
+recorder of the process, for the runs and for the tests' host alike: it tells instances apart by
+the componentEnvironment each was instantiated with, which the FMU hands back (FMI 2.0, 2.1.5).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import itertools
 import threading
 from ctypes import byref
 from dataclasses import dataclass, field
+from typing import Callable
 
 from fmpy import calloc, free
 from fmpy.fmi2 import (
@@ -29,21 +31,55 @@ DISCARD = 2
 FAILURE_CATEGORIES = ("logStatusDiscard", "logStatusError", "logStatusFatal")
 
 _lock = threading.Lock()
-_open: dict[int, list] = {}
+# Where each environment's messages go: sink(instance, status, category, text).
+_sinks: dict[int, Callable[[str, int, str, str], None]] = {}
 _environments = itertools.count(1)
+# Messages whose componentEnvironment no one registered (fmpy's default callbacks pass NULL), as
+# (instance, status, category, text).
+STRAY: list = []
+
+
+def _decode(text) -> str:
+    return (text or b"").decode("utf-8", "replace")
 
 
 def _record(env, instance, status, category, message):
-    text = (message or b"").decode("utf-8", "replace")
+    entry = (_decode(instance), int(status), _decode(category), _decode(message))
     with _lock:
-        log = _open.get(env or 0)
-        if log is not None:
-            log.append((int(status), (instance or b"").decode("utf-8", "replace"), text))
+        sink = _sinks.get(env or 0)
+    if sink is None:
+        STRAY.append(entry)
+    else:
+        sink(*entry)
 
 
 _LOGGER = fmi2CallbackLoggerTYPE(_record)
 _ALLOCATE = fmi2CallbackAllocateMemoryTYPE(calloc)
 _FREE = fmi2CallbackFreeMemoryTYPE(free)
+
+
+def callbacks(sink: Callable[[str, int, str, str], None]) -> fmi2CallbackFunctions:
+    """Callbacks for fmi2Instantiate (the C library's calloc and free, no stepFinished) whose
+    logger hands every message of the instances made with them to `sink(instance, status,
+    category, text)`, until `forget(callbacks)`. The one recorder of the process serves all of
+    them, so that whichever registered last, the proxy's callback is the same."""
+    env = next(_environments)
+    result = fmi2CallbackFunctions()
+    result.logger = _LOGGER
+    result.allocateMemory = _ALLOCATE
+    result.freeMemory = _FREE
+    result.stepFinished = fmi2StepFinishedTYPE()
+    result.componentEnvironment = env
+    with _lock:
+        _sinks[env] = sink
+    addLoggerProxy(byref(result))
+    return result
+
+
+def forget(callbacks: fmi2CallbackFunctions) -> None:
+    """Stops handing the messages of `callbacks`' instances to their sink."""
+    with _lock:
+        _sinks.pop(callbacks.componentEnvironment, None)
 
 
 @dataclass
@@ -58,8 +94,7 @@ class Log:
         return [f"{instance}: {text}" for status, instance, text in self.records if status >= DISCARD]
 
     def close(self):
-        with _lock:
-            _open.pop(self.callbacks.componentEnvironment, None)
+        forget(self.callbacks)
 
     def __enter__(self):
         return self
@@ -77,15 +112,5 @@ def report_failures(slave, md) -> None:
 
 def collect() -> Log:
     """A new Log; use it as a context manager so that it stops collecting at the end."""
-    env = next(_environments)
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = _LOGGER
-    callbacks.allocateMemory = _ALLOCATE
-    callbacks.freeMemory = _FREE
-    callbacks.stepFinished = fmi2StepFinishedTYPE()
-    callbacks.componentEnvironment = env
-    log = Log(callbacks)
-    with _lock:
-        _open[env] = log.records
-    addLoggerProxy(byref(callbacks))
-    return log
+    records: list = []
+    return Log(callbacks(lambda instance, status, _category, text: records.append((status, instance, text))), records)

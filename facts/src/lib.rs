@@ -28,6 +28,16 @@ pub struct Target {
     pub macos: Option<&'static str>,
 }
 
+/// The `binaries/` folder of the platform this code is built for (where a library of the FMUs
+/// loads into this process).
+pub const THIS_PLATFORM: &str = if cfg!(windows) {
+    "win64"
+} else if cfg!(target_os = "macos") {
+    "darwin64"
+} else {
+    "linux64"
+};
+
 /// The platform whose `binaries/` folder is `folder`.
 pub fn platform(folder: &str) -> Option<&'static Platform> {
     PLATFORMS.iter().find(|p| p.folder == folder)

@@ -35,13 +35,7 @@ pub struct Library {
 }
 
 /// The platform folder of `binaries/` whose library this build of the host loads.
-pub const PLATFORM: &str = if cfg!(windows) {
-    "win64"
-} else if cfg!(target_os = "macos") {
-    "darwin64"
-} else {
-    "linux64"
-};
+pub const PLATFORM: &str = facts::THIS_PLATFORM;
 
 impl Library {
     /// Loads a `.fmu` archive (extracted to a temporary directory, removed when the library and

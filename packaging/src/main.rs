@@ -14,7 +14,8 @@
 //! say `linux64,win64`); a platform that cannot be built stops the build with what is missing,
 //! never a thinner FMU than asked for. `--no-build` packages the libraries already built;
 //! `--out DIR` writes elsewhere; `--idle` builds the benchmarks' idle FMUs instead (the export
-//! crates' `idle` feature: every FMI call as usual, but fmi2DoStep computes nothing) into a
+//! crates' `idle` feature: every FMI call as usual, but fmi2DoStep computes nothing; by default
+//! with the library of the machine's own platform only) into a
 //! target directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or
 //! `--out DIR`, never the normal FMU folder). Every library is checked for
 //! `fmi2::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
@@ -132,7 +133,7 @@ fn run() -> Result<(), String> {
     let mut host_glibc = false;
     let mut print_targets = false;
     let mut out = None;
-    let mut platforms: Vec<&'static Platform> = facts::PLATFORMS.iter().collect();
+    let mut platforms: Option<Vec<&'static Platform>> = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -141,7 +142,9 @@ fn run() -> Result<(), String> {
             "--host-glibc" => host_glibc = true,
             "--print-targets" => print_targets = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
-            "--platforms" => platforms = parse_platforms(&args.next().ok_or("--platforms needs a list")?)?,
+            "--platforms" => {
+                platforms = Some(parse_platforms(&args.next().ok_or("--platforms needs a list")?)?)
+            }
             "--write-licenses" => {
                 let crates: Vec<(&str, &str)> = targets().iter().map(|t| (t.dir, t.identifier)).collect();
                 return licenses::write_notices(&root, &crates);
@@ -158,6 +161,18 @@ fn run() -> Result<(), String> {
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
+    }
+    // The idle FMUs time a master on this machine: by default only its platform's library.
+    let platforms = match platforms {
+        Some(chosen) => chosen,
+        None if idle => facts::platform(facts::THIS_PLATFORM).into_iter().collect(),
+        None => facts::PLATFORMS.iter().collect(),
+    };
+    if platforms.is_empty() {
+        return Err(format!(
+            "--idle: no platform {} in facts.toml: name one with --platforms",
+            facts::THIS_PLATFORM
+        ));
     }
     if print_targets {
         for target in platforms.iter().flat_map(|p| p.targets) {

@@ -1,11 +1,11 @@
 //! A small FMI 2.0 Co-Simulation host for tests and benches, on Linux and Windows.
 //!
-//! It loads an FMU's shared library the way a master does (`dlopen` on Linux, `LoadLibraryEx`
-//! with the DLL's folder searched on Windows, the library of `binaries/<platform>/` for the
-//! platform it is built for, then every one of the 34
-//! `fmi2*` symbols, failing with the missing names if one is absent), reads the GUID, the value
-//! references and the enumeration items from modelDescription.xml, and passes a C logger that
-//! formats messages with `vsnprintf` like fmpy does. The wrappers are safe: slices instead of
+//! It loads an FMU's shared library the way a master does (the library of `binaries/<platform>/`
+//! for the platform it is built for, by `dlopen` on Linux and `LoadLibraryEx` with the DLL's
+//! folder searched on Windows, then every one of the 34 `fmi2*` symbols, failing with the missing
+//! names if one is absent), reads the GUID, the value references and the enumeration items from
+//! modelDescription.xml, and passes a C logger that formats messages with `vsnprintf` like fmpy
+//! does. The wrappers are safe: slices instead of
 //! pointer and length, FMU states as handles owned by their instance, and every instance freed
 //! when dropped. An enumeration is set by its item's name, the value read from TypeDefinitions.
 //!

@@ -8,7 +8,7 @@ PY="$VENV/bin/python"
 export DUALARM_FMU_DIR="${DUALARM_FMU_DIR:-${CARGO_TARGET_DIR:-$ROOT/target}/fmu}"
 export PYTHONPATH="$ROOT/python${PYTHONPATH:+:$PYTHONPATH}"
 
-step() { printf '\n==> %s\n' "$*"; }
+step() { printf '\n==> [%s] %s\n' "$(date +%T)" "$*"; }
 
 setup_python() {
     if [ ! -x "$PY" ]; then

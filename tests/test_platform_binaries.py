@@ -7,8 +7,10 @@ the build machine in it.
 
 from __future__ import annotations
 
+import os
 import re
 import zipfile
+from pathlib import Path
 
 import lief
 import pytest
@@ -132,5 +134,6 @@ def test_macos_library_is_universal_signed_and_needs_only_libsystem(model_identi
 @pytest.mark.parametrize("model_identifier, folder", CASES)
 def test_library_holds_no_path_of_the_build_machine(model_identifier, folder):
     data = read(model_identifier)[entry(model_identifier, platform(folder))]
-    for path in (facts.REPO, facts.target_dir()):
+    cargo_home = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo"))
+    for path in (facts.REPO, facts.target_dir(), cargo_home):
         assert str(path).encode() not in data, f"the {folder} library of {model_identifier} names {path}"

@@ -49,8 +49,9 @@ impl Build<'_> {
         let mut cmd = Command::new(cargo);
         cmd.current_dir(root).args(["build", "--release"]);
         // What ships is built as described here, whatever flags the caller's environment sets
-        // (they would also replace the per-target flags below); the macOS minimum comes from
-        // facts.toml (see `link`), not from $MACOSX_DEPLOYMENT_TARGET.
+        // (RUSTFLAGS would also replace the per-target flags below, which in turn replace any
+        // `build.rustflags` of a cargo configuration); the macOS minimum comes from facts.toml
+        // (see `link`), not from $MACOSX_DEPLOYMENT_TARGET.
         for var in [
             "RUSTFLAGS",
             "CARGO_ENCODED_RUSTFLAGS",
@@ -72,6 +73,12 @@ impl Build<'_> {
         for triple in self.triples() {
             cmd.args(["--target", triple]);
             let darwin = triple.ends_with("-apple-darwin");
+            let mut flags = remapped_paths();
+            if darwin {
+                flags.extend(["-C".into(), "linker-flavor=ld64.lld".into()]);
+            }
+            cmd.arg("--config")
+                .arg(format!("target.{triple}.rustflags = {}", toml_strings(&flags)));
             if triple.contains("-linux-") && self.link == Link::Host {
                 continue;
             }
@@ -81,9 +88,6 @@ impl Build<'_> {
             let variable =
                 |what: &str| format!("CARGO_TARGET_{}_{what}", triple.to_uppercase().replace('-', "_"));
             cmd.env(variable("LINKER"), link::linker_for(triple, &linkers)?);
-            if darwin {
-                cmd.env(variable("RUSTFLAGS"), "-C linker-flavor=ld64.lld");
-            }
         }
         if let Some(zigbuild) = &zigbuild {
             cmd.env(link::ZIGBUILD_ENV, zigbuild);
@@ -127,6 +131,25 @@ impl Build<'_> {
     }
 }
 
+/// rustc's flags that write the folder of cargo's crate sources as `/cargo` in the libraries (in
+/// the file names of panic locations): no path of the build machine goes into an FMU.
+fn remapped_paths() -> Vec<String> {
+    let home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
+    home.map(|h| vec![format!("--remap-path-prefix={}=/cargo", h.display())])
+        .unwrap_or_default()
+}
+
+/// `items` as a TOML array of strings.
+fn toml_strings(items: &[String]) -> String {
+    let quoted: Vec<String> = items
+        .iter()
+        .map(|i| format!("\"{}\"", i.replace('\\', "\\\\").replace('"', "\\\"")))
+        .collect();
+    format!("[{}]", quoted.join(", "))
+}
+
 /// The file cargo builds for the library `name` on `platform`.
 fn file_name(name: &str, platform: &Platform) -> String {
     match platform.extension {
@@ -150,5 +173,22 @@ fn check_installed(triple: &str) -> Result<(), String> {
             "the Rust standard library for {triple} is not installed: run `rustup target add \
              {triple}` (scripts/env.sh does), or leave its platform out (--platforms)"
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::toml_strings;
+
+    #[test]
+    fn flags_are_quoted_as_toml_strings() {
+        let flags = [
+            r#"--remap-path-prefix=C:\a "b"=/cargo"#.to_owned(),
+            "-C".to_owned(),
+        ];
+        assert_eq!(
+            toml_strings(&flags),
+            r#"["--remap-path-prefix=C:\\a \"b\"=/cargo", "-C"]"#
+        );
     }
 }

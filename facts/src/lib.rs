@@ -38,6 +38,14 @@ pub const THIS_PLATFORM: &str = if cfg!(windows) {
     "linux64"
 };
 
+/// The target of `[[platforms]]` whose triple is `triple`.
+pub fn target(triple: &str) -> Option<&'static Target> {
+    PLATFORMS
+        .iter()
+        .flat_map(|p| p.targets)
+        .find(|t| t.triple == triple)
+}
+
 /// The platform whose `binaries/` folder is `folder`.
 pub fn platform(folder: &str) -> Option<&'static Platform> {
     PLATFORMS.iter().find(|p| p.folder == folder)

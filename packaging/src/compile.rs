@@ -69,7 +69,14 @@ impl Build<'_> {
         }
         cmd.arg("--target-dir").arg(self.dir());
         let linkers = self.dir().join("packaging-link");
-        let mut zigbuild = None;
+        // zig links Windows and Linux (unless the host's linker does), and its libSystem stub is
+        // the macOS SDK: every target but a host-linked Linux one needs it.
+        let host_linked = |triple: &str| triple.contains("-linux-") && self.link == Link::Host;
+        let zigbuild = if self.triples().any(|t| !host_linked(t)) {
+            Some(zig::find_zigbuild(root)?)
+        } else {
+            None
+        };
         for triple in self.triples() {
             cmd.args(["--target", triple]);
             let darwin = triple.ends_with("-apple-darwin");
@@ -79,11 +86,8 @@ impl Build<'_> {
             }
             cmd.arg("--config")
                 .arg(format!("target.{triple}.rustflags = {}", toml_strings(&flags)));
-            if triple.contains("-linux-") && self.link == Link::Host {
+            if host_linked(triple) {
                 continue;
-            }
-            if !darwin && zigbuild.is_none() {
-                zigbuild = Some(zig::find_zigbuild(root)?);
             }
             let variable =
                 |what: &str| format!("CARGO_TARGET_{}_{what}", triple.to_uppercase().replace('-', "_"));
@@ -92,13 +96,10 @@ impl Build<'_> {
         if let Some(zigbuild) = &zigbuild {
             cmd.env(link::ZIGBUILD_ENV, zigbuild);
         }
-        if self.triples().any(|t| t.ends_with("-apple-darwin")) {
-            let zigbuild = match &zigbuild {
-                Some(z) => z.clone(),
-                None => zig::find_zigbuild(root)?,
-            };
+        let darwin = self.triples().any(|t| t.ends_with("-apple-darwin"));
+        if let Some(zigbuild) = zigbuild.as_ref().filter(|_| darwin) {
             let sdk = linkers.join("MacOSX.sdk");
-            darwin::write_stub_sdk(&zigbuild, &sdk)?;
+            darwin::write_stub_sdk(zigbuild, &sdk)?;
             cmd.env("SDKROOT", &sdk);
             cmd.env(darwin::RUST_LLD_ENV, darwin::find_rust_lld()?);
         }

@@ -99,10 +99,7 @@ fn zig_cc(triple: &str, args: &[OsString]) -> Result<Command, String> {
 /// no dependency on a system library it does not use,
 /// and facts.toml's minimum macOS version for `triple` in `-platform_version macos MIN SDK`.
 fn ld64(triple: &str, args: &[OsString]) -> Result<Command, String> {
-    let minimum = facts::PLATFORMS
-        .iter()
-        .flat_map(|p| p.targets)
-        .find(|t| t.triple == triple)
+    let minimum = facts::target(triple)
         .and_then(|t| t.macos)
         .ok_or_else(|| format!("facts.toml names no minimum macOS version for {triple}"))?;
     let mut args = args.to_vec();

@@ -47,10 +47,7 @@ pub fn command(zigbuild: &Path) -> Result<Command, String> {
 
 /// zig's name of the Rust target `triple` (with the glibc version of facts.toml for Linux).
 pub fn target(triple: &str) -> Result<String, String> {
-    let target = facts::PLATFORMS
-        .iter()
-        .flat_map(|p| p.targets)
-        .find(|t| t.triple == triple)
+    let target = facts::target(triple)
         .ok_or_else(|| format!("{triple} is not a target of facts.toml's [[platforms]]"))?;
     match (triple, target.glibc) {
         ("x86_64-unknown-linux-gnu", Some(glibc)) => Ok(format!("x86_64-linux-gnu.{glibc}")),

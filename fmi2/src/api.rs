@@ -11,13 +11,20 @@
 //! with fmi2Error; non-NULL pointers must point to memory of the size the standard says (for
 //! arrays: `nvr` elements), and `c` must be NULL or a value returned by [`instantiate`] and not
 //! yet freed: the instance tag catches most violations of that rule, not all.
+//!
+//! The functions whose work is the same in FMI 3.0 (debug logging, exit from initialization,
+//! terminate, reset, the FMU-state functions) take the C function they serve as a [`Call`], so
+//! that the FMI 3.0 layer runs the same code under its own name and state table; the guard and
+//! the pointer checks are public for that layer too.
 #![allow(clippy::missing_safety_doc)]
+
+pub use crate::state::Call;
 
 mod co_simulation;
 mod fmu_state;
-mod guard;
+pub mod guard;
 mod life_cycle;
-mod pointers;
+pub mod pointers;
 mod values;
 
 pub use co_simulation::{

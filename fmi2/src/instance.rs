@@ -9,7 +9,7 @@ use crate::ffi::Status;
 use crate::instance_core::Core;
 use crate::library::FmuUse;
 use crate::logging::Log;
-use crate::state::{Function, State};
+use crate::state::{Call, Function, State};
 use crate::validate::{join, validate};
 use crate::{Model, StepFailure};
 
@@ -60,8 +60,9 @@ impl<M: Model> Instance<M> {
         }
     }
 
-    /// As `new`, holding `fmu_use` until the instance is dropped.
-    pub(crate) fn holding(guid: &'static str, log: Log, fmu_use: FmuUse) -> Self {
+    /// As `new`, holding `fmu_use` until the instance is dropped (fmi2Instantiate and
+    /// fmi3InstantiateCoSimulation make their instances so).
+    pub fn holding(guid: &'static str, log: Log, fmu_use: FmuUse) -> Self {
         Instance {
             fmu_use: Some(fmu_use),
             ..Self::new(guid, log)
@@ -95,6 +96,11 @@ impl<M: Model> Instance<M> {
 
     /// Refuses `function` unless the state machine allows it now.
     pub fn check_state(&self, function: Function) -> Outcome {
+        self.check_call(function)
+    }
+
+    /// Refuses `function` (of either layer's table) unless its state machine allows it now.
+    pub fn check_call(&self, function: impl Call) -> Outcome {
         if function.allowed_in(self.core.state) {
             Ok(())
         } else {
@@ -289,6 +295,12 @@ impl<M: Model> Instance<M> {
     /// Restores a saved core.
     pub fn restore(&mut self, core: &Core<M>) {
         self.core = core.clone();
+    }
+
+    /// Moves the core to `state`: for the FMI 3.0 layer, whose fmi3DoStep maps a step that
+    /// changed nothing back to a completed one, and for the guard's fatal state.
+    pub fn set_state(&mut self, state: State) {
+        self.core.state = state;
     }
 
     /// fmi2GetRealStatus(fmi2LastSuccessfulTime).

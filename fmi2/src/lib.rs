@@ -14,6 +14,7 @@
 pub mod api;
 pub mod checks;
 pub mod description;
+pub mod dialect;
 pub mod ffi;
 pub mod instance;
 pub mod instance_core;
@@ -74,6 +75,7 @@ macro_rules! export_fmu {
             use super::FMU;
             use ::std::ffi::{c_char, c_int};
             use $crate::api;
+            use $crate::state::Function;
             use $crate::ffi::{
                 Boolean, CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
             };
@@ -87,7 +89,7 @@ macro_rules! export_fmu {
                 safe fmi2GetTypesPlatform() -> *const c_char => api::get_types_platform();
                 safe fmi2GetVersion() -> *const c_char => api::get_version();
                 fmi2SetDebugLogging(c: Component, on: Boolean, n: usize, cats: *const FmiString) -> Status
-                    => api::set_debug_logging::<M>(c, on, n, cats);
+                    => api::set_debug_logging::<M>(Function::SetDebugLogging, c, on, n, cats);
                 fmi2Instantiate(
                     name: FmiString,
                     fmu_type: c_int,
@@ -111,9 +113,9 @@ macro_rules! export_fmu {
                 ) -> Status
                     => api::setup_experiment::<M>(c, tol_defined, tol, start, stop_defined, stop);
                 fmi2EnterInitializationMode(c: Component) -> Status => api::enter_initialization_mode::<M>(c);
-                fmi2ExitInitializationMode(c: Component) -> Status => api::exit_initialization_mode::<M>(c);
-                fmi2Terminate(c: Component) -> Status => api::terminate::<M>(c);
-                fmi2Reset(c: Component) -> Status => api::reset::<M>(c);
+                fmi2ExitInitializationMode(c: Component) -> Status => api::exit_initialization_mode::<M>(Function::ExitInitializationMode, c);
+                fmi2Terminate(c: Component) -> Status => api::terminate::<M>(Function::Terminate, c);
+                fmi2Reset(c: Component) -> Status => api::reset::<M>(Function::Reset, c);
                 fmi2GetReal(c: Component, vr: Vr, n: usize, v: *mut f64) -> Status
                     => api::get_real::<M>(c, vr, n, v);
                 fmi2GetInteger(c: Component, vr: Vr, n: usize, v: *mut c_int) -> Status
@@ -130,16 +132,16 @@ macro_rules! export_fmu {
                     => api::set_boolean::<M>(c, vr, n, v);
                 fmi2SetString(c: Component, vr: Vr, n: usize, v: *const FmiString) -> Status
                     => api::set_string::<M>(c, vr, n, v);
-                fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status => api::get_fmu_state::<M>(c, s);
-                fmi2SetFMUstate(c: Component, s: FmuState) -> Status => api::set_fmu_state::<M>(c, s);
-                fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status => api::free_fmu_state::<M>(c, s);
+                fmi2GetFMUstate(c: Component, s: *mut FmuState) -> Status => api::get_fmu_state::<M>(Function::GetFmuState, c, s);
+                fmi2SetFMUstate(c: Component, s: FmuState) -> Status => api::set_fmu_state::<M>(Function::SetFmuState, c, s);
+                fmi2FreeFMUstate(c: Component, s: *mut FmuState) -> Status => api::free_fmu_state::<M>(Function::FreeFmuState, c, s);
                 fmi2SerializedFMUstateSize(c: Component, s: FmuState, size: *mut usize) -> Status
-                    => api::serialized_fmu_state_size::<M>(c, s, size);
+                    => api::serialized_fmu_state_size::<M>(Function::SerializedFmuStateSize, c, s, size);
                 fmi2SerializeFMUstate(c: Component, s: FmuState, bytes: *mut c_char, size: usize) -> Status
-                    => api::serialize_fmu_state::<M>(c, s, bytes, size);
+                    => api::serialize_fmu_state::<M>(Function::SerializeFmuState, c, s, bytes, size);
                 fmi2DeSerializeFMUstate(c: Component, bytes: *const c_char, size: usize, s: *mut FmuState)
                     -> Status
-                    => api::deserialize_fmu_state::<M>(c, bytes, size, s);
+                    => api::deserialize_fmu_state::<M>(Function::DeSerializeFmuState, c, bytes, size, s);
                 fmi2GetDirectionalDerivative(
                     c: Component,
                     _unknowns: Vr,

@@ -15,6 +15,8 @@ use crate::Model;
 /// count is all that instances share, and nothing they compute depends on it.
 pub struct Fmu<M> {
     guid: PerLoad<Result<String, String>>,
+    /// Computes the identity: the GUID (FMI 2.0) or the instantiationToken (FMI 3.0).
+    identify: fn() -> Result<String, String>,
     /// Live instances made by fmi2Instantiate, plus the calls of it in progress.
     users: AtomicUsize,
     /// Set by [`Fmu::unload`]: fmi2Instantiate refuses from then on.
@@ -23,30 +25,34 @@ pub struct Fmu<M> {
 }
 
 impl<M: Model> Fmu<M> {
-    /// For a `static` in the exporting crate.
+    /// For a `static` in the exporting crate of an FMI 2.0 FMU.
     pub const fn new() -> Self {
+        Self::identified_by(fmi2_guid::<M>)
+    }
+
+    /// As [`Fmu::new`] for an FMU whose instances are identified by `identify` (the FMI 3.0
+    /// layer's instantiationToken).
+    pub const fn identified_by(identify: fn() -> Result<String, String>) -> Self {
         Fmu {
             guid: PerLoad::new(),
+            identify,
             users: AtomicUsize::new(0),
             unloading: AtomicBool::new(false),
             _model: PhantomData,
         }
     }
 
-    /// The GUID of the modelDescription generated from `M`'s variable table.
+    /// The GUID (or token) of the modelDescription generated from `M`'s variable table.
     pub fn guid(&self) -> Result<&str, String> {
         self.guid
-            .get_or_init(|| {
-                let md = crate::description::model_description::<M>();
-                Ok(md.guid)
-            })
+            .get_or_init(self.identify)
             .as_deref()
             .map_err(Clone::clone)
     }
 
     /// A use of the GUID and the variable table, held by an fmi2Instantiate call and then by the
     /// instance it makes; `None` once the library is being unloaded.
-    pub(crate) fn enter(&'static self) -> Option<FmuUse> {
+    pub fn enter(&'static self) -> Option<FmuUse> {
         // SeqCst on both sides (here and in `unload`): either `unload` sees this use, or this
         // sees `unloading`.
         self.users.fetch_add(1, Ordering::SeqCst);
@@ -87,8 +93,13 @@ impl<M: Model> Default for Fmu<M> {
     }
 }
 
+/// The FMI 2.0 GUID of `M`.
+fn fmi2_guid<M: Model>() -> Result<String, String> {
+    Ok(crate::description::model_description::<M>().guid)
+}
+
 /// One use of an [`Fmu`]'s per-load data, given back when dropped.
-pub(crate) struct FmuUse(&'static AtomicUsize);
+pub struct FmuUse(&'static AtomicUsize);
 
 impl Drop for FmuUse {
     fn drop(&mut self) {

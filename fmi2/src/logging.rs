@@ -1,7 +1,9 @@
-//! Messages to the host through its `fmi2CallbackLogger`.
+//! Messages to the host through its `fmi2CallbackLogger` or its `fmi3LogMessageCallback`.
 //!
-//! Hosts run the message through `vsnprintf`, so the format is always `"%s"` and the text its
-//! argument: a `%` in a message can never be taken for a conversion.
+//! FMI 2.0 hosts run the message through `vsnprintf`, so the format is always `"%s"` and the
+//! text its argument: a `%` in a message can never be taken for a conversion. FMI 3.0's callback
+//! takes the text as it is (3.0.2, 2.3.1: no format, no instance name; `#` is its escape
+//! character for value references, so a `#` of the text is doubled).
 
 use std::ffi::CString;
 
@@ -67,10 +69,23 @@ pub const ALL_CATEGORIES: u32 = (1 << CATEGORIES.len()) - 1;
 /// Hosts cut messages at about 2000 characters; keep ours under that.
 const MAX_MESSAGE: usize = 1800;
 
+/// The host's message callback, of either FMI version.
+#[derive(Debug, Clone, Copy)]
+enum Sink {
+    Fmi2(CallbackLogger),
+    Fmi3(LogMessage3),
+}
+
+/// `fmi3LogMessageCallback` (the FMI 3.0 layer's type; the status values are FMI 2.0's but
+/// `fmi2Pending`, which no message carries).
+pub type LogMessage3 = Option<
+    unsafe extern "C" fn(ComponentEnvironment, Status, *const std::ffi::c_char, *const std::ffi::c_char),
+>;
+
 /// The host's logger with the instance's name, environment and enabled categories.
 #[derive(Debug)]
 pub struct Log {
-    callback: CallbackLogger,
+    callback: Sink,
     environment: ComponentEnvironment,
     instance_name: CString,
     /// fmi2SetDebugLogging's loggingOn.
@@ -92,11 +107,32 @@ impl Log {
         logging_on: bool,
     ) -> Self {
         Log {
-            callback,
+            callback: Sink::Fmi2(callback),
             environment,
             instance_name,
             logging_on,
             enabled: ALL_CATEGORIES,
+        }
+    }
+
+    /// A logger for one FMI 3.0 instance.
+    pub fn fmi3(
+        callback: LogMessage3,
+        environment: ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Self {
+        Log {
+            callback: Sink::Fmi3(callback),
+            ..Self::new(None, environment, instance_name, logging_on)
+        }
+    }
+
+    /// Whether there is a callback to send messages to.
+    fn has_callback(&self) -> bool {
+        match self.callback {
+            Sink::Fmi2(c) => c.is_some(),
+            Sink::Fmi3(c) => c.is_some(),
         }
     }
 
@@ -123,27 +159,36 @@ impl Log {
         if !self.is_enabled(category) {
             return;
         }
-        let Some(callback) = self.callback else { return };
-        let text = sanitize(message);
         let category = category_cstr(category);
-        // SAFETY: every pointer is a valid NUL-terminated string that outlives the call; the
-        // format is "%s" with exactly one string argument.
-        unsafe {
-            callback(
-                self.environment,
-                self.instance_name.as_ptr(),
-                status,
-                category.as_ptr(),
-                c"%s".as_ptr(),
-                text.as_ptr(),
-            );
+        match self.callback {
+            Sink::Fmi2(Some(callback)) => {
+                let text = sanitize(message);
+                // SAFETY: every pointer is a valid NUL-terminated string that outlives the
+                // call; the format is "%s" with exactly one string argument.
+                unsafe {
+                    callback(
+                        self.environment,
+                        self.instance_name.as_ptr(),
+                        status,
+                        category.as_ptr(),
+                        c"%s".as_ptr(),
+                        text.as_ptr(),
+                    );
+                }
+            }
+            Sink::Fmi3(Some(callback)) => {
+                let text = sanitize(&message.replace('#', "##"));
+                // SAFETY: both strings are valid, NUL-terminated and outlive the call.
+                unsafe { callback(self.environment, status, category.as_ptr(), text.as_ptr()) };
+            }
+            Sink::Fmi2(None) | Sink::Fmi3(None) => {}
         }
     }
 
     /// As [`Log::message`], but builds the text only if it reaches the host: for messages of a
     /// step, which must not format what nobody reads.
     pub fn message_with(&self, status: Status, category: Category, message: impl FnOnce() -> String) {
-        if self.callback.is_some() && self.is_enabled(category) {
+        if self.has_callback() && self.is_enabled(category) {
             self.message(status, category, &message());
         }
     }

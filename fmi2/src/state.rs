@@ -146,6 +146,30 @@ const OUTPUT_DERIVATIVES: u16 = mask(&[StepComplete, StepFailed, StepCanceled, T
 /// The fmi2Get*Status family.
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
+/// A C function of an FMI version's API as the guard of [`crate::api`] sees it: its name and the
+/// states of the instance core in which it may be called. The FMI 2.0 functions are [`Function`];
+/// the FMI 3.0 layer has its own table over the same core states.
+pub trait Call: Copy {
+    /// The name of the C function, for messages.
+    fn name(self) -> &'static str;
+    /// Whether the function may be called in `state`.
+    fn allowed_in(self, state: State) -> bool;
+    /// The name of the version's free-instance function, for the message of a fatal error.
+    const FREE_INSTANCE: &'static str;
+}
+
+impl Call for Function {
+    fn name(self) -> &'static str {
+        Function::name(self)
+    }
+
+    fn allowed_in(self, state: State) -> bool {
+        Function::allowed_in(self, state)
+    }
+
+    const FREE_INSTANCE: &'static str = "fmi2FreeInstance";
+}
+
 impl Function {
     /// The name of the C function.
     pub fn name(self) -> &'static str {

@@ -1,10 +1,13 @@
-//! Getting and setting an instance's values: the methods behind fmi2Get* and fmi2Set*.
+//! Getting and setting an instance's values: the methods behind fmi2Get* / fmi2Set* and
+//! fmi3Get* / fmi3Set*.
 //!
-//! Value references are looked up in the variable table, each value is checked against its
-//! variable's type, causality, variability and the state, and a refused call changes nothing.
+//! Value references are looked up in the variable table as the caller's [`Dialect`] numbers
+//! them, each value is checked against its variable's type, causality, variability and the
+//! state, and a refused call changes nothing.
 
 use model_description::{Causality, Variability};
 
+use crate::dialect::{Base, Dialect, FMI2};
 use crate::ffi::Boolean;
 use crate::instance::Instance;
 use crate::outcome::{Failure, Outcome};
@@ -12,58 +15,70 @@ use crate::state::State;
 use crate::validate::{join, validate};
 use crate::{Kind, Model, Variable};
 
-/// The base type a get or set function handles (Enumerations go through Integer).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Base {
-    Real,
-    Integer,
-    Boolean,
+fn base_of<M>(d: &Dialect, kind: &Kind<M>) -> Base {
+    match kind {
+        Kind::Real { .. } => Base::Real,
+        Kind::Integer { .. } => Base::Integer,
+        Kind::Enumeration { .. } if d.enumerations_apart => Base::Enumeration,
+        Kind::Enumeration { .. } => Base::Integer,
+        Kind::Boolean { .. } => Base::Boolean,
+    }
 }
 
-impl Base {
-    fn of<M>(kind: &Kind<M>) -> Base {
-        match kind {
-            Kind::Real { .. } => Base::Real,
-            Kind::Integer { .. } | Kind::Enumeration { .. } => Base::Integer,
-            Kind::Boolean { .. } => Base::Boolean,
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Base::Real => "Real",
-            Base::Integer => "Integer",
-            Base::Boolean => "Boolean",
-        }
-    }
+/// What a value reference of a get or set call stands for.
+enum Slot<'a, M> {
+    /// The independent variable (FMI 3.0's `time`).
+    Time,
+    /// A variable of the table.
+    Variable(&'a Variable<M>),
 }
 
 impl<M: Model> Instance<M> {
-    /// The variable with value reference `vr` in `vars` (the model's table, fetched once per
-    /// call by the caller), if it has the base type `wanted`. On the path of every value of every
-    /// get and set: inlined, with the messages out of line.
+    /// What `vr` stands for in `vars` (the model's table, fetched once per call by the caller),
+    /// if it has the base type `wanted`. On the path of every value of every get and set:
+    /// inlined, with the messages out of line.
     #[inline]
-    fn variable(vars: &'static [Variable<M>], vr: u32, wanted: Base) -> Outcome<&'static Variable<M>> {
-        match vars.get(vr as usize) {
-            Some(v) if Base::of(&v.kind) == wanted => Ok(v),
-            found => Err(Self::no_such_variable(vars, vr, found, wanted)),
+    fn slot(d: &Dialect, vars: &'static [Variable<M>], vr: u32, wanted: Base) -> Outcome<Slot<'static, M>> {
+        if d.time == Some(vr) && wanted == Base::Real {
+            return Ok(Slot::Time);
+        }
+        match d.index(vr).and_then(|i| vars.get(i)) {
+            Some(v) if base_of(d, &v.kind) == wanted && d.time != Some(vr) => Ok(Slot::Variable(v)),
+            found => Err(Self::no_such_variable(d, vars, vr, found, wanted)),
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn no_such_variable(vars: &[Variable<M>], vr: u32, found: Option<&Variable<M>>, wanted: Base) -> Failure {
+    fn no_such_variable(
+        d: &Dialect,
+        vars: &[Variable<M>],
+        vr: u32,
+        found: Option<&Variable<M>>,
+        wanted: Base,
+    ) -> Failure {
+        let wanted = d.name(wanted);
         Failure::refused(match found {
+            _ if d.time == Some(vr) => {
+                let real = d.name(Base::Real);
+                format!(
+                    "value reference {vr} is the {real} variable time, not {} {wanted} variable",
+                    article(wanted)
+                )
+            }
             None => format!(
-                "unknown value reference {vr} (this FMU has value references 0 to {})",
-                vars.len().saturating_sub(1)
+                "unknown value reference {vr} (this FMU has value references {} to {})",
+                d.time.unwrap_or(d.first).min(d.first),
+                d.vr(vars.len()).saturating_sub(1)
             ),
             Some(v) => {
-                let wanted = wanted.name();
+                let found = match v.kind {
+                    Kind::Enumeration { .. } => "Enumeration",
+                    _ => d.name(base_of(d, &v.kind)),
+                };
                 format!(
-                    "value reference {vr} is {} {}, not {} {wanted} variable",
-                    article(v.type_name()),
-                    v.type_name(),
+                    "value reference {vr} is {} {found}, not {} {wanted} variable",
+                    article(found),
                     article(wanted)
                 )
             }
@@ -71,7 +86,7 @@ impl<M: Model> Instance<M> {
     }
 
     /// Refuses writing `v` in the current state.
-    fn check_writable(&self, vr: u32, v: &Variable<M>) -> Outcome {
+    fn check_writable(&self, d: &Dialect, vr: u32, v: &Variable<M>) -> Outcome {
         let where_ = || format!("{} (value reference {vr})", v.name);
         match v.causality {
             Causality::Input => Ok(()),
@@ -79,12 +94,30 @@ impl<M: Model> Instance<M> {
                 (Variability::Fixed, State::Instantiated | State::InitializationMode) => Ok(()),
                 (Variability::Tunable, _) => Ok(()),
                 _ => Err(Failure::refused(format!(
-                    "fixed parameter {} can only be set before fmi2ExitInitializationMode",
-                    where_()
+                    "fixed parameter {} can only be set before {}",
+                    where_(),
+                    d.exit_initialization
                 ))),
             },
             Causality::Output => Err(Failure::refused(format!("cannot set output {}", where_()))),
             _ => Err(Failure::refused(format!("cannot set {}", where_()))),
+        }
+    }
+
+    /// The variable a set call writes through `vr`: the independent variable is never written
+    /// (FMI 3.0.2, 2.4.7.4).
+    #[inline]
+    fn settable(
+        d: &Dialect,
+        vars: &'static [Variable<M>],
+        vr: u32,
+        wanted: Base,
+    ) -> Outcome<&'static Variable<M>> {
+        match Self::slot(d, vars, vr, wanted)? {
+            Slot::Variable(v) => Ok(v),
+            Slot::Time => Err(Failure::refused(format!(
+                "cannot set the independent variable time (value reference {vr})"
+            ))),
         }
     }
 
@@ -94,6 +127,7 @@ impl<M: Model> Instance<M> {
     /// pure table lookups and cannot fail the second time.
     fn set_values<T: Copy, U: Copy>(
         &mut self,
+        d: &Dialect,
         vrs: &[u32],
         values: &[T],
         convert: impl Fn(T) -> U,
@@ -103,14 +137,14 @@ impl<M: Model> Instance<M> {
         let vars = M::variables();
         let mut tunable = false;
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = Self::variable(vars, vr, wanted)?;
-            self.check_writable(vr, v)?;
+            let v = Self::settable(d, vars, vr, wanted)?;
+            self.check_writable(d, vr, v)?;
             tunable |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
             check(v, convert(value))?;
         }
         let before = (tunable && self.core.state == State::StepComplete).then(|| self.core.model.clone());
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = Self::variable(vars, vr, wanted)?;
+            let v = Self::settable(d, vars, vr, wanted)?;
             let value = convert(value);
             check(v, value)?(&mut self.core.model, v.index, value);
         }
@@ -129,9 +163,10 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2SetReal.
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+    /// fmi2SetReal / fmi3SetFloat64.
+    pub fn set_real_in(&mut self, d: &Dialect, vrs: &[u32], values: &[f64]) -> Outcome {
         self.set_values(
+            d,
             vrs,
             values,
             |x| x,
@@ -147,13 +182,33 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// fmi2SetInteger (Integer and Enumeration variables).
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Outcome {
+    /// fmi2SetInteger (Integer and Enumeration variables) / fmi3SetInt32 and fmi3SetInt64
+    /// (`wanted`: [`Base::Integer`] or [`Base::Enumeration`]), the values converted to the
+    /// table's `i32`; one that does not fit is refused by `convert` returning `None`.
+    pub fn set_integer_in<T: Copy + std::fmt::Display>(
+        &mut self,
+        d: &Dialect,
+        wanted: Base,
+        vrs: &[u32],
+        values: &[T],
+        convert: impl Fn(T) -> Option<i32>,
+    ) -> Outcome {
+        let vars = M::variables();
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if convert(x).is_none() {
+                let v = Self::settable(d, vars, vr, wanted)?;
+                return Err(Failure::refused(format!(
+                    "{} = {x} is out of the range of a 32-bit integer",
+                    v.name
+                )));
+            }
+        }
         self.set_values(
+            d,
             vrs,
             values,
-            |x| x,
-            Base::Integer,
+            |x| convert(x).unwrap_or_default(),
+            wanted,
             |v, x| match v.kind {
                 Kind::Integer { set: Some(set), .. } => Ok(set),
                 Kind::Enumeration {
@@ -179,14 +234,16 @@ impl<M: Model> Instance<M> {
         )
     }
 
-    /// fmi2SetBoolean.
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Outcome {
-        self.set_values(vrs, values, |b| b, Base::Boolean, Self::boolean_setter)
-    }
-
-    /// fmi2SetBoolean with the C values: any non-zero value is true, as in C.
-    pub(crate) fn set_boolean_c(&mut self, vrs: &[u32], values: &[Boolean]) -> Outcome {
-        self.set_values(vrs, values, |b| b != 0, Base::Boolean, Self::boolean_setter)
+    /// fmi2SetBoolean / fmi3SetBoolean with C values: any non-zero value is true, as in C.
+    pub fn set_boolean_in<T: Copy + Into<i64>>(&mut self, d: &Dialect, vrs: &[u32], values: &[T]) -> Outcome {
+        self.set_values(
+            d,
+            vrs,
+            values,
+            |b| b.into() != 0,
+            Base::Boolean,
+            Self::boolean_setter,
+        )
     }
 
     fn boolean_setter(v: &Variable<M>, _: bool) -> Outcome<fn(&mut M, usize, bool)> {
@@ -198,54 +255,103 @@ impl<M: Model> Instance<M> {
 
     fn get_values<T>(
         &mut self,
+        d: &Dialect,
         vrs: &[u32],
         out: &mut [T],
         wanted: Base,
-        get: impl Fn(&Variable<M>, &M) -> T,
+        get: impl Fn(Slot<'_, M>, &crate::Core<M>) -> T,
     ) -> Outcome {
         // Check every reference before computing anything, so a refused call changes nothing.
         let vars = M::variables();
         for &vr in vrs {
-            Self::variable(vars, vr, wanted)?;
+            Self::slot(d, vars, vr, wanted)?;
         }
         self.refresh_initial_outputs();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = Self::variable(vars, vr, wanted)?;
-            *slot = get(v, &self.core.model);
+            *slot = get(Self::slot(d, vars, vr, wanted)?, &self.core);
         }
         Ok(())
     }
 
+    /// fmi2GetReal / fmi3GetFloat64 (with `time`).
+    pub fn get_real_in(&mut self, d: &Dialect, vrs: &[u32], out: &mut [f64]) -> Outcome {
+        self.get_values(d, vrs, out, Base::Real, |s, core| match s {
+            Slot::Time => core.time,
+            Slot::Variable(v) => match v.kind {
+                Kind::Real { get, .. } => get(&core.model, v.index),
+                _ => f64::NAN,
+            },
+        })
+    }
+
+    /// fmi2GetInteger / fmi3GetInt32 and fmi3GetInt64 (`wanted` as for [`Self::set_integer_in`]).
+    pub fn get_integer_in<T: From<i32>>(
+        &mut self,
+        d: &Dialect,
+        wanted: Base,
+        vrs: &[u32],
+        out: &mut [T],
+    ) -> Outcome {
+        self.get_values(d, vrs, out, wanted, |s, core| match s {
+            Slot::Variable(v) => match v.kind {
+                Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => {
+                    T::from(get(&core.model, v.index))
+                }
+                _ => T::from(0),
+            },
+            Slot::Time => T::from(0),
+        })
+    }
+
+    /// fmi2GetBoolean / fmi3GetBoolean into C values (true = 1, false = 0).
+    pub fn get_boolean_in<T: From<bool>>(&mut self, d: &Dialect, vrs: &[u32], out: &mut [T]) -> Outcome {
+        self.get_values(d, vrs, out, Base::Boolean, |s, core| match s {
+            Slot::Variable(v) => match v.kind {
+                Kind::Boolean { get, .. } => T::from(get(&core.model, v.index)),
+                _ => T::from(false),
+            },
+            Slot::Time => T::from(false),
+        })
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+        self.set_real_in(&FMI2, vrs, values)
+    }
+
+    /// fmi2SetInteger (Integer and Enumeration variables).
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Outcome {
+        self.set_integer_in(&FMI2, Base::Integer, vrs, values, Some)
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Outcome {
+        self.set_boolean_in(&FMI2, vrs, values)
+    }
+
+    /// fmi2SetBoolean with the C values.
+    pub(crate) fn set_boolean_c(&mut self, vrs: &[u32], values: &[Boolean]) -> Outcome {
+        self.set_boolean_in(&FMI2, vrs, values)
+    }
+
     /// fmi2GetReal.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
-        self.get_values(vrs, out, Base::Real, |v, m| match v.kind {
-            Kind::Real { get, .. } => get(m, v.index),
-            _ => f64::NAN,
-        })
+        self.get_real_in(&FMI2, vrs, out)
     }
 
     /// fmi2GetInteger (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        self.get_values(vrs, out, Base::Integer, |v, m| match v.kind {
-            Kind::Integer { get, .. } | Kind::Enumeration { get, .. } => get(m, v.index),
-            _ => 0,
-        })
+        self.get_integer_in(&FMI2, Base::Integer, vrs, out)
     }
 
     /// fmi2GetBoolean.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Outcome {
-        self.get_values(vrs, out, Base::Boolean, |v, m| match v.kind {
-            Kind::Boolean { get, .. } => get(m, v.index),
-            _ => false,
-        })
+        self.get_boolean_in(&FMI2, vrs, out)
     }
 
     /// fmi2GetBoolean into the C values (fmi2True = 1, fmi2False = 0).
     pub(crate) fn get_boolean_c(&mut self, vrs: &[u32], out: &mut [Boolean]) -> Outcome {
-        self.get_values(vrs, out, Base::Boolean, |v, m| match v.kind {
-            Kind::Boolean { get, .. } => Boolean::from(get(m, v.index)),
-            _ => 0,
-        })
+        self.get_boolean_in(&FMI2, vrs, out)
     }
 }
 

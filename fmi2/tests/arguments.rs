@@ -591,30 +591,58 @@ fn fmu_state_pointers<S: Subject>() {
     let bytes = inst.serialize(saved);
     unsafe {
         k.refused(&inst, "fmi2SetFMUstate", "FMUstate is NULL", || {
-            api::set_fmu_state::<S>(c, null_mut())
+            api::set_fmu_state::<S>(fmi2::state::Function::SetFmuState, c, null_mut())
         });
         k.refused(&inst, "fmi2GetFMUstate", "FMUstate is NULL", || {
-            api::get_fmu_state::<S>(c, null_mut())
+            api::get_fmu_state::<S>(fmi2::state::Function::GetFmuState, c, null_mut())
         });
         k.refused(&inst, "fmi2FreeFMUstate", "FMUstate is NULL", || {
-            api::free_fmu_state::<S>(c, null_mut())
+            api::free_fmu_state::<S>(fmi2::state::Function::FreeFmuState, c, null_mut())
         });
         k.refused(&inst, "fmi2SerializedFMUstateSize", "FMUstate is NULL", || {
             let mut size = 0;
-            api::serialized_fmu_state_size::<S>(c, null_mut(), &mut size)
+            api::serialized_fmu_state_size::<S>(
+                fmi2::state::Function::SerializedFmuStateSize,
+                c,
+                null_mut(),
+                &mut size,
+            )
         });
         k.refused(&inst, "fmi2SerializedFMUstateSize", "size is NULL", || {
-            api::serialized_fmu_state_size::<S>(c, saved, null_mut())
+            api::serialized_fmu_state_size::<S>(
+                fmi2::state::Function::SerializedFmuStateSize,
+                c,
+                saved,
+                null_mut(),
+            )
         });
         k.refused(&inst, "fmi2SerializeFMUstate", "FMUstate is NULL", || {
             let mut buf = vec![0u8; bytes.len()];
-            api::serialize_fmu_state::<S>(c, null_mut(), buf.as_mut_ptr().cast(), buf.len())
+            api::serialize_fmu_state::<S>(
+                fmi2::state::Function::SerializeFmuState,
+                c,
+                null_mut(),
+                buf.as_mut_ptr().cast(),
+                buf.len(),
+            )
         });
         k.refused(&inst, "fmi2SerializeFMUstate", "serializedState is NULL", || {
-            api::serialize_fmu_state::<S>(c, saved, null_mut(), bytes.len())
+            api::serialize_fmu_state::<S>(
+                fmi2::state::Function::SerializeFmuState,
+                c,
+                saved,
+                null_mut(),
+                bytes.len(),
+            )
         });
         k.refused(&inst, "fmi2DeSerializeFMUstate", "FMUstate is NULL", || {
-            api::deserialize_fmu_state::<S>(c, bytes.as_ptr().cast(), bytes.len(), null_mut())
+            api::deserialize_fmu_state::<S>(
+                fmi2::state::Function::DeSerializeFmuState,
+                c,
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                null_mut(),
+            )
         });
         k.refused(
             &inst,
@@ -622,7 +650,13 @@ fn fmu_state_pointers<S: Subject>() {
             "serializedState is NULL",
             || {
                 let mut s = null_mut();
-                api::deserialize_fmu_state::<S>(c, null(), bytes.len(), &mut s)
+                api::deserialize_fmu_state::<S>(
+                    fmi2::state::Function::DeSerializeFmuState,
+                    c,
+                    null(),
+                    bytes.len(),
+                    &mut s,
+                )
             },
         );
         // fmi2FreeFMUstate with *FMUstate == NULL: "the call is ignored" (FMI 2.0.4, 2.1.8).
@@ -746,16 +780,16 @@ fn debug_logging_categories<S: Subject>() {
     });
     unsafe {
         k.refused(&inst, "fmi2SetDebugLogging", "NULL", || {
-            api::set_debug_logging::<S>(c, TRUE, 2, null())
+            api::set_debug_logging::<S>(fmi2::state::Function::SetDebugLogging, c, TRUE, 2, null())
         });
         k.refused(&inst, "fmi2SetDebugLogging", "NULL", || {
             let cats: [FmiString; 2] = [c"logEvents".as_ptr(), null()];
-            api::set_debug_logging::<S>(c, TRUE, 2, cats.as_ptr())
+            api::set_debug_logging::<S>(fmi2::state::Function::SetDebugLogging, c, TRUE, 2, cats.as_ptr())
         });
         k.refused(&inst, "fmi2SetDebugLogging", "UTF-8", || {
             let bad = [0xFFu8, 0];
             let cats: [FmiString; 1] = [bad.as_ptr().cast()];
-            api::set_debug_logging::<S>(c, TRUE, 1, cats.as_ptr())
+            api::set_debug_logging::<S>(fmi2::state::Function::SetDebugLogging, c, TRUE, 1, cats.as_ptr())
         });
     }
     // A '%' in a message is text, never a conversion (the logger asserts the format is "%s"),
@@ -1070,9 +1104,12 @@ fn null_instance_is_refused<S: Subject>() {
     let c = null_mut();
     unsafe {
         assert_eq!(api::do_step::<S>(c, 0.0, S::H, TRUE), Status::Error);
-        assert_eq!(api::reset::<S>(c), Status::Error);
+        assert_eq!(api::reset::<S>(fmi2::state::Function::Reset, c), Status::Error);
         assert_eq!(api::get_real::<S>(c, null(), 0, null_mut()), Status::Error);
-        assert_eq!(api::set_debug_logging::<S>(c, TRUE, 0, null()), Status::Error);
+        assert_eq!(
+            api::set_debug_logging::<S>(fmi2::state::Function::SetDebugLogging, c, TRUE, 0, null()),
+            Status::Error
+        );
     }
 }
 
@@ -1089,8 +1126,11 @@ fn instance_of_another_model_is_refused<S: Subject>() {
     let out = S::real_outputs()[0].vr;
     unsafe {
         assert_eq!(api::do_step::<S>(c, t, S::H, TRUE), Status::Error);
-        assert_eq!(api::reset::<S>(c), Status::Error);
-        assert_eq!(api::terminate::<S>(c), Status::Error);
+        assert_eq!(api::reset::<S>(fmi2::state::Function::Reset, c), Status::Error);
+        assert_eq!(
+            api::terminate::<S>(fmi2::state::Function::Terminate, c),
+            Status::Error
+        );
         assert_eq!(
             api::set_real::<S>(c, [input].as_ptr(), 1, [5.0].as_ptr()),
             Status::Error
@@ -1102,7 +1142,10 @@ fn instance_of_another_model_is_refused<S: Subject>() {
         );
         assert_eq!(v, [0.0]);
         let mut s = null_mut();
-        assert_eq!(api::get_fmu_state::<S>(c, &mut s), Status::Error);
+        assert_eq!(
+            api::get_fmu_state::<S>(fmi2::state::Function::GetFmuState, c, &mut s),
+            Status::Error
+        );
         assert!(s.is_null());
         api::free_instance::<S>(c);
     }

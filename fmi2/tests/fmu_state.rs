@@ -237,7 +237,13 @@ fn serialize_needs_room() {
         let mut buf = vec![0xA5u8; good.len() + 8];
         inst.take();
         let status = unsafe {
-            fmi2::api::serialize_fmu_state::<PointMass>(inst.c(), s, buf.as_mut_ptr().cast(), size)
+            fmi2::api::serialize_fmu_state::<PointMass>(
+                fmi2::state::Function::SerializeFmuState,
+                inst.c(),
+                s,
+                buf.as_mut_ptr().cast(),
+                size,
+            )
         };
         assert_eq!(status, Status::Error, "size {size}");
         let e = inst.errors();
@@ -250,7 +256,13 @@ fn serialize_needs_room() {
     // More room than needed is fine; only the state's bytes are written.
     let mut buf = vec![0xA5u8; good.len() + 8];
     let status = unsafe {
-        fmi2::api::serialize_fmu_state::<PointMass>(inst.c(), s, buf.as_mut_ptr().cast(), buf.len())
+        fmi2::api::serialize_fmu_state::<PointMass>(
+            fmi2::state::Function::SerializeFmuState,
+            inst.c(),
+            s,
+            buf.as_mut_ptr().cast(),
+            buf.len(),
+        )
     };
     assert_eq!(status, Status::Ok);
     assert_eq!(&buf[..good.len()], &good[..]);

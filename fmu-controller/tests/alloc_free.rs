@@ -157,11 +157,23 @@ fn closed_loop(law: Law, steps: u64, warm_up: u64, log_calls: bool) -> u64 {
         let c = instantiate(&CONTROLLER, "controller");
         if log_calls {
             check(
-                api::set_debug_logging::<Plant>(p, TRUE, 1, categories.as_ptr()),
+                api::set_debug_logging::<Plant>(
+                    fmi2::state::Function::SetDebugLogging,
+                    p,
+                    TRUE,
+                    1,
+                    categories.as_ptr(),
+                ),
                 "plant logging",
             );
             check(
-                api::set_debug_logging::<Controller>(c, TRUE, 1, categories.as_ptr()),
+                api::set_debug_logging::<Controller>(
+                    fmi2::state::Function::SetDebugLogging,
+                    c,
+                    TRUE,
+                    1,
+                    categories.as_ptr(),
+                ),
                 "logging",
             );
         }
@@ -184,7 +196,10 @@ fn closed_loop(law: Law, steps: u64, warm_up: u64, log_calls: bool) -> u64 {
             api::set_real::<Controller>(c, gamma.as_ptr(), 4, [g; 4].as_ptr()),
             "Gamma",
         );
-        check(api::exit_initialization_mode::<Plant>(p), "plant exit");
+        check(
+            api::exit_initialization_mode::<Plant>(fmi2::state::Function::ExitInitializationMode, p),
+            "plant exit",
+        );
         check(
             api::get_real::<Plant>(p, p_out.as_ptr(), p_out.len(), y.as_mut_ptr()),
             "get",
@@ -193,7 +208,10 @@ fn closed_loop(law: Law, steps: u64, warm_up: u64, log_calls: bool) -> u64 {
             api::set_real::<Controller>(c, c_in.as_ptr(), 8, y.as_ptr()),
             "set",
         );
-        check(api::exit_initialization_mode::<Controller>(c), "exit");
+        check(
+            api::exit_initialization_mode::<Controller>(fmi2::state::Function::ExitInitializationMode, c),
+            "exit",
+        );
         check(
             api::get_real::<Controller>(c, c_out.as_ptr(), c_out.len(), u.as_mut_ptr()),
             "get",

@@ -270,7 +270,7 @@ impl<M: Model> CallSequence<M> {
             for s in &mut self.states {
                 if !s.is_null() {
                     // SAFETY: a live state of this model.
-                    let status = unsafe { fmi2::api::free_fmu_state::<M>(c, s) };
+                    let status = unsafe { fmi2::api::free_fmu_state::<M>(Function::FreeFmuState, c, s) };
                     assert_eq!(status, Status::Ok, "a state could not be freed");
                 }
             }

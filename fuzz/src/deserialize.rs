@@ -40,7 +40,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
         assert!(!c.is_null());
         assert_eq!(api::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0), Status::Ok);
         assert_eq!(api::enter_initialization_mode::<M>(c), Status::Ok);
-        assert_eq!(api::exit_initialization_mode::<M>(c), Status::Ok);
+        assert_eq!(api::exit_initialization_mode::<M>(Function::ExitInitializationMode, c), Status::Ok);
         for k in 0..steps {
             assert_eq!(api::do_step::<M>(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok);
         }
@@ -71,7 +71,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
         let before = encoded::<M>(c);
         let mut state: FmuState = null_mut();
         let status =
-            api::deserialize_fmu_state::<M>(c, bytes.as_ptr() as *const c_char, bytes.len(), &mut state);
+            api::deserialize_fmu_state::<M>(Function::DeSerializeFmuState, c, bytes.as_ptr() as *const c_char, bytes.len(), &mut state);
         assert!(
             encoded::<M>(c) == before,
             "fmi2DeSerializeFMUstate changed the instance"
@@ -89,12 +89,12 @@ pub fn deserialize<M: Model>(data: &[u8]) {
         if status == Status::Ok {
             let mut size = 0;
             assert_eq!(
-                api::serialized_fmu_state_size::<M>(c, state, &mut size),
+                api::serialized_fmu_state_size::<M>(Function::SerializedFmuStateSize, c, state, &mut size),
                 Status::Ok
             );
             let mut again = vec![0u8; size];
             assert_eq!(
-                api::serialize_fmu_state::<M>(c, state, again.as_mut_ptr() as *mut c_char, size),
+                api::serialize_fmu_state::<M>(Function::SerializeFmuState, c, state, again.as_mut_ptr() as *mut c_char, size),
                 Status::Ok
             );
             // One state, one encoding: what is accepted serializes back to the same bytes.
@@ -102,7 +102,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
             // re-serialized form is canonical: it reads back to itself.
             if again != bytes {
                 let mut state2: FmuState = null_mut();
-                let s2 = api::deserialize_fmu_state::<M>(
+                let s2 = api::deserialize_fmu_state::<M>(Function::DeSerializeFmuState, 
                     c,
                     again.as_ptr() as *const c_char,
                     again.len(),
@@ -111,13 +111,13 @@ pub fn deserialize<M: Model>(data: &[u8]) {
                 assert_eq!(s2, Status::Ok, "a re-serialized state is refused");
                 let mut again2 = vec![0u8; size];
                 assert_eq!(
-                    api::serialize_fmu_state::<M>(c, state2, again2.as_mut_ptr() as *mut c_char, size),
+                    api::serialize_fmu_state::<M>(Function::SerializeFmuState, c, state2, again2.as_mut_ptr() as *mut c_char, size),
                     Status::Ok
                 );
                 assert!(again2 == again, "serialization is not canonical");
-                assert_eq!(api::free_fmu_state::<M>(c, &mut state2), Status::Ok);
+                assert_eq!(api::free_fmu_state::<M>(Function::FreeFmuState, c, &mut state2), Status::Ok);
             }
-            assert_eq!(api::set_fmu_state::<M>(c, state), Status::Ok);
+            assert_eq!(api::set_fmu_state::<M>(Function::SetFmuState, c, state), Status::Ok);
             assert!(
                 encoded::<M>(c) == again,
                 "the restored instance differs from the state"
@@ -145,15 +145,15 @@ pub fn deserialize<M: Model>(data: &[u8]) {
                     "fmi2Fatal without a message"
                 );
                 assert_eq!(state_of::<M>(c), State::Fatal);
-                assert_eq!(api::reset::<M>(c), Status::Error);
+                assert_eq!(api::reset::<M>(Function::Reset, c), Status::Error);
                 report_model_panic(&logged);
                 // Only a live instance frees states: a second one, as the first is Fatal.
                 let c2 = instantiate_raw::<M>(c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, false);
-                assert_eq!(api::free_fmu_state::<M>(c2, &mut state), Status::Ok);
+                assert_eq!(api::free_fmu_state::<M>(Function::FreeFmuState, c2, &mut state), Status::Ok);
                 api::free_instance::<M>(c2);
             } else {
-                assert_eq!(api::reset::<M>(c), Status::Ok);
-                assert_eq!(api::free_fmu_state::<M>(c, &mut state), Status::Ok);
+                assert_eq!(api::reset::<M>(Function::Reset, c), Status::Ok);
+                assert_eq!(api::free_fmu_state::<M>(Function::FreeFmuState, c, &mut state), Status::Ok);
             }
         }
         api::free_instance::<M>(c);

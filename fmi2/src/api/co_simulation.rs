@@ -15,7 +15,7 @@ use crate::Model;
 /// `fmi2GetDirectionalDerivative`: not offered (providesDirectionalDerivative="false").
 pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetDirectionalDerivative, |_| {
+        guard::<M, _>(c, Function::GetDirectionalDerivative, |_| {
             unsupported(
                 "the FMU provides no directional derivatives (providesDirectionalDerivative=\"false\")",
             )
@@ -26,7 +26,7 @@ pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> Status {
 /// `fmi2SetRealInputDerivatives`: not offered (canInterpolateInputs="false").
 pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetRealInputDerivatives, |_| {
+        guard::<M, _>(c, Function::SetRealInputDerivatives, |_| {
             unsupported("inputs are held constant over a step (canInterpolateInputs=\"false\")")
         })
     }
@@ -35,7 +35,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> Status {
 /// `fmi2GetRealOutputDerivatives`: not offered (maxOutputDerivativeOrder="0").
 pub unsafe fn get_real_output_derivatives<M: Model>(c: Component) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetRealOutputDerivatives, |_| {
+        guard::<M, _>(c, Function::GetRealOutputDerivatives, |_| {
             unsupported("the FMU provides no output derivatives (maxOutputDerivativeOrder=\"0\")")
         })
     }
@@ -44,7 +44,7 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: Component) -> Status {
 /// `fmi2DoStep`.
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, _no_set_fmu_state_prior: Boolean) -> Status {
     unsafe {
-        guard::<M>(c, Function::DoStep, |inst| {
+        guard::<M, _>(c, Function::DoStep, |inst| {
             if inst.log.is_enabled(Category::Calls) {
                 inst.log.message(
                     Status::Ok,
@@ -60,7 +60,7 @@ pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, _no_set_fmu_state_
 /// `fmi2CancelStep`: steps are synchronous, so there is never one to cancel.
 pub unsafe fn cancel_step<M: Model>(c: Component) -> Status {
     unsafe {
-        guard::<M>(c, Function::CancelStep, |_| {
+        guard::<M, _>(c, Function::CancelStep, |_| {
             unsupported("no asynchronous step to cancel")
         })
     }
@@ -69,7 +69,7 @@ pub unsafe fn cancel_step<M: Model>(c: Component) -> Status {
 /// `fmi2GetStatus`: only fmi2DoStepStatus exists, and only after fmi2Pending, which never happens.
 pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut Status) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetStatus, |_| {
+        guard::<M, _>(c, Function::GetStatus, |_| {
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")"
@@ -81,7 +81,7 @@ pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut Status
 /// `fmi2GetRealStatus`: fmi2LastSuccessfulTime.
 pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetRealStatus, |inst| {
+        guard::<M, _>(c, Function::GetRealStatus, |inst| {
             let value = out(value, "value")?;
             if kind != LAST_SUCCESSFUL_TIME {
                 return Err(Failure::refused(format!(
@@ -97,7 +97,7 @@ pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f
 /// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
 pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetIntegerStatus, |_| {
+        guard::<M, _>(c, Function::GetIntegerStatus, |_| {
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} has no Integer value"
@@ -109,7 +109,7 @@ pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mu
 /// `fmi2GetBooleanStatus`: fmi2Terminated is always false (the FMU never asks to stop).
 pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut Boolean) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetBooleanStatus, |_| {
+        guard::<M, _>(c, Function::GetBooleanStatus, |_| {
             let value = out(value, "value")?;
             if kind != TERMINATED {
                 return Err(Failure::refused(format!(
@@ -125,7 +125,7 @@ pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mu
 /// `fmi2GetStringStatus`: fmi2PendingStatus exists only for asynchronous steps.
 pub unsafe fn get_string_status<M: Model>(c: Component, kind: c_int, value: *mut FmiString) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetStringStatus, |_| {
+        guard::<M, _>(c, Function::GetStringStatus, |_| {
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending"

@@ -12,13 +12,13 @@ use crate::ffi::{Component, FmuState, Status};
 use crate::instance_core::Core;
 use crate::outcome::Failure;
 use crate::snapshot;
-use crate::state::Function;
+use crate::state::Call;
 use crate::Model;
 
 /// `fmi2GetFMUstate`.
-pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
+pub unsafe fn get_fmu_state<M: Model>(f: impl Call, c: Component, state: *mut FmuState) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetFmuState, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let slot = out(state, "FMUstate")?;
             snapshot::store(slot, inst.save())
         })
@@ -26,9 +26,9 @@ pub unsafe fn get_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Sta
 }
 
 /// `fmi2SetFMUstate`.
-pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
+pub unsafe fn set_fmu_state<M: Model>(f: impl Call, c: Component, state: FmuState) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetFmuState, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let snap = snapshot::resolve::<M>(state)?;
             inst.restore(&snap.core);
             Ok(Status::Ok)
@@ -37,22 +37,19 @@ pub unsafe fn set_fmu_state<M: Model>(c: Component, state: FmuState) -> Status {
 }
 
 /// `fmi2FreeFMUstate`: sets `*state` to NULL.
-pub unsafe fn free_fmu_state<M: Model>(c: Component, state: *mut FmuState) -> Status {
-    unsafe {
-        guard::<M>(c, Function::FreeFmuState, |_| {
-            snapshot::free::<M>(out(state, "FMUstate")?)
-        })
-    }
+pub unsafe fn free_fmu_state<M: Model>(f: impl Call, c: Component, state: *mut FmuState) -> Status {
+    unsafe { guard::<M, _>(c, f, |_| snapshot::free::<M>(out(state, "FMUstate")?)) }
 }
 
 /// `fmi2SerializedFMUstateSize`.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
+    f: impl Call,
     c: Component,
     state: FmuState,
     size: *mut size_t,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SerializedFmuStateSize, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let size = out(size, "size")?;
             let snap = snapshot::resolve::<M>(state)?;
             *size = snapshot::encode(inst.guid(), &snap.core)?.len();
@@ -63,18 +60,19 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 
 /// `fmi2SerializeFMUstate`: `size` must be at least fmi2SerializedFMUstateSize.
 pub unsafe fn serialize_fmu_state<M: Model>(
+    f: impl Call,
     c: Component,
     state: FmuState,
     bytes: *mut c_char,
     size: size_t,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SerializeFmuState, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let snap = snapshot::resolve::<M>(state)?;
             let data = snapshot::encode(inst.guid(), &snap.core)?;
             if size < data.len() {
                 return Err(Failure::refused(format!(
-                    "size = {size} is too small: the state needs {} bytes (fmi2SerializedFMUstateSize)",
+                    "size = {size} is too small: the state needs {} bytes (the size that SerializedFMUStateSize gives)",
                     data.len()
                 )));
             }
@@ -88,13 +86,14 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// `fmi2DeSerializeFMUstate`: creates a state (or overwrites `*state`); the instance itself is
 /// not changed.
 pub unsafe fn deserialize_fmu_state<M: Model>(
+    f: impl Call,
     c: Component,
     bytes: *const c_char,
     size: size_t,
     state: *mut FmuState,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::DeSerializeFmuState, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let slot = out(state, "FMUstate")?;
             let data = slice(bytes as *const u8, size, "serializedState")?;
             let core: Core<M> = snapshot::decode(inst.guid(), data)?;

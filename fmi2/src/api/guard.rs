@@ -9,7 +9,7 @@ use crate::ffi::{Component, Status};
 use crate::instance::Instance;
 use crate::logging::Category;
 use crate::outcome::{Failure, Outcome};
-use crate::state::{Function, State};
+use crate::state::{Call, State};
 use crate::Model;
 
 /// The text of a panic payload.
@@ -24,7 +24,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 }
 
 /// The instance behind `c`, if it is a live instance of `M`.
-pub(super) unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
+pub unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Instance<M>> {
     let p = c as *mut Instance<M>;
     if p.is_null() || !p.is_aligned() {
         return None;
@@ -36,9 +36,9 @@ pub(super) unsafe fn instance<'a, M: Model>(c: Component) -> Option<&'a mut Inst
 
 /// Runs `body` for the instance `c` if `function` is allowed in its state. Failures are logged
 /// as "<function>: <reason>"; a panic is caught, logged and turns the instance Fatal.
-pub(super) unsafe fn guard<M: Model>(
+pub unsafe fn guard<M: Model, F: Call>(
     c: Component,
-    function: Function,
+    function: F,
     body: impl FnOnce(&mut Instance<M>) -> Outcome<Status>,
 ) -> Status {
     // SAFETY: forwarded contract.
@@ -47,7 +47,7 @@ pub(super) unsafe fn guard<M: Model>(
         return Status::Error;
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        inst.check_state(function)?;
+        inst.check_call(function)?;
         body(inst)
     }));
     match result {
@@ -66,9 +66,10 @@ pub(super) unsafe fn guard<M: Model>(
                 Status::Fatal,
                 Category::Fatal,
                 &format!(
-                    "{}: internal error ({}); the instance is unusable, only fmi2FreeInstance is allowed",
+                    "{}: internal error ({}); the instance is unusable, only {} is allowed",
                     function.name(),
-                    panic_message(payload.as_ref())
+                    panic_message(payload.as_ref()),
+                    F::FREE_INSTANCE
                 ),
             );
             Status::Fatal
@@ -77,11 +78,11 @@ pub(super) unsafe fn guard<M: Model>(
 }
 
 /// fmi2OK for an operation that succeeded.
-pub(super) fn ok(r: Outcome) -> Outcome<Status> {
+pub fn ok(r: Outcome) -> Outcome<Status> {
     r.map(|()| Status::Ok)
 }
 
 /// The refusal of a function the FMU does not offer.
-pub(super) fn unsupported(what: &str) -> Outcome<Status> {
+pub fn unsupported(what: &str) -> Outcome<Status> {
     Err(Failure::refused(format!("not supported: {what}")))
 }

@@ -15,7 +15,7 @@ use crate::instance::Instance;
 use crate::library::Fmu;
 use crate::logging::{Category, Log};
 use crate::outcome::Failure;
-use crate::state::Function;
+use crate::state::{Call, Function};
 use crate::Model;
 
 /// `fmi2GetTypesPlatform`.
@@ -150,13 +150,14 @@ pub unsafe fn free_instance<M: Model>(c: Component) {
 
 /// `fmi2SetDebugLogging`.
 pub unsafe fn set_debug_logging<M: Model>(
+    f: impl Call,
     c: Component,
     logging_on: Boolean,
     n: size_t,
     categories: *const FmiString,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetDebugLogging, |inst| {
+        guard::<M, _>(c, f, |inst| {
             let ptrs = slice(categories, n, "categories")?;
             let mut names = Vec::with_capacity(ptrs.len());
             for &p in ptrs {
@@ -184,7 +185,7 @@ pub unsafe fn setup_experiment<M: Model>(
     stop_time: f64,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetupExperiment, |inst| {
+        guard::<M, _>(c, Function::SetupExperiment, |inst| {
             ok(inst.setup_experiment(
                 (tolerance_defined != 0).then_some(tolerance),
                 start_time,
@@ -197,27 +198,23 @@ pub unsafe fn setup_experiment<M: Model>(
 /// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: Component) -> Status {
     unsafe {
-        guard::<M>(c, Function::EnterInitializationMode, |inst| {
+        guard::<M, _>(c, Function::EnterInitializationMode, |inst| {
             ok(inst.enter_initialization_mode())
         })
     }
 }
 
 /// `fmi2ExitInitializationMode`.
-pub unsafe fn exit_initialization_mode<M: Model>(c: Component) -> Status {
-    unsafe {
-        guard::<M>(c, Function::ExitInitializationMode, |inst| {
-            ok(inst.exit_initialization_mode())
-        })
-    }
+pub unsafe fn exit_initialization_mode<M: Model>(f: impl Call, c: Component) -> Status {
+    unsafe { guard::<M, _>(c, f, |inst| ok(inst.exit_initialization_mode())) }
 }
 
 /// `fmi2Terminate`.
-pub unsafe fn terminate<M: Model>(c: Component) -> Status {
-    unsafe { guard::<M>(c, Function::Terminate, |inst| ok(inst.terminate())) }
+pub unsafe fn terminate<M: Model>(f: impl Call, c: Component) -> Status {
+    unsafe { guard::<M, _>(c, f, |inst| ok(inst.terminate())) }
 }
 
 /// `fmi2Reset`.
-pub unsafe fn reset<M: Model>(c: Component) -> Status {
-    unsafe { guard::<M>(c, Function::Reset, |inst| ok(inst.reset())) }
+pub unsafe fn reset<M: Model>(f: impl Call, c: Component) -> Status {
+    unsafe { guard::<M, _>(c, f, |inst| ok(inst.reset())) }
 }

@@ -24,7 +24,7 @@ fn is_array<T>(p: *const T, n: size_t, what: &str) -> Outcome<bool> {
 }
 
 /// A slice from a C array of `n` elements; NULL is refused unless `n` is 0.
-pub(super) unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Outcome<&'a [T]> {
+pub unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Outcome<&'a [T]> {
     if !is_array(p, n, what)? {
         return Ok(&[]);
     }
@@ -33,7 +33,7 @@ pub(super) unsafe fn slice<'a, T>(p: *const T, n: size_t, what: &str) -> Outcome
 }
 
 /// As [`slice`], for an array the function writes.
-pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Outcome<&'a mut [T]> {
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Outcome<&'a mut [T]> {
     if !is_array(p.cast_const(), n, what)? {
         return Ok(&mut []);
     }
@@ -42,7 +42,7 @@ pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: size_t, what: &str) -> Outco
 }
 
 /// A `*mut T` out-parameter, refused when NULL.
-pub(super) unsafe fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
+pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> Outcome<&'a mut T> {
     if p.is_null() || !p.is_aligned() {
         return Err(Failure::refused(format!("{what} is NULL")));
     }

@@ -19,7 +19,7 @@ pub unsafe fn get_real<M: Model>(
     value: *mut f64,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetReal, |inst| {
+        guard::<M, _>(c, Function::GetReal, |inst| {
             ok(inst.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
@@ -33,7 +33,7 @@ pub unsafe fn get_integer<M: Model>(
     value: *mut c_int,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetInteger, |inst| {
+        guard::<M, _>(c, Function::GetInteger, |inst| {
             ok(inst.get_integer(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
@@ -47,7 +47,7 @@ pub unsafe fn get_boolean<M: Model>(
     value: *mut Boolean,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetBoolean, |inst| {
+        guard::<M, _>(c, Function::GetBoolean, |inst| {
             ok(inst.get_boolean_c(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
@@ -61,7 +61,7 @@ pub unsafe fn get_string<M: Model>(
     value: *mut FmiString,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::GetString, |_| {
+        guard::<M, _>(c, Function::GetString, |_| {
             let vrs = slice(vr, nvr, "vr")?;
             slice_mut(value, nvr, "value")?;
             no_strings::<M>(vrs)
@@ -87,7 +87,7 @@ pub unsafe fn set_real<M: Model>(
     value: *const f64,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetReal, |inst| {
+        guard::<M, _>(c, Function::SetReal, |inst| {
             ok(inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
         })
     }
@@ -101,7 +101,7 @@ pub unsafe fn set_integer<M: Model>(
     value: *const c_int,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetInteger, |inst| {
+        guard::<M, _>(c, Function::SetInteger, |inst| {
             ok(inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
         })
     }
@@ -115,7 +115,7 @@ pub unsafe fn set_boolean<M: Model>(
     value: *const Boolean,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetBoolean, |inst| {
+        guard::<M, _>(c, Function::SetBoolean, |inst| {
             let values = slice(value, nvr, "value")?;
             ok(inst.set_boolean_c(slice(vr, nvr, "vr")?, values))
         })
@@ -130,7 +130,7 @@ pub unsafe fn set_string<M: Model>(
     value: *const FmiString,
 ) -> Status {
     unsafe {
-        guard::<M>(c, Function::SetString, |_| {
+        guard::<M, _>(c, Function::SetString, |_| {
             let vrs = slice(vr, nvr, "vr")?;
             for &s in slice(value, nvr, "value")? {
                 if s.is_null() {

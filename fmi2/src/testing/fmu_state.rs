@@ -16,20 +16,27 @@ use crate::{Model, Status};
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl<M: Model> Inst<M> {
     pub fn get_state(&self, s: &mut FmuState) -> Status {
-        unsafe { api::get_fmu_state::<M>(self.c(), s) }
+        unsafe { api::get_fmu_state::<M>(crate::state::Function::GetFmuState, self.c(), s) }
     }
 
     pub fn set_state(&self, s: FmuState) -> Status {
-        unsafe { api::set_fmu_state::<M>(self.c(), s) }
+        unsafe { api::set_fmu_state::<M>(crate::state::Function::SetFmuState, self.c(), s) }
     }
 
     pub fn free_state(&self, s: &mut FmuState) -> Status {
-        unsafe { api::free_fmu_state::<M>(self.c(), s) }
+        unsafe { api::free_fmu_state::<M>(crate::state::Function::FreeFmuState, self.c(), s) }
     }
 
     pub fn state_size(&self, s: FmuState) -> (Status, usize) {
         let mut size = usize::MAX;
-        let st = unsafe { api::serialized_fmu_state_size::<M>(self.c(), s, &mut size) };
+        let st = unsafe {
+            api::serialized_fmu_state_size::<M>(
+                crate::state::Function::SerializedFmuStateSize,
+                self.c(),
+                s,
+                &mut size,
+            )
+        };
         (st, size)
     }
 
@@ -38,13 +45,29 @@ impl<M: Model> Inst<M> {
         let (st, size) = self.state_size(s);
         assert_eq!(st, Status::Ok, "{:?}", self.records());
         let mut bytes = vec![0u8; size];
-        let st = unsafe { api::serialize_fmu_state::<M>(self.c(), s, bytes.as_mut_ptr().cast(), size) };
+        let st = unsafe {
+            api::serialize_fmu_state::<M>(
+                crate::state::Function::SerializeFmuState,
+                self.c(),
+                s,
+                bytes.as_mut_ptr().cast(),
+                size,
+            )
+        };
         assert_eq!(st, Status::Ok, "{:?}", self.records());
         bytes
     }
 
     pub fn deserialize(&self, bytes: &[u8], s: &mut FmuState) -> Status {
-        unsafe { api::deserialize_fmu_state::<M>(self.c(), bytes.as_ptr().cast(), bytes.len(), s) }
+        unsafe {
+            api::deserialize_fmu_state::<M>(
+                crate::state::Function::DeSerializeFmuState,
+                self.c(),
+                bytes.as_ptr().cast(),
+                bytes.len(),
+                s,
+            )
+        }
     }
 
     /// The instance's serialized FMU state, taken through the API (a temporary FMUstate).

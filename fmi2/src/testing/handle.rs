@@ -133,7 +133,7 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn exit(&self) -> Status {
-        unsafe { api::exit_initialization_mode::<M>(self.c) }
+        unsafe { api::exit_initialization_mode::<M>(crate::state::Function::ExitInitializationMode, self.c) }
     }
 
     /// Setup at `start`, enter and exit initialization mode, each asserted fmi2OK.
@@ -148,11 +148,11 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn terminate(&self) -> Status {
-        unsafe { api::terminate::<M>(self.c) }
+        unsafe { api::terminate::<M>(crate::state::Function::Terminate, self.c) }
     }
 
     pub fn reset(&self) -> Status {
-        unsafe { api::reset::<M>(self.c) }
+        unsafe { api::reset::<M>(crate::state::Function::Reset, self.c) }
     }
 
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> Status {
@@ -160,6 +160,7 @@ impl<M: Model> Inst<M> {
         let ptrs: Vec<FmiString> = owned.iter().map(|c| c.as_ptr()).collect();
         unsafe {
             api::set_debug_logging::<M>(
+                crate::state::Function::SetDebugLogging,
                 self.c,
                 Boolean::from(on),
                 ptrs.len(),

@@ -12,36 +12,36 @@ use super::{boolean_var, integer_var, settable_integers, Subject};
 
 /// Every function that takes an instance, except fmi2FreeInstance.
 pub const INSTANCE_FUNCTIONS: [Function; 30] = [
-    Function::SetDebugLogging,
-    Function::SetupExperiment,
-    Function::EnterInitializationMode,
-    Function::ExitInitializationMode,
-    Function::Terminate,
-    Function::Reset,
-    Function::GetReal,
-    Function::GetInteger,
-    Function::GetBoolean,
-    Function::GetString,
-    Function::SetReal,
-    Function::SetInteger,
-    Function::SetBoolean,
-    Function::SetString,
-    Function::GetFmuState,
-    Function::SetFmuState,
-    Function::FreeFmuState,
-    Function::SerializedFmuStateSize,
-    Function::SerializeFmuState,
-    Function::DeSerializeFmuState,
-    Function::GetDirectionalDerivative,
-    Function::SetRealInputDerivatives,
-    Function::GetRealOutputDerivatives,
-    Function::DoStep,
-    Function::CancelStep,
-    Function::GetStatus,
-    Function::GetRealStatus,
-    Function::GetIntegerStatus,
-    Function::GetBooleanStatus,
-    Function::GetStringStatus,
+    fmi2::state::Function::SetDebugLogging,
+    fmi2::state::Function::SetupExperiment,
+    fmi2::state::Function::EnterInitializationMode,
+    fmi2::state::Function::ExitInitializationMode,
+    fmi2::state::Function::Terminate,
+    fmi2::state::Function::Reset,
+    fmi2::state::Function::GetReal,
+    fmi2::state::Function::GetInteger,
+    fmi2::state::Function::GetBoolean,
+    fmi2::state::Function::GetString,
+    fmi2::state::Function::SetReal,
+    fmi2::state::Function::SetInteger,
+    fmi2::state::Function::SetBoolean,
+    fmi2::state::Function::SetString,
+    fmi2::state::Function::GetFmuState,
+    fmi2::state::Function::SetFmuState,
+    fmi2::state::Function::FreeFmuState,
+    fmi2::state::Function::SerializedFmuStateSize,
+    fmi2::state::Function::SerializeFmuState,
+    fmi2::state::Function::DeSerializeFmuState,
+    fmi2::state::Function::GetDirectionalDerivative,
+    fmi2::state::Function::SetRealInputDerivatives,
+    fmi2::state::Function::GetRealOutputDerivatives,
+    fmi2::state::Function::DoStep,
+    fmi2::state::Function::CancelStep,
+    fmi2::state::Function::GetStatus,
+    fmi2::state::Function::GetRealStatus,
+    fmi2::state::Function::GetIntegerStatus,
+    fmi2::state::Function::GetBooleanStatus,
+    fmi2::state::Function::GetStringStatus,
 ];
 
 /// What a valid call needs: an FMU state saved from this instance and its serialized bytes,
@@ -79,12 +79,21 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
     };
     unsafe {
         match f {
-            Function::SetDebugLogging => plain(api::set_debug_logging::<M>(c, TRUE, 0, null())),
+            Function::SetDebugLogging => plain(api::set_debug_logging::<M>(
+                fmi2::state::Function::SetDebugLogging,
+                c,
+                TRUE,
+                0,
+                null(),
+            )),
             Function::SetupExperiment => plain(api::setup_experiment::<M>(c, FALSE, 0.0, 0.0, FALSE, 0.0)),
             Function::EnterInitializationMode => plain(api::enter_initialization_mode::<M>(c)),
-            Function::ExitInitializationMode => plain(api::exit_initialization_mode::<M>(c)),
-            Function::Terminate => plain(api::terminate::<M>(c)),
-            Function::Reset => plain(api::reset::<M>(c)),
+            Function::ExitInitializationMode => plain(api::exit_initialization_mode::<M>(
+                fmi2::state::Function::ExitInitializationMode,
+                c,
+            )),
+            Function::Terminate => plain(api::terminate::<M>(Function::Terminate, c)),
+            Function::Reset => plain(api::reset::<M>(Function::Reset, c)),
             Function::GetReal => {
                 let (s, v) = inst.get_real(&[M::real_outputs()[0].vr]);
                 wrote(s, !v[0].is_nan())
@@ -113,13 +122,13 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
             Function::SetString => plain(api::set_string::<M>(c, null(), 0, null())),
             Function::GetFmuState => {
                 let mut slot = null_mut();
-                let s = api::get_fmu_state::<M>(c, &mut slot);
+                let s = api::get_fmu_state::<M>(Function::GetFmuState, c, &mut slot);
                 created(s, slot)
             }
-            Function::SetFmuState => plain(api::set_fmu_state::<M>(c, ctx.saved)),
+            Function::SetFmuState => plain(api::set_fmu_state::<M>(Function::SetFmuState, c, ctx.saved)),
             Function::FreeFmuState => {
                 let before = ctx.saved;
-                let s = api::free_fmu_state::<M>(c, &mut ctx.saved);
+                let s = api::free_fmu_state::<M>(Function::FreeFmuState, c, &mut ctx.saved);
                 assert!(ctx.saved.is_null() || ctx.saved == before);
                 wrote(s, ctx.saved.is_null())
             }
@@ -132,7 +141,13 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
             }
             Function::SerializeFmuState => {
                 let mut buf = vec![0xAAu8; ctx.bytes.len()];
-                let s = api::serialize_fmu_state::<M>(c, ctx.saved, buf.as_mut_ptr().cast(), buf.len());
+                let s = api::serialize_fmu_state::<M>(
+                    fmi2::state::Function::SerializeFmuState,
+                    c,
+                    ctx.saved,
+                    buf.as_mut_ptr().cast(),
+                    buf.len(),
+                );
                 if s == Status::Ok {
                     assert_eq!(buf, ctx.bytes);
                 }

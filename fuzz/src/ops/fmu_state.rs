@@ -88,7 +88,7 @@ impl<M: Model> CallSequence<M> {
     pub(crate) unsafe fn get_fmu_state(&mut self, input: &mut Input, on: &On) -> Checked {
         let StateOut { state: k, null_out } = StateOut::decode(input);
         let out: *mut FmuState = if null_out { null_mut() } else { &mut self.states[k] };
-        let status = api::get_fmu_state::<M>(on.c, out);
+        let status = api::get_fmu_state::<M>(Function::GetFmuState, on.c, out);
         if status == Status::Ok {
             assert!(!self.states[k].is_null());
             self.expected[k] = Some(on.before.as_ref().map(|b| b.1.clone()).unwrap_or_default());
@@ -100,7 +100,7 @@ impl<M: Model> CallSequence<M> {
         let k = input.byte() as usize % 4;
         // Sometimes the instance itself, as a state of the wrong kind.
         let state = if input.one_in(8) { on.c } else { self.states[k] };
-        let status = api::set_fmu_state::<M>(on.c, state);
+        let status = api::set_fmu_state::<M>(Function::SetFmuState, on.c, state);
         if status == Status::Ok {
             assert!(state == self.states[k]);
             assert!(
@@ -114,7 +114,7 @@ impl<M: Model> CallSequence<M> {
     pub(crate) unsafe fn free_fmu_state(&mut self, input: &mut Input, on: &On) -> Checked {
         let StateOut { state: k, null_out } = StateOut::decode(input);
         let out: *mut FmuState = if null_out { null_mut() } else { &mut self.states[k] };
-        let status = api::free_fmu_state::<M>(on.c, out);
+        let status = api::free_fmu_state::<M>(Function::FreeFmuState, on.c, out);
         if status == Status::Ok && !out.is_null() {
             assert!(self.states[k].is_null());
             self.expected[k] = None;
@@ -126,7 +126,7 @@ impl<M: Model> CallSequence<M> {
         let StateOut { state: k, null_out } = StateOut::decode(input);
         let mut size = usize::MAX;
         let out: *mut usize = if null_out { null_mut() } else { &mut size };
-        let status = api::serialized_fmu_state_size::<M>(on.c, self.states[k], out);
+        let status = api::serialized_fmu_state_size::<M>(Function::SerializedFmuStateSize, on.c, self.states[k], out);
         if status == Status::Ok {
             assert_eq!(Some(size), self.expected[k].as_ref().map(Vec::len));
         }
@@ -149,7 +149,7 @@ impl<M: Model> CallSequence<M> {
         } else {
             buffer.as_mut_ptr() as *mut c_char
         };
-        let status = api::serialize_fmu_state::<M>(on.c, self.states[k], p, size);
+        let status = api::serialize_fmu_state::<M>(Function::SerializeFmuState, on.c, self.states[k], p, size);
         if status == Status::Ok {
             let expected = self.expected[k].as_ref().expect("only a live state serializes");
             assert!(
@@ -179,7 +179,7 @@ impl<M: Model> CallSequence<M> {
         } else {
             bytes.as_ptr() as *const c_char
         };
-        let status = api::deserialize_fmu_state::<M>(on.c, p, bytes.len(), out);
+        let status = api::deserialize_fmu_state::<M>(Function::DeSerializeFmuState, on.c, p, bytes.len(), out);
         if status == Status::Ok {
             assert!(!self.states[k].is_null());
             self.expected[k] = Some(bytes);
@@ -194,7 +194,7 @@ impl<M: Model> CallSequence<M> {
             // SAFETY: a live state where an instance belongs is what the tags must refuse.
             unsafe {
                 assert_eq!(api::do_step::<M>(state, 0.0, 1e-3, 1), Status::Error);
-                assert_eq!(api::reset::<M>(state), Status::Error);
+                assert_eq!(api::reset::<M>(Function::Reset, state), Status::Error);
                 api::free_instance::<M>(state);
             }
         }

@@ -266,7 +266,7 @@ impl<M: Model> CallSequence<M> {
         } else {
             ptrs.as_ptr()
         };
-        let status = api::set_debug_logging::<M>(on.c, input.byte() as c_int % 3, ptrs.len(), array);
+        let status = api::set_debug_logging::<M>(Function::SetDebugLogging, on.c, input.byte() as c_int % 3, ptrs.len(), array);
         Checked::new(Function::SetDebugLogging, status, Effect::None)
     }
 
@@ -295,7 +295,7 @@ impl<M: Model> CallSequence<M> {
     }
 
     pub(crate) unsafe fn exit_initialization_mode(on: &On) -> Checked {
-        let status = api::exit_initialization_mode::<M>(on.c);
+        let status = api::exit_initialization_mode::<M>(Function::ExitInitializationMode, on.c);
         if on.live() && Function::ExitInitializationMode.allowed_in(on.state_before()) {
             // Refused parameters leave the instance in initialization mode.
             let want = if status == Status::Ok {
@@ -313,7 +313,7 @@ impl<M: Model> CallSequence<M> {
     }
 
     pub(crate) unsafe fn terminate(on: &On) -> Checked {
-        let status = api::terminate::<M>(on.c);
+        let status = api::terminate::<M>(Function::Terminate, on.c);
         if status == Status::Ok {
             assert_eq!(state_of::<M>(on.c), State::Terminated);
         }
@@ -321,7 +321,7 @@ impl<M: Model> CallSequence<M> {
     }
 
     pub(crate) unsafe fn reset(on: &On) -> Checked {
-        let status = api::reset::<M>(on.c);
+        let status = api::reset::<M>(Function::Reset, on.c);
         if status == Status::Ok {
             assert!(
                 encoded::<M>(on.c) == fresh::<M>(on.c),

@@ -106,7 +106,7 @@ impl<M: Model> Instance<M> {
         } else {
             Err(Failure::refused(format!(
                 "illegal call sequence in state {}",
-                self.core.state.name()
+                function.state_name(self.core.state)
             )))
         }
     }

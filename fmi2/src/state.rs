@@ -156,6 +156,10 @@ pub trait Call: Copy {
     fn allowed_in(self, state: State) -> bool;
     /// The name of the version's free-instance function, for the message of a fatal error.
     const FREE_INSTANCE: &'static str;
+    /// The name of `state` in the version's state machine, for messages.
+    fn state_name(self, state: State) -> &'static str {
+        state.name()
+    }
 }
 
 impl Call for Function {

@@ -4,7 +4,10 @@ use fmi2::Model;
 
 /// The modelDescription.xml of `M` as FMI 3.0 Co-Simulation.
 pub fn model_description_xml<M: Model>() -> Result<String, String> {
-    Err(format!("{}: FMI 3.0 description not written yet", M::INFO.model_identifier))
+    Err(format!(
+        "{}: FMI 3.0 description not written yet",
+        M::INFO.model_identifier
+    ))
 }
 
 /// `documentation/index.html` of the FMI 3.0 FMU of `M`.

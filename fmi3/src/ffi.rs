@@ -40,11 +40,19 @@ pub const FALSE: Boolean = 0;
 pub use fmi2::Status;
 
 /// `fmi3LogMessageCallback`.
-pub type LogMessageCallback =
-    Option<unsafe extern "C" fn(InstanceEnvironment, Status, FmiString, FmiString)>;
+pub type LogMessageCallback = Option<unsafe extern "C" fn(InstanceEnvironment, Status, FmiString, FmiString)>;
 /// `fmi3IntermediateUpdateCallback`: never called (the FMUs declare no intermediate update).
 pub type IntermediateUpdateCallback = Option<
-    unsafe extern "C" fn(InstanceEnvironment, f64, Boolean, Boolean, Boolean, Boolean, *mut Boolean, *mut f64),
+    unsafe extern "C" fn(
+        InstanceEnvironment,
+        f64,
+        Boolean,
+        Boolean,
+        Boolean,
+        Boolean,
+        *mut Boolean,
+        *mut f64,
+    ),
 >;
 /// `fmi3ClockUpdateCallback`: never called (no Scheduled Execution).
 pub type ClockUpdateCallback = Option<unsafe extern "C" fn(InstanceEnvironment)>;

@@ -20,3 +20,12 @@ pub const fn index_of(vr: u32) -> Option<usize> {
         None => None,
     }
 }
+
+/// The numbering and type names of FMI 3.0 for the shared get and set code.
+pub const FMI3: fmi2::dialect::Dialect = fmi2::dialect::Dialect {
+    first: of_index(0),
+    time: Some(TIME),
+    enumerations_apart: true,
+    names: ["Float64", "Int32", "Int64", "Boolean"],
+    exit_initialization: "fmi3ExitInitializationMode",
+};

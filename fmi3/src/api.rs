@@ -1,0 +1,33 @@
+//! The FMI 3.0 functions, generic over the model. [`crate::export_fmu!`] exports them under their
+//! C names.
+//!
+//! Each function checks its pointers and array lengths, then runs inside the fmi2 crate's guard
+//! with this layer's [`crate::state::Function`] table: the guard looks up the instance, applies
+//! the table, catches any panic (logged, fmi3Fatal: no panic crosses the C boundary) and logs
+//! every failure with the function's name. Where FMI 3.0 does what FMI 2.0 does (debug logging,
+//! exit from initialization, terminate, reset, the six FMU-state functions, freeing), the
+//! macro calls the fmi2 crate's function with the FMI 3.0 name and table.
+//!
+//! # Safety
+//! Every function takes the pointers that FMI 3.0.2 specifies for it. NULL pointers are refused
+//! with fmi3Error (or NULL from an instantiate function); non-NULL pointers must point to memory
+//! of the size the standard says (for value arrays: `nValues` elements), and an instance must be
+//! NULL or a value returned by [`instantiate_co_simulation`] and not yet freed: the instance tag
+//! catches most violations of that rule, not all.
+#![allow(clippy::missing_safety_doc)]
+
+mod co_simulation;
+mod life_cycle;
+mod refused;
+mod values;
+
+pub use co_simulation::do_step;
+pub use life_cycle::{
+    enter_initialization_mode, get_version, instantiate_co_simulation, instantiate_other, token,
+    CoSimulationArguments,
+};
+pub use refused::refused;
+pub use values::{
+    get_binary, get_boolean, get_float64, get_int32, get_int64, get_none, get_string, set_binary,
+    set_boolean, set_float64, set_int32, set_int64, set_none, set_string,
+};

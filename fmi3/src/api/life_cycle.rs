@@ -1,0 +1,185 @@
+//! fmi3GetVersion, the three instantiate functions and fmi3EnterInitializationMode.
+
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use fmi2::api::guard::{guard, ok};
+use fmi2::api::pointers::slice;
+use fmi2::logging::{Category, Log};
+use fmi2::{Fmu, Instance, Model, Status};
+
+use crate::ffi::{Boolean, FmiString, InstanceEnvironment, LogMessageCallback, ValueReference};
+use crate::state::Function;
+
+/// `fmi3GetVersion`.
+pub fn get_version() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+/// The instantiationToken of `M`, as the library's per-load identity.
+pub fn token<M: Model>() -> Result<String, String> {
+    Ok(crate::description::instantiation_token::<M>())
+}
+
+/// A copy of the host's string, or an empty one for NULL (hosts may free theirs afterwards).
+unsafe fn owned(s: FmiString) -> CString {
+    if s.is_null() {
+        CString::default()
+    } else {
+        // SAFETY: a NUL-terminated string per the standard.
+        unsafe { CStr::from_ptr(s) }.to_owned()
+    }
+}
+
+/// The arguments of `fmi3InstantiateCoSimulation` that this layer reads.
+pub struct CoSimulationArguments {
+    /// `instanceName`.
+    pub instance_name: FmiString,
+    /// `instantiationToken`.
+    pub token: FmiString,
+    /// `resourcePath`.
+    pub resource_path: FmiString,
+    /// `loggingOn`.
+    pub logging_on: Boolean,
+    /// `eventModeUsed`.
+    pub event_mode_used: Boolean,
+    /// `requiredIntermediateVariables`.
+    pub intermediate: *const ValueReference,
+    /// `nRequiredIntermediateVariables`.
+    pub n_intermediate: usize,
+    /// `instanceEnvironment`.
+    pub environment: InstanceEnvironment,
+    /// `logMessage`.
+    pub log_message: LogMessageCallback,
+}
+
+/// `fmi3InstantiateCoSimulation`. Any problem is logged through the host's callback, then NULL
+/// is returned (3.0.2, 2.3.1). `visible` is ignored (no user interface); `earlyReturnAllowed` is
+/// accepted and never used: fmi3DoStep always completes or fails (2.3.1).
+pub unsafe fn instantiate_co_simulation<M: Model>(
+    fmu: &'static Fmu<M>,
+    a: CoSimulationArguments,
+) -> *mut std::ffi::c_void {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: NUL-terminated strings per the standard, or NULL.
+        let name = unsafe { owned(a.instance_name) };
+        let log = Log::fmi3(a.log_message, a.environment, name, a.logging_on != 0);
+        let fail = |message: String| {
+            log.message(
+                Status::Error,
+                Category::Error,
+                &format!("fmi3InstantiateCoSimulation: {message}"),
+            );
+            std::ptr::null_mut()
+        };
+        // 2.3.1: "a non empty string (in other words, must have at least one character that is
+        // not a white space)".
+        if log.instance_name().to_bytes().iter().all(u8::is_ascii_whitespace) {
+            return fail("instanceName is NULL, empty or only white space".into());
+        }
+        if a.event_mode_used != 0 {
+            return fail(format!(
+                "eventModeUsed = true, but {} has no Event Mode (hasEventMode = false)",
+                M::INFO.model_identifier
+            ));
+        }
+        // SAFETY: an array of n value references per the standard.
+        let intermediate =
+            match unsafe { slice(a.intermediate, a.n_intermediate, "requiredIntermediateVariables") } {
+                Ok(vrs) => vrs,
+                Err(e) => return fail(e.message),
+            };
+        if let Some(vr) = intermediate.first() {
+            return fail(format!(
+                "requiredIntermediateVariables names value reference {vr}, but no variable of {} has intermediateUpdate = true",
+                M::INFO.model_identifier
+            ));
+        }
+        // Held by the instance until it is freed: the library's destructor leaves the token and
+        // the variable table alone while it is held.
+        let Some(fmu_use) = fmu.enter() else {
+            return fail("the FMU's shared library is being unloaded".into());
+        };
+        let expected = match fmu.guid() {
+            Ok(g) => g,
+            Err(e) => return fail(format!("cannot build the model description: {e}")),
+        };
+        if a.token.is_null() {
+            return fail(format!(
+                "wrong instantiationToken: NULL given, expected {expected}"
+            ));
+        }
+        // SAFETY: a NUL-terminated string per the standard.
+        let given = unsafe { CStr::from_ptr(a.token) }.to_string_lossy();
+        if given != expected {
+            return fail(format!(
+                "wrong instantiationToken: the FMU was built with {expected}, the caller gave {given} (modelDescription.xml and binary do not match)"
+            ));
+        }
+        // 3.0.2, 2.3.1: resourcePath is a native path with a trailing separator, or NULL. The
+        // models read no resources, so it is only reported.
+        // SAFETY: as above.
+        let resources = unsafe { owned(a.resource_path) };
+        log.event(&format!(
+            "fmi3InstantiateCoSimulation: {} {expected}, resources {}",
+            M::INFO.model_identifier,
+            if a.resource_path.is_null() {
+                "none".into()
+            } else {
+                resources.to_string_lossy()
+            }
+        ));
+        let inst = Box::new(Instance::<M>::holding(expected, log, fmu_use));
+        Box::into_raw(inst) as *mut std::ffi::c_void
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: the FMU has neither
+/// interface type, so NULL, with the reason logged (2.3.1: "must call logMessage with detailed
+/// information about the reason").
+pub unsafe fn instantiate_other<M: Model>(
+    function: &str,
+    instance_name: FmiString,
+    environment: InstanceEnvironment,
+    log_message: LogMessageCallback,
+    logging_on: Boolean,
+) -> *mut std::ffi::c_void {
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: as for fmi3InstantiateCoSimulation.
+        let name = unsafe { owned(instance_name) };
+        let log = Log::fmi3(log_message, environment, name, logging_on != 0);
+        log.message(
+            Status::Error,
+            Category::Error,
+            &format!(
+                "{function}: {} is a Co-Simulation FMU only (its modelDescription.xml has no other interface type); use fmi3InstantiateCoSimulation",
+                M::INFO.model_identifier
+            ),
+        );
+    }));
+    std::ptr::null_mut()
+}
+
+/// `fmi3EnterInitializationMode`: FMI 2.0's fmi2SetupExperiment and fmi2EnterInitializationMode
+/// in one call (3.0.2, 2.3.2). The tolerance is ignored, with a message: the models compute
+/// with fixed steps.
+pub unsafe fn enter_initialization_mode<M: Model>(
+    c: *mut std::ffi::c_void,
+    tolerance_defined: Boolean,
+    tolerance: f64,
+    start_time: f64,
+    stop_time_defined: Boolean,
+    stop_time: f64,
+) -> Status {
+    unsafe {
+        guard::<M, _>(c, Function::EnterInitializationMode, |inst| {
+            inst.setup_experiment(
+                (tolerance_defined != 0).then_some(tolerance),
+                start_time,
+                (stop_time_defined != 0).then_some(stop_time),
+            )?;
+            ok(inst.enter_initialization_mode())
+        })
+    }
+}

@@ -1,18 +1,252 @@
 //! The FMI 3.0 modelDescription.xml and documentation of a model, from its variable table.
+//!
+//! The twin of `fmi2::description`, built from the same table with the same shared pieces
+//! (`fmi2::description::{unit_definitions, enum_types, initial, initial_knowns, ...}`), so the
+//! two FMUs of a model declare the same variables with the same names, descriptions, units,
+//! causality, variability, `initial`, start values and `min`. Written from FMI 3.0.2; where
+//! FMI 3.0 asks for what FMI 2.0 did not have, this follows the standard:
+//!
+//! - `time` is declared as the one `independent` variable (2.4.7.4, `causality`): a `Float64`
+//!   with value reference 0 ([`crate::vr::TIME`]), `variability="continuous"`, no `start` and
+//!   no `initial` (2.4.7.5, `initial` and `start`), and no `unit`, which then is implicitly `s`.
+//! - Value references are unique across all variables whatever their type (2.4.7.4,
+//!   `valueReference`): the table's variable at position `i` has `i + 1` ([`crate::vr`]).
+//! - The root carries `instantiationToken` in place of `guid` (2.4.1), a name-based UUID of the
+//!   XML written with an empty token, as the FMI 2.0 GUID is, and no `numberOfEventIndicators`.
+//! - `variableNamingConvention="flat"` (2.4.7.5.1): the names keep their FMI 2.0 spelling
+//!   (`theta[1]`), which in FMI 3.0's structured convention would denote array elements.
+//! - `<ModelStructure>` names unknowns and knowns by value reference (2.4.8), with an `<Output>`
+//!   for every output and an `<InitialUnknown>` for every output with `initial="calculated"`.
+//! - The law is an `<Enumeration>` of an `<EnumerationType>` (2.4.4), read and written with
+//!   fmi3GetInt64 / fmi3SetInt64.
+//! - The capability flags are those of `fmi3InterfaceType.xsd`: state get/set and
+//!   serialization, variable steps; no intermediate update, event mode, early return or
+//!   derivatives; no `<ModelExchange>` or `<ScheduledExecution>` element.
 
-use fmi2::Model;
+use model_description::v3;
+use model_description::Causality;
+
+use fmi2::description::{
+    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, initial,
+    initial_knowns, log_categories, real_min, unit_definitions, DocRow, Page,
+};
+use fmi2::{Kind, Model, Variable};
+
+use crate::vr;
+
+/// The tool named in `generationTool`.
+pub const GENERATION_TOOL: &str = concat!("dual-arm-fmu fmi3 layer ", env!("CARGO_PKG_VERSION"));
+
+/// The typed FMI 3.0 modelDescription of `M`, with its instantiation token computed from it.
+pub fn model_description<M: Model>() -> v3::ModelDescription {
+    let info = M::INFO;
+    let vars = M::variables();
+    let mut variables = vec![time()];
+    variables.extend(vars.iter().enumerate().map(|(i, v)| variable(i, v)));
+
+    let outputs: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].causality == Causality::Output)
+        .collect();
+    let model_structure = v3::ModelStructure {
+        // An output of this layer only changes in fmi3DoStep: no direct feedthrough.
+        outputs: outputs
+            .iter()
+            .map(|&i| v3::Unknown {
+                value_reference: vr::of_index(i),
+                dependencies: Some(vec![]),
+            })
+            .collect(),
+        // Every output is calculated (no start value), so every output is an initial unknown.
+        initial_unknowns: outputs
+            .iter()
+            .map(|&i| v3::Unknown {
+                value_reference: vr::of_index(i),
+                dependencies: Some(
+                    initial_knowns(vars, &vars[i].initial_dependencies)
+                        .into_iter()
+                        .map(vr::of_index)
+                        .collect(),
+                ),
+            })
+            .collect(),
+    };
+
+    let enums = enum_types(vars);
+    let mut categories = log_categories();
+    // The same categories as FMI 2.0; their descriptions name the statuses of FMI 3.0.
+    for c in &mut categories.categories {
+        c.description = c.description.take().map(|d| d.replace("fmi2", "fmi3"));
+    }
+
+    v3::ModelDescription {
+        fmi_version: "3.0".into(),
+        model_name: info.model_name.into(),
+        instantiation_token: String::new(),
+        description: Some(info.description.into()),
+        author: Some(info.author.into()),
+        version: Some(info.version.into()),
+        copyright: Some(info.copyright.into()),
+        license: Some(info.license.into()),
+        generation_tool: Some(GENERATION_TOOL.into()),
+        // FMI 2.0 writes no generationDateAndTime either: the same build gives the same bytes.
+        generation_date_and_time: None,
+        variable_naming_convention: Some("flat".into()),
+        co_simulation: Some(v3::CoSimulation {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: Some(false),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
+            provides_directional_derivatives: Some(false),
+            provides_adjoint_derivatives: Some(false),
+            provides_per_element_dependencies: Some(false),
+            can_handle_variable_communication_step_size: Some(true),
+            fixed_internal_step_size: None,
+            max_output_derivative_order: Some(0),
+            recommended_intermediate_input_smoothness: None,
+            provides_intermediate_update: Some(false),
+            might_return_early_from_do_step: Some(false),
+            can_return_early_after_intermediate_update: Some(false),
+            has_event_mode: Some(false),
+            provides_evaluate_discrete_states: Some(false),
+        }),
+        unit_definitions: unit_definitions(vars),
+        type_definitions: (!enums.is_empty()).then(|| v3::TypeDefinitions {
+            types: enums
+                .into_iter()
+                .map(|e| {
+                    v3::TypeDefinition::EnumerationType(v3::EnumerationType {
+                        name: e.name.into(),
+                        description: Some(e.description.into()),
+                        quantity: None,
+                        items: enumeration_items(e),
+                    })
+                })
+                .collect(),
+        }),
+        log_categories: Some(categories),
+        default_experiment: Some(default_experiment(&info)),
+        model_variables: v3::ModelVariables { variables },
+        model_structure,
+    }
+    .with_computed_instantiation_token()
+}
+
+/// What the documentation says of `time`.
+const TIME_DESCRIPTION: &str = "Simulation time, the independent variable";
+
+/// `time`, the independent variable.
+fn time() -> v3::Variable {
+    v3::Variable::Float64(v3::Float64 {
+        name: "time".into(),
+        value_reference: vr::TIME,
+        description: Some(TIME_DESCRIPTION.into()),
+        causality: Some(Causality::Independent),
+        variability: Some(v3::Variability::Continuous),
+        ..Default::default()
+    })
+}
+
+/// The variable at `position` of the table, with its FMI 3.0 value reference.
+fn variable<M>(position: usize, v: &Variable<M>) -> v3::Variable {
+    let name = v.name.clone();
+    let value_reference = vr::of_index(position);
+    let description = Some(v.description.clone());
+    let causality = Some(v.causality);
+    let variability = Some(v.variability);
+    let initial = initial(v.causality);
+    match &v.kind {
+        Kind::Real { unit, start, .. } => v3::Variable::Float64(v3::Float64 {
+            name,
+            value_reference,
+            description,
+            causality,
+            variability,
+            initial,
+            unit: unit.map(|u| u.name.to_string()),
+            display_unit: display_unit(*unit),
+            min: real_min(v.rule),
+            start: *start,
+            ..Default::default()
+        }),
+        Kind::Integer { start, .. } => v3::Variable::Int32(v3::Int32 {
+            name,
+            value_reference,
+            description,
+            causality,
+            variability,
+            initial,
+            start: *start,
+            ..Default::default()
+        }),
+        Kind::Boolean { start, .. } => v3::Variable::Boolean(v3::Boolean {
+            name,
+            value_reference,
+            description,
+            causality,
+            variability,
+            initial,
+            start: *start,
+            ..Default::default()
+        }),
+        Kind::Enumeration { declared, start, .. } => v3::Variable::Enumeration(v3::Enumeration {
+            name,
+            value_reference,
+            description,
+            causality,
+            variability,
+            initial,
+            declared_type: declared.name.into(),
+            start: start.map(i64::from),
+            ..Default::default()
+        }),
+    }
+}
 
 /// The modelDescription.xml of `M` as FMI 3.0 Co-Simulation.
 pub fn model_description_xml<M: Model>() -> Result<String, String> {
-    Err(format!("{}: FMI 3.0 description not written yet", M::INFO.model_identifier))
-}
-
-/// `documentation/index.html` of the FMI 3.0 FMU of `M`.
-pub fn documentation_html<M: Model>() -> String {
-    String::new()
+    model_description::<M>().to_xml().map_err(|e| e.to_string())
 }
 
 /// The `instantiationToken` of `M`'s FMI 3.0 modelDescription.
 pub fn instantiation_token<M: Model>() -> String {
-    String::new()
+    model_description::<M>().instantiation_token
+}
+
+/// `documentation/index.html` of the FMI 3.0 FMU of `M`: as FMI 2.0's, with `time` first, the
+/// FMI 3.0 value references and type names, and the fmi3 functions.
+pub fn documentation_html<M: Model>() -> String {
+    let token = instantiation_token::<M>();
+    let page = Page {
+        interface: "FMI 3.0 Co-Simulation",
+        token_name: "instantiation token",
+        token: &token,
+        value_references: "The value reference of <code>time</code> is 0; the other variables \
+                           follow in table order from 1, each one more than in the FMI 2.0 FMU \
+                           (FMI 3.0 numbers all variables together, whatever their type).",
+        exit_initialization: "fmi3ExitInitializationMode",
+        note: "<p>The notes below were written for the FMI 2.0 interface of this model and name \
+               its functions; the equations and the variables are those of this FMU too.</p>\n",
+    };
+    let mut rows = vec![DocRow {
+        name: "time".into(),
+        value_reference: vr::TIME,
+        causality: Causality::Independent,
+        variability: v3::Variability::Continuous,
+        type_name: "Float64",
+        unit: "s".into(),
+        start: Some("startTime of fmi3EnterInitializationMode".into()),
+        range: String::new(),
+        description: TIME_DESCRIPTION.into(),
+    }];
+    rows.extend(doc_rows(M::variables()).into_iter().map(|r| DocRow {
+        value_reference: vr::of_index(r.value_reference as usize),
+        type_name: match r.type_name {
+            "Real" => "Float64",
+            "Integer" => "Int32",
+            other => other,
+        },
+        ..r
+    }));
+    documentation_page(&M::INFO, &page, &rows)
 }

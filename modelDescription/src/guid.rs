@@ -1,4 +1,4 @@
-//! The `guid` as a name-based UUID of the written description.
+//! The fingerprint of a written description: the FMI 2.0 `guid`, the FMI 3.0 `instantiationToken`.
 
 use uuid::Uuid;
 
@@ -9,6 +9,14 @@ use crate::ModelDescription;
 ///
 /// The value is arbitrary but fixed: changing it changes every computed GUID.
 pub const GUID_NAMESPACE: Uuid = Uuid::from_u128(0xa8c5_ccbb_d830_4c98_af90_a5db_48ca_161d);
+
+/// The name-based UUID (v5, in [`GUID_NAMESPACE`]) of `text`, in braces and lowercase: the
+/// fingerprint of a written description, for the FMI 2.0 `guid` and the FMI 3.0
+/// `instantiationToken` alike.
+pub(crate) fn name_based_guid(text: &str) -> String {
+    let id = Uuid::new_v5(&GUID_NAMESPACE, text.as_bytes());
+    format!("{{{}}}", id.hyphenated())
+}
 
 impl ModelDescription {
     /// The GUID this description should carry: a name-based UUID (v5, in
@@ -24,9 +32,7 @@ impl ModelDescription {
         blank.guid = String::new();
         // Writing cannot fail for these types; should it ever, the Debug form
         // is an equally deterministic fingerprint.
-        let text = blank.to_xml().unwrap_or_else(|_| format!("{blank:?}"));
-        let id = Uuid::new_v5(&GUID_NAMESPACE, text.as_bytes());
-        format!("{{{}}}", id.hyphenated())
+        name_based_guid(&blank.to_xml().unwrap_or_else(|_| format!("{blank:?}")))
     }
 
     /// Returns the description with `guid` set to [`Self::computed_guid`].

@@ -1,4 +1,4 @@
-//! The FMI 2.0 `modelDescription.xml` as typed Rust data.
+//! The FMI 2.0 `modelDescription.xml` as typed Rust data, and the FMI 3.0 one in [`v3`].
 //!
 //! An FMU's model description is its contract with the importing tool: the
 //! variables, their value references, units and start values, and the
@@ -68,6 +68,7 @@ mod model_structure;
 mod root;
 mod type_definitions;
 mod units;
+pub mod v3;
 mod values;
 mod variable;
 mod xml;

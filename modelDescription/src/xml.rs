@@ -1,5 +1,6 @@
-//! Writing a model description as `modelDescription.xml` and reading it back.
+//! Writing a model description as `modelDescription.xml` and reading it back (both versions).
 
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 
 use crate::ModelDescription;
@@ -27,17 +28,31 @@ impl std::fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+/// Writes `value` as a complete XML document: an XML declaration, then the root element
+/// indented by two spaces, ending with a newline. The output depends only on `value`. Both
+/// versions of the schema are written through it, so they share one layout.
+pub(crate) fn write<T: Serialize>(value: &T) -> Result<String, Error> {
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut ser = quick_xml::se::Serializer::new(&mut xml);
+    ser.indent(' ', 2);
+    value
+        .serialize(ser)
+        .map_err(|e| Error::Serialize(e.to_string()))?;
+    xml.push('\n');
+    Ok(xml)
+}
+
+/// Reads an XML document into `T`, ignoring the elements and attributes `T` does not model.
+pub(crate) fn read<T: DeserializeOwned>(xml: &str) -> Result<T, Error> {
+    quick_xml::de::from_str(xml).map_err(|e| Error::Deserialize(e.to_string()))
+}
+
 impl ModelDescription {
     /// Writes the description as a complete `modelDescription.xml`: an XML
     /// declaration, then the root element indented by two spaces, ending with
     /// a newline. The output depends only on `self`.
     pub fn to_xml(&self) -> Result<String, Error> {
-        let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        let mut ser = quick_xml::se::Serializer::new(&mut xml);
-        ser.indent(' ', 2);
-        self.serialize(ser).map_err(|e| Error::Serialize(e.to_string()))?;
-        xml.push('\n');
-        Ok(xml)
+        write(self)
     }
 
     /// Reads a `modelDescription.xml`.
@@ -46,7 +61,7 @@ impl ModelDescription {
     /// `ModelExchange`, `VendorAnnotations`, `generationDateAndTime`,
     /// `dependenciesKind`) are ignored, so files from other tools can be read.
     pub fn from_xml(xml: &str) -> Result<Self, Error> {
-        quick_xml::de::from_str(xml).map_err(|e| Error::Deserialize(e.to_string()))
+        read(xml)
     }
 }
 

@@ -47,7 +47,10 @@ fn main() {
             )),
         }
     }
-    let platforms = platforms(&facts);
+    let targets = targets(&facts);
+    let target_items: String = targets.iter().map(|(_, t)| format!("    {t},\n")).collect();
+    let fmi2_platforms = platforms(&facts, "platforms", &targets);
+    let fmi3_platforms = platforms(&facts, "fmi3_platforms", &targets);
     let code = format!(
         "/// `[project] author` of facts.toml.\n\
          pub const AUTHOR: &str = {:?};\n\
@@ -59,6 +62,8 @@ fn main() {
          pub const FMU_DIR: &str = {:?};\n\
          /// `[paths] fmu_dir_env` of facts.toml.\n\
          pub const FMU_DIR_ENV: &str = {:?};\n\
+         /// `[paths] fmi3_dir` of facts.toml.\n\
+         pub const FMI3_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir` of facts.toml.\n\
          pub const FMU_IDLE_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir_env` of facts.toml.\n\
@@ -69,62 +74,89 @@ fn main() {
          pub const PAPER_STEP: f64 = {:e};\n\
          /// `[paper.gains]` of facts.toml: (law, gain, value).\n\
          pub const PAPER_GAINS: &[(&str, &str, f64)] = &[\n{}];\n\
-         /// `[[platforms]]` of facts.toml.\n\
-         pub const PLATFORMS: &[Platform] = &[\n{}];\n",
+         /// `[[targets]]` of facts.toml.\n\
+         pub const TARGETS: &[Target] = &[\n{target_items}];\n\
+         /// `[[platforms]]` of facts.toml: those of the FMI 2.0 FMUs.\n\
+         pub const PLATFORMS: &[Platform] = &[\n{fmi2_platforms}];\n\
+         /// `[[fmi3_platforms]]` of facts.toml: those of the FMI 3.0 FMUs.\n\
+         pub const FMI3_PLATFORMS: &[Platform] = &[\n{fmi3_platforms}];\n",
         string("project", "author"),
         string("project", "copyright"),
         string("paths", "fmu_dir"),
         string("paths", "fmu_dir_env"),
+        string("paths", "fmi3_dir"),
         string("paths", "fmu_idle_dir"),
         string("paths", "fmu_idle_dir_env"),
         float("paper", "stop_time"),
         float("paper", "step"),
         paper_gains,
-        platforms,
     );
     let out = Path::new(&std::env::var("OUT_DIR").unwrap_or_default()).join("facts.rs");
     std::fs::write(&out, code).unwrap_or_else(|e| fail(&format!("cannot write {}: {e}", out.display())));
 }
 
-/// `[[platforms]]` as the items of a `&[Platform]`.
-fn platforms(facts: &toml::Table) -> String {
+/// `[[targets]]` as `Target` expressions, by triple, in the file's order.
+fn targets(facts: &toml::Table) -> Vec<(String, String)> {
     let list = facts
-        .get("platforms")
+        .get("targets")
+        .and_then(|t| t.as_array())
+        .unwrap_or_else(|| fail("facts.toml: [[targets]] is missing"));
+    let mut targets: Vec<(String, String)> = Vec::new();
+    for (i, target) in list.iter().enumerate() {
+        let field = |key: &str| match target.get(key) {
+            None => "None".to_owned(),
+            Some(v) => match v.as_str() {
+                Some(s) => format!("Some({s:?})"),
+                None => fail(&format!("facts.toml: target {}: {key} must be a string", i + 1)),
+            },
+        };
+        let triple = target
+            .get("triple")
+            .and_then(|v| v.as_str())
+            .unwrap_or_else(|| fail(&format!("facts.toml: target {} needs a triple", i + 1)));
+        if targets.iter().any(|(t, _)| t == triple) {
+            fail(&format!("facts.toml: target {triple} is written twice"));
+        }
+        let code = format!(
+            "Target {{ triple: {triple:?}, glibc: {}, macos: {} }}",
+            field("glibc"),
+            field("macos")
+        );
+        targets.push((triple.to_owned(), code));
+    }
+    targets
+}
+
+/// The platform list `key` (`platforms`, `fmi3_platforms`) as the items of a `&[Platform]`, each
+/// target taken from `targets` by its triple.
+fn platforms(facts: &toml::Table, key: &str, targets: &[(String, String)]) -> String {
+    let list = facts
+        .get(key)
         .and_then(|p| p.as_array())
-        .unwrap_or_else(|| fail("facts.toml: [[platforms]] is missing"));
+        .unwrap_or_else(|| fail(&format!("facts.toml: [[{key}]] is missing")));
     let mut code = String::new();
     for (i, platform) in list.iter().enumerate() {
-        let text = |key: &str| {
+        let text = |name: &str| {
             platform
-                .get(key)
+                .get(name)
                 .and_then(|v| v.as_str())
-                .unwrap_or_else(|| fail(&format!("facts.toml: platform {} needs a string {key}", i + 1)))
+                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {} needs a string {name}", i + 1)))
         };
-        let targets = platform
+        let triples = platform
             .get("targets")
             .and_then(|t| t.as_array())
             .filter(|t| !t.is_empty())
-            .unwrap_or_else(|| fail(&format!("facts.toml: platform {} needs a list of targets", i + 1)));
+            .unwrap_or_else(|| fail(&format!("facts.toml: {key} {} needs a list of targets", i + 1)));
         let mut items = String::new();
-        for target in targets {
-            let field = |key: &str| match target.get(key) {
-                None => "None".to_owned(),
-                Some(v) => match v.as_str() {
-                    Some(s) => format!("Some({s:?})"),
-                    None => fail(&format!("facts.toml: a target's {key} must be a string")),
-                },
-            };
-            let triple = target.get("triple").and_then(|v| v.as_str()).unwrap_or_else(|| {
-                fail(&format!(
-                    "facts.toml: each target of platform {} needs a triple",
-                    i + 1
-                ))
-            });
-            items.push_str(&format!(
-                "Target {{ triple: {triple:?}, glibc: {}, macos: {} }}, ",
-                field("glibc"),
-                field("macos")
-            ));
+        for triple in triples {
+            let triple = triple
+                .as_str()
+                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {}: targets are triples", i + 1)));
+            let (_, target) = targets
+                .iter()
+                .find(|(t, _)| t == triple)
+                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {}: {triple} is not in [[targets]]", i + 1)));
+            items.push_str(&format!("{target}, "));
         }
         code.push_str(&format!(
             "    Platform {{ folder: {:?}, extension: {:?}, targets: &[{items}] }},\n",

@@ -6,10 +6,10 @@ use std::path::PathBuf;
 
 include!(concat!(env!("OUT_DIR"), "/facts.rs"));
 
-/// A platform the FMUs carry a library for (`[[platforms]]` of facts.toml).
+/// A platform the FMUs carry a library for (`[[platforms]]`, `[[fmi3_platforms]]` of facts.toml).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Platform {
-    /// The folder under `binaries/`, as FMI 2.0 names it.
+    /// The folder under `binaries/`, as the FMU's FMI version names it.
     pub folder: &'static str,
     /// The library's file extension.
     pub extension: &'static str,
@@ -17,7 +17,7 @@ pub struct Platform {
     pub targets: &'static [Target],
 }
 
-/// A Rust target a platform's library is built for.
+/// A Rust target a platform's library is built for (`[[targets]]` of facts.toml).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Target {
     /// The Rust target triple.
@@ -38,17 +38,36 @@ pub const THIS_PLATFORM: &str = if cfg!(windows) {
     "linux64"
 };
 
-/// The target of `[[platforms]]` whose triple is `triple`.
+/// The FMI 3.0 `binaries/` folder (platform tuple) of the platform this code is built for.
+pub const THIS_FMI3_PLATFORM: &str = if cfg!(target_arch = "aarch64") {
+    if cfg!(windows) {
+        "aarch64-windows"
+    } else if cfg!(target_os = "macos") {
+        "aarch64-darwin"
+    } else {
+        "aarch64-linux"
+    }
+} else if cfg!(windows) {
+    "x86_64-windows"
+} else if cfg!(target_os = "macos") {
+    "x86_64-darwin"
+} else {
+    "x86_64-linux"
+};
+
+/// The target of `[[targets]]` whose triple is `triple`.
 pub fn target(triple: &str) -> Option<&'static Target> {
-    PLATFORMS
-        .iter()
-        .flat_map(|p| p.targets)
-        .find(|t| t.triple == triple)
+    TARGETS.iter().find(|t| t.triple == triple)
 }
 
-/// The platform whose `binaries/` folder is `folder`.
+/// The FMI 2.0 platform whose `binaries/` folder is `folder`.
 pub fn platform(folder: &str) -> Option<&'static Platform> {
     PLATFORMS.iter().find(|p| p.folder == folder)
+}
+
+/// The FMI 3.0 platform whose `binaries/` folder (platform tuple) is `folder`.
+pub fn fmi3_platform(folder: &str) -> Option<&'static Platform> {
+    FMI3_PLATFORMS.iter().find(|p| p.folder == folder)
 }
 
 /// The largest difference at which two times near `t` are the same instant, s.
@@ -68,6 +87,11 @@ pub fn fmu_dir() -> PathBuf {
         return PathBuf::from(dir);
     }
     target_dir().join(FMU_DIR)
+}
+
+/// The folder of the packaged FMI 3.0 FMUs and their SSP: `fmi3/` in [`fmu_dir`].
+pub fn fmi3_fmu_dir() -> PathBuf {
+    fmu_dir().join(FMI3_DIR)
 }
 
 /// The folder of the idle FMUs of the benchmarks: `$DUALARM_IDLE_FMU_DIR`, else `fmu-idle/` in
@@ -100,6 +124,17 @@ mod tests {
         assert_eq!(same_instant_tolerance(-4.0), 4.0 * SAME_INSTANT);
         assert!(reached(2.0 - 0.5 * SAME_INSTANT, 1.0 + 1.0));
         assert!(!reached(2.0 - 3.0 * SAME_INSTANT, 2.0));
+    }
+
+    #[test]
+    fn every_platform_names_targets_of_the_target_table() {
+        for platform in PLATFORMS.iter().chain(FMI3_PLATFORMS) {
+            for t in platform.targets {
+                assert_eq!(target(t.triple), Some(t), "{}", platform.folder);
+            }
+        }
+        assert_eq!(fmi3_platform("aarch64-linux").map(|p| p.targets[0].glibc), Some(Some("2.17")));
+        assert!(fmi3_platform(THIS_FMI3_PLATFORM).is_some());
     }
 
     #[test]

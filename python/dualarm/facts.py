@@ -18,12 +18,25 @@ with open(REPO / "facts.toml", "rb") as _f:
 SAME_INSTANT: float = _FACTS["time"]["same_instant"]
 # The paper's scenario: stop_time, step, and per law the gain its runs set.
 PAPER: dict = _FACTS["paper"]
-# The platforms each FMU carries a library for: folder, extension, targets (Rust triples, with the
-# oldest glibc or macOS each loads on).
-PLATFORMS: list = _FACTS["platforms"]
+# The Rust targets the libraries are built for, by triple: {"triple", and "glibc" or "macos", the
+# oldest system each loads on, where the build sets one}.
+TARGETS: dict = {t["triple"]: t for t in _FACTS["targets"]}
+
+
+def _platforms(key: str) -> list:
+    """facts.toml's list `key` with each platform's targets as the records of TARGETS."""
+    return [{**p, "targets": [TARGETS[t] for t in p["targets"]]} for p in _FACTS[key]]
+
+
+# The platforms each FMI 2.0 FMU carries a library for: folder, extension, targets (as TARGETS').
+PLATFORMS: list = _platforms("platforms")
+# The same for the FMI 3.0 FMUs, each folder an FMI 3.0 platform tuple with one target.
+FMI3_PLATFORMS: list = _platforms("fmi3_platforms")
 _PATHS = _FACTS["paths"]
 # The environment variable that names another folder of packaged FMUs.
 FMU_DIR_ENV: str = _PATHS["fmu_dir_env"]
+# The subfolder of the FMU folder that holds the FMI 3.0 FMUs and their SSP.
+FMI3_DIR: str = _PATHS["fmi3_dir"]
 
 
 def same_instant(a: float, b: float) -> bool:
@@ -39,6 +52,11 @@ def target_dir() -> Path:
 def fmu_dir() -> Path:
     """The folder of the packaged FMUs: $DUALARM_FMU_DIR, else fmu/ in cargo's target directory."""
     return Path(os.environ.get(FMU_DIR_ENV, target_dir() / _PATHS["fmu_dir"]))
+
+
+def fmi3_fmu_dir() -> Path:
+    """The folder of the packaged FMI 3.0 FMUs and their SSP: fmi3/ in fmu_dir()."""
+    return fmu_dir() / FMI3_DIR
 
 
 def fmu_idle_dir() -> Path:

@@ -152,10 +152,12 @@ fn platforms(facts: &toml::Table, key: &str, targets: &[(String, String)]) -> St
             let triple = triple
                 .as_str()
                 .unwrap_or_else(|| fail(&format!("facts.toml: {key} {}: targets are triples", i + 1)));
-            let (_, target) = targets
-                .iter()
-                .find(|(t, _)| t == triple)
-                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {}: {triple} is not in [[targets]]", i + 1)));
+            let (_, target) = targets.iter().find(|(t, _)| t == triple).unwrap_or_else(|| {
+                fail(&format!(
+                    "facts.toml: {key} {}: {triple} is not in [[targets]]",
+                    i + 1
+                ))
+            });
             items.push_str(&format!("{target}, "));
         }
         code.push_str(&format!(

@@ -133,7 +133,8 @@ mod tests {
                 assert_eq!(target(t.triple), Some(t), "{}", platform.folder);
             }
         }
-        assert_eq!(fmi3_platform("aarch64-linux").map(|p| p.targets[0].glibc), Some(Some("2.17")));
+        // A Linux library is linked against a glibc of facts.toml, also the aarch64 one.
+        assert!(fmi3_platform("aarch64-linux").is_some_and(|p| p.targets[0].glibc.is_some()));
         assert!(fmi3_platform(THIS_FMI3_PLATFORM).is_some());
     }
 

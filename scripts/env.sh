@@ -56,8 +56,8 @@ ensure_cargo_about() {
     cargo install --locked --features cli "cargo-about@$CARGO_ABOUT_VERSION"
 }
 
-# The Rust targets of every platform the FMUs carry (facts.toml's [[platforms]], as packaging
-# prints them), through rustup.
+# The Rust targets of every platform the FMUs carry, FMI 2.0 and FMI 3.0 (facts.toml's
+# [[targets]], as packaging prints them), through rustup.
 ensure_targets() {
     local targets
     targets="$(cd "$ROOT" && cargo run --release --quiet -p packaging -- --print-targets)"
@@ -78,7 +78,7 @@ ensure_targets() {
 build_fmus() {
     setup_python
     ensure_targets
-    step "building the FMUs for every platform (cargo run --release -p packaging)"
+    step "building the FMI 2.0 and FMI 3.0 FMUs for every platform (cargo run --release -p packaging)"
     (cd "$ROOT" && cargo run --release --quiet -p packaging)
 }
 

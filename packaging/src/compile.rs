@@ -1,11 +1,18 @@
-//! The build of the export crates for the chosen platforms: one `cargo build --release` for all
-//! their targets, each target linked by [`crate::link`], and each platform's library read back.
+//! The build of the export crates for the chosen platforms, each target linked by
+//! [`crate::link`], and each platform's library read back.
+//!
+//! As few `cargo build --release` runs as the targets allow: one for every target that all the
+//! chosen export crates are built for (both FMI versions), and one more for the targets of one
+//! version only (aarch64 Linux, FMI 3.0's alone), so that no crate is built for a target it
+//! ships no library for. Within a run cargo shares the model crates and their dependencies
+//! between the FMI 2.0 and FMI 3.0 export crates of a target, and keeps both cores busy.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use facts::Platform;
 
+use crate::select::Selection;
 use crate::{darwin, link, zig, Target};
 
 /// How the Linux library is linked.
@@ -13,13 +20,13 @@ use crate::{darwin, link, zig, Target};
 pub enum Link {
     /// Through zig, against the glibc version of facts.toml.
     Zig,
-    /// With the build machine's linker and glibc.
+    /// With the build machine's linker and glibc (its own target only).
     Host,
 }
 
 /// What is built: the platforms, the idle variant or not, and how Linux links.
 pub struct Build<'a> {
-    pub platforms: &'a [&'static Platform],
+    pub selection: &'a Selection,
     pub idle: bool,
     pub link: Link,
 }
@@ -36,15 +43,88 @@ impl Build<'_> {
         }
     }
 
-    fn triples(&self) -> impl Iterator<Item = &'static str> + '_ {
-        self.platforms.iter().flat_map(|p| p.targets).map(|t| t.triple)
+    /// The export crates of `fmus` that are built for `triple`: those with a chosen platform
+    /// of that target.
+    fn packages<'f>(&self, fmus: &'f [Target], triple: &str) -> Vec<&'f Target> {
+        fmus.iter()
+            .filter(|t| {
+                self.selection
+                    .platforms(t.version)
+                    .iter()
+                    .any(|p| p.targets.iter().any(|pt| pt.triple == triple))
+            })
+            .collect()
     }
 
-    /// Builds the export crates of `fmus` for every target.
+    /// The cargo runs: (export crates, targets), the targets of the same crates together.
+    fn runs<'f>(&self, fmus: &'f [Target]) -> Vec<(Vec<&'f Target>, Vec<&'static str>)> {
+        let mut runs: Vec<(Vec<&Target>, Vec<&'static str>)> = Vec::new();
+        for triple in self.selection.triples() {
+            let packages = self.packages(fmus, triple);
+            let same = |r: &(Vec<&Target>, _)| {
+                r.0.len() == packages.len() && r.0.iter().zip(&packages).all(|(a, b)| a.package == b.package)
+            };
+            match runs.iter_mut().find(|r| same(r)) {
+                Some(run) => run.1.push(triple),
+                None if !packages.is_empty() => runs.push((packages, vec![triple])),
+                None => {}
+            }
+        }
+        runs
+    }
+
+    /// Builds the export crates of `fmus` for every target of their chosen platforms.
     pub fn run(&self, root: &Path, fmus: &[Target]) -> Result<(), String> {
-        for triple in self.triples() {
+        let triples = self.selection.triples();
+        for triple in &triples {
             check_installed(triple)?;
         }
+        let linkers = self.dir().join("packaging-link");
+        // zig links Windows and Linux (unless the host's linker does), and its libSystem stub is
+        // the macOS SDK: every target but a host-linked Linux one needs it.
+        let zigbuild = if triples.iter().any(|t| !self.host_linked(t)) {
+            Some(zig::find_zigbuild(root)?)
+        } else {
+            None
+        };
+        let darwin = triples.iter().any(|t| t.ends_with("-apple-darwin"));
+        let mut env: Vec<(String, PathBuf)> = Vec::new();
+        if let Some(zigbuild) = &zigbuild {
+            env.push((link::ZIGBUILD_ENV.into(), zigbuild.clone()));
+            if darwin {
+                let sdk = linkers.join("MacOSX.sdk");
+                darwin::write_stub_sdk(zigbuild, &sdk)?;
+                env.push(("SDKROOT".into(), sdk));
+                env.push((darwin::RUST_LLD_ENV.into(), darwin::find_rust_lld()?));
+            }
+        }
+        for (packages, triples) in self.runs(fmus) {
+            let mut cmd = self.cargo(root, &packages, &triples, &linkers)?;
+            cmd.envs(env.iter().map(|(k, v)| (k, v)));
+            let status = cmd
+                .status()
+                .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
+            if !status.success() {
+                return Err(format!("the build for {} failed ({status})", triples.join(", ")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether `triple` is linked by the build machine's linker: with `--host-glibc`, the
+    /// machine's own Linux target (another, such as aarch64 on x86-64, goes through zig still).
+    fn host_linked(&self, triple: &str) -> bool {
+        self.link == Link::Host && triple == format!("{}-unknown-linux-gnu", std::env::consts::ARCH)
+    }
+
+    /// `cargo build --release` of `packages` for `triples`, each target with its linker.
+    fn cargo(
+        &self,
+        root: &Path,
+        packages: &[&Target],
+        triples: &[&str],
+        linkers: &Path,
+    ) -> Result<Command, String> {
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let mut cmd = Command::new(cargo);
         cmd.current_dir(root).args(["build", "--release"]);
@@ -60,61 +140,34 @@ impl Build<'_> {
         ] {
             cmd.env_remove(var);
         }
-        for t in fmus {
+        for t in packages {
             cmd.args(["-p", t.package]);
         }
         if self.idle {
-            let features: Vec<String> = fmus.iter().map(|t| format!("{}/idle", t.package)).collect();
+            let features: Vec<String> = packages.iter().map(|t| format!("{}/idle", t.package)).collect();
             cmd.arg("--features").arg(features.join(","));
         }
         cmd.arg("--target-dir").arg(self.dir());
-        let linkers = self.dir().join("packaging-link");
-        // zig links Windows and Linux (unless the host's linker does), and its libSystem stub is
-        // the macOS SDK: every target but a host-linked Linux one needs it.
-        let host_linked = |triple: &str| triple.contains("-linux-") && self.link == Link::Host;
-        let zigbuild = if self.triples().any(|t| !host_linked(t)) {
-            Some(zig::find_zigbuild(root)?)
-        } else {
-            None
-        };
-        for triple in self.triples() {
+        for triple in triples {
             cmd.args(["--target", triple]);
-            let darwin = triple.ends_with("-apple-darwin");
             let mut flags = remapped_paths();
-            if darwin {
+            if triple.ends_with("-apple-darwin") {
                 flags.extend(["-C".into(), "linker-flavor=ld64.lld".into()]);
             }
             cmd.arg("--config")
                 .arg(format!("target.{triple}.rustflags = {}", toml_strings(&flags)));
-            if host_linked(triple) {
+            if self.host_linked(triple) {
                 continue;
             }
             let variable =
                 |what: &str| format!("CARGO_TARGET_{}_{what}", triple.to_uppercase().replace('-', "_"));
-            cmd.env(variable("LINKER"), link::linker_for(triple, &linkers)?);
+            cmd.env(variable("LINKER"), link::linker_for(triple, linkers)?);
         }
-        if let Some(zigbuild) = &zigbuild {
-            cmd.env(link::ZIGBUILD_ENV, zigbuild);
-        }
-        let darwin = self.triples().any(|t| t.ends_with("-apple-darwin"));
-        if let Some(zigbuild) = zigbuild.as_ref().filter(|_| darwin) {
-            let sdk = linkers.join("MacOSX.sdk");
-            darwin::write_stub_sdk(zigbuild, &sdk)?;
-            cmd.env("SDKROOT", &sdk);
-            cmd.env(darwin::RUST_LLD_ENV, darwin::find_rust_lld()?);
-        }
-        let status = cmd
-            .status()
-            .map_err(|e| format!("cannot run {:?}: {e}", cmd.get_program()))?;
-        if status.success() {
-            Ok(())
-        } else {
-            Err(format!("the build failed ({status})"))
-        }
+        Ok(cmd)
     }
 
-    /// The library of `fmu` for `platform`, as built: one file, or for macOS the universal
-    /// library of its targets' files.
+    /// The library of `fmu` for `platform`, as built: one file, or for FMI 2.0's macOS the
+    /// universal library of its targets' files.
     pub fn library(&self, fmu: &Target, platform: &Platform) -> Result<Vec<u8>, String> {
         let mut slices = Vec::new();
         for target in platform.targets {

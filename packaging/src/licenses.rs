@@ -4,7 +4,8 @@
 //!
 //! cargo-about writes `license.txt` from the export crate's dependency tree with the workspace's
 //! `about.toml` and the template `packaging/license.txt.hbs`, into
-//! `packaging/licenses/<modelIdentifier>.txt` (`packaging --write-licenses`, which
+//! `packaging/licenses/<export crate>.txt` (one per export crate: the FMI 2.0 and FMI 3.0 libraries
+//! of a model are built from different crates) (`packaging --write-licenses`, which
 //! `scripts/licenses.sh` runs). The notices are committed: building an FMU then needs no
 //! cargo-about, whose installation compiles 155 crates, and `tests/test_licenses.py` fails when
 //! a notice no longer lists exactly the crates of its library's dependency tree.
@@ -78,18 +79,18 @@ fn notice(about: &Path, root: &Path, crate_dir: &str) -> Result<Vec<u8>, String>
     Ok(output.stdout)
 }
 
-/// The committed notice of the FMU `identifier`.
-fn notice_path(root: &Path, identifier: &str) -> PathBuf {
+/// The committed notice of the export crate `package`.
+fn notice_path(root: &Path, package: &str) -> PathBuf {
     root.join("packaging")
         .join("licenses")
-        .join(format!("{identifier}.txt"))
+        .join(format!("{package}.txt"))
 }
 
-/// Writes the notice of each (export crate folder, model identifier) with cargo-about.
+/// Writes the notice of each (export crate folder, export crate) with cargo-about.
 pub fn write_notices(root: &Path, crates: &[(&str, &str)]) -> Result<(), String> {
     let about = find_cargo_about()?;
-    for (crate_dir, identifier) in crates {
-        let path = notice_path(root, identifier);
+    for (crate_dir, package) in crates {
+        let path = notice_path(root, package);
         let text = notice(&about, root, crate_dir)?;
         std::fs::write(&path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
         println!("wrote {}", path.display());
@@ -97,9 +98,9 @@ pub fn write_notices(root: &Path, crates: &[(&str, &str)]) -> Result<(), String>
     Ok(())
 }
 
-/// The files of `documentation/licenses/` in the FMU `identifier`: (path in the archive,
-/// contents).
-pub fn files(root: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
+/// The files of `documentation/licenses/` in the FMU of the export crate `package`: (path in
+/// the archive, contents).
+pub fn files(root: &Path, package: &str) -> Result<Vec<(String, Vec<u8>)>, String> {
     let read = |path: PathBuf| {
         std::fs::read(&path).map_err(|e| {
             format!(
@@ -108,10 +109,7 @@ pub fn files(root: &Path, identifier: &str) -> Result<Vec<(String, Vec<u8>)>, St
             )
         })
     };
-    let mut files = vec![(
-        format!("{FOLDER}/license.txt"),
-        read(notice_path(root, identifier))?,
-    )];
+    let mut files = vec![(format!("{FOLDER}/license.txt"), read(notice_path(root, package))?)];
     for name in OWN {
         files.push((format!("{FOLDER}/{name}"), read(root.join(name))?));
     }

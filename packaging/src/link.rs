@@ -2,7 +2,7 @@
 //! target, see [`linker_for`]), which passes the link on to the tool that makes that platform's
 //! library with exactly the exports of the export crate, and nothing of this machine in it.
 //!
-//! - Linux (glibc 2.17's symbol versions) and Windows: `zig cc` through cargo-zigbuild, which
+//! - Linux, x86-64 and aarch64 (glibc 2.17's symbol versions), and Windows: `zig cc` through cargo-zigbuild, which
 //!   turns rustc's gcc-style arguments into zig's. zig skips a module-definition file given as
 //!   `-Wl,<file>.def`, which is how rustc names a DLL's exports; without it every global symbol
 //!   of the DLL is exported (1,650 for a small library), so the file goes to zig as an input.

@@ -1,54 +1,67 @@
-//! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode, for
-//! every platform of facts.toml's `[[platforms]]` (x86-64 Linux, x86-64 Windows, and macOS as
-//! one universal x86_64 + arm64 library), and writes `target/fmu/<modelIdentifier>.fmu` for each,
-//! with its modelDescription.xml (generated from the model's variable table), one library per
-//! platform in `binaries/<platform>/`, `documentation/index.html` and `documentation/licenses/`
-//! (the licence texts of the FMU and of every crate in its library, see [`licenses`]), and
-//! `target/fmu/DualArm.ssp` with the two wired together.
+//! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode and
+//! writes each FMU as FMI 2.0 and as FMI 3.0 Co-Simulation, from the same model code:
+//!
+//! - `target/fmu/<modelIdentifier>.fmu` (FMI 2.0), with a library for every platform of
+//!   facts.toml's `[[platforms]]` (x86-64 Linux, x86-64 Windows, and macOS as one universal
+//!   x86_64 + arm64 library), and `target/fmu/DualArm.ssp` with the two wired together;
+//! - `target/fmu/fmi3/<modelIdentifier>.fmu` (FMI 3.0, the folder facts.toml's `[paths]
+//!   fmi3_dir`), with a library for every platform of `[[fmi3_platforms]]` (x86-64 and aarch64
+//!   Linux, x86-64 Windows, x86-64 and arm64 macOS, one library per folder), and
+//!   `target/fmu/fmi3/DualArm.ssp`.
+//!
+//! Each has its modelDescription.xml (generated from the model's variable table by the fmi2 or
+//! fmi3 crate), one library per platform in `binaries/<platform>/`, `documentation/index.html`
+//! and `documentation/licenses/` (the licence texts of the FMU and of every crate in its
+//! library, see [`licenses`]).
 //!
 //! This binary links the model crates (for their variable tables) but none of the `cdylib`
-//! export crates, so no `fmi2*` symbol is defined twice. It is also the linker of every target
-//! (see [`link`]).
+//! export crates, so no `fmi2*` or `fmi3*` symbol is defined twice. It is also the linker of
+//! every target (see [`link`]); [`compile`] says how the build is split into cargo runs.
 //!
-//! Options: `--platforms LIST` builds only the platforms named (comma-separated folder names,
-//! say `linux64,win64`); a platform that cannot be built stops the build with what is missing,
-//! never a thinner FMU than asked for. `--no-build` packages the libraries already built;
-//! `--out DIR` writes elsewhere; `--idle` builds the benchmarks' idle FMUs instead (the export
-//! crates' `idle` feature: every FMI call as usual, but fmi2DoStep computes nothing; by default
-//! with the library of the machine's own platform only) into a
-//! target directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or
-//! `--out DIR`, never the normal FMU folder). Every library is checked for
+//! Options: `--platforms LIST` builds only the platforms named (comma-separated folder names of
+//! either FMI version, say `linux64,win64`; see [`select`] for what a name brings along); a
+//! platform that cannot be built stops the build with what is missing, never a thinner FMU than
+//! asked for. `--no-build` packages the libraries already built; `--out DIR` writes elsewhere
+//! (the FMI 3.0 FMUs in `DIR/fmi3`); `--idle` builds the benchmarks' idle FMUs instead (the
+//! export crates' `idle` feature: every FMI call as usual, but the step computes nothing; by
+//! default both versions with the library of the machine's own platform only) into a target
+//! directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or `--out
+//! DIR`, never the normal FMU folder). Every library is checked for
 //! `fmi2::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
 //! FMU (say, after a build with `--all-features` and `--no-build`), nor the other way round.
 //! `--print-targets` prints the Rust targets of the chosen platforms, one per line (the scripts
 //! install them with rustup).
 //!
-//! The Linux library is linked against the symbol versions of glibc 2.17 (those of
-//! manylinux2014, and the oldest glibc Rust supports), so that the FMUs load on any x86-64 Linux
-//! with glibc 2.17 or newer, not only on systems as new as the build machine: a plain `cargo
+//! The Linux libraries are linked against the symbol versions of glibc 2.17 (those of
+//! manylinux2014, and the oldest glibc Rust supports), so that the FMUs load on any Linux with
+//! glibc 2.17 or newer, not only on systems as new as the build machine: a plain `cargo
 //! build` binds to the build machine's glibc (on glibc 2.33 or newer, Rust's std then needs
 //! GLIBC_2.33), and the FMU would fail to load on, say, RHEL 8 or Ubuntu 20.04. `--host-glibc`
-//! links it with the build machine's linker and glibc instead (the FMUs then need that glibc).
+//! links the machine's own Linux library with its linker and glibc instead (the FMUs then need
+//! that glibc).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use compile::{Build, Link};
-use facts::Platform;
-use fmi2::description::{documentation_html, model_description_xml};
 use fmi2::Model;
+use fmu_controller::Controller;
+use fmu_plant::Plant;
+use select::{Selection, Version};
 
 mod compile;
 mod darwin;
 mod licenses;
 mod link;
+mod select;
 mod ssp;
 mod zig;
 
-/// One FMU to package: its export crate (name and folder), the name of the library that crate
-/// builds (`[lib] name`), and the model.
+/// One FMU to package: its FMI version, its export crate (name and folder), the name of the
+/// library that crate builds (`[lib] name`), and the model.
 pub struct Target {
+    version: Version,
     package: &'static str,
     dir: &'static str,
     library: &'static str,
@@ -57,24 +70,46 @@ pub struct Target {
     documentation: fn() -> String,
 }
 
+impl Target {
+    fn fmi2<M: Model>(package: &'static str, dir: &'static str, library: &'static str) -> Self {
+        Target {
+            version: Version::Fmi2,
+            package,
+            dir,
+            library,
+            identifier: M::INFO.model_identifier,
+            xml: fmi2::description::model_description_xml::<M>,
+            documentation: fmi2::description::documentation_html::<M>,
+        }
+    }
+
+    fn fmi3<M: Model>(package: &'static str, dir: &'static str, library: &'static str) -> Self {
+        Target {
+            version: Version::Fmi3,
+            package,
+            dir,
+            library,
+            identifier: M::INFO.model_identifier,
+            xml: fmi3::description::model_description_xml::<M>,
+            documentation: fmi3::description::documentation_html::<M>,
+        }
+    }
+}
+
 pub fn targets() -> Vec<Target> {
     vec![
-        Target {
-            package: "fmu-plant-export",
-            dir: "fmu-plant/export",
-            library: "dual_arm_plant",
-            identifier: fmu_plant::Plant::INFO.model_identifier,
-            xml: model_description_xml::<fmu_plant::Plant>,
-            documentation: documentation_html::<fmu_plant::Plant>,
-        },
-        Target {
-            package: "fmu-controller-export",
-            dir: "fmu-controller/export",
-            library: "dual_arm_controller",
-            identifier: fmu_controller::Controller::INFO.model_identifier,
-            xml: model_description_xml::<fmu_controller::Controller>,
-            documentation: documentation_html::<fmu_controller::Controller>,
-        },
+        Target::fmi2::<Plant>("fmu-plant-export", "fmu-plant/export", "dual_arm_plant"),
+        Target::fmi2::<Controller>(
+            "fmu-controller-export",
+            "fmu-controller/export",
+            "dual_arm_controller",
+        ),
+        Target::fmi3::<Plant>("fmu-plant-export3", "fmu-plant/export3", "dual_arm_plant_fmi3"),
+        Target::fmi3::<Controller>(
+            "fmu-controller-export3",
+            "fmu-controller/export3",
+            "dual_arm_controller_fmi3",
+        ),
     ]
 }
 
@@ -103,29 +138,6 @@ fn write_zip(path: &Path, entries: &[(String, &[u8], u32)]) -> Result<(), String
     Ok(())
 }
 
-/// The platforms of a `--platforms` list (folder names, comma-separated).
-fn parse_platforms(list: &str) -> Result<Vec<&'static Platform>, String> {
-    let known = || {
-        facts::PLATFORMS
-            .iter()
-            .map(|p| p.folder)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let mut chosen: Vec<&'static Platform> = Vec::new();
-    for name in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let platform = facts::platform(name)
-            .ok_or_else(|| format!("--platforms: unknown platform {name:?} (known: {})", known()))?;
-        if !chosen.contains(&platform) {
-            chosen.push(platform);
-        }
-    }
-    if chosen.is_empty() {
-        return Err(format!("--platforms needs at least one of {}", known()));
-    }
-    Ok(chosen)
-}
-
 fn run() -> Result<(), String> {
     let root = workspace_root();
     let mut build_first = true;
@@ -133,7 +145,7 @@ fn run() -> Result<(), String> {
     let mut host_glibc = false;
     let mut print_targets = false;
     let mut out = None;
-    let mut platforms: Option<Vec<&'static Platform>> = None;
+    let mut named: Option<Selection> = None;
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
@@ -142,11 +154,9 @@ fn run() -> Result<(), String> {
             "--host-glibc" => host_glibc = true,
             "--print-targets" => print_targets = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
-            "--platforms" => {
-                platforms = Some(parse_platforms(&args.next().ok_or("--platforms needs a list")?)?)
-            }
+            "--platforms" => named = Some(Selection::named(&args.next().ok_or("--platforms needs a list")?)?),
             "--write-licenses" => {
-                let crates: Vec<(&str, &str)> = targets().iter().map(|t| (t.dir, t.identifier)).collect();
+                let crates: Vec<(&str, &str)> = targets().iter().map(|t| (t.dir, t.package)).collect();
                 return licenses::write_notices(&root, &crates);
             }
             "-h" | "--help" => {
@@ -155,28 +165,22 @@ fn run() -> Result<(), String> {
                      packaging [--platforms LIST] --print-targets   (the Rust targets, one per line)\n       \
                      packaging --write-licenses   (the licence notices, with cargo-about)\n\
                      platforms: {}",
-                    facts::PLATFORMS.iter().map(|p| p.folder).collect::<Vec<_>>().join(", ")
+                    select::known()
                 );
                 return Ok(());
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
     }
-    // The idle FMUs time a master on this machine: by default only its platform's library.
-    let platforms = match platforms {
+    // The idle FMUs time a master on this machine: by default only its platform's libraries.
+    let selection = match named {
         Some(chosen) => chosen,
-        None if idle => facts::platform(facts::THIS_PLATFORM).into_iter().collect(),
-        None => facts::PLATFORMS.iter().collect(),
+        None if idle => Selection::this_machine()?,
+        None => Selection::all(),
     };
-    if platforms.is_empty() {
-        return Err(format!(
-            "--idle: no platform {} in facts.toml: name one with --platforms",
-            facts::THIS_PLATFORM
-        ));
-    }
     if print_targets {
-        for target in platforms.iter().flat_map(|p| p.targets) {
-            println!("{}", target.triple);
+        for triple in selection.triples() {
+            println!("{triple}");
         }
         return Ok(());
     }
@@ -200,49 +204,68 @@ fn run() -> Result<(), String> {
     let targets = targets();
     let link = if host_glibc { Link::Host } else { Link::Zig };
     let build = Build {
-        platforms: &platforms,
+        selection: &selection,
         idle,
         link,
     };
     if build_first {
         build.run(&root, &targets)?;
     }
-    for t in &targets {
-        let mut libraries = Vec::new();
-        for platform in &platforms {
-            let library = build.library(t, platform)?;
-            check_idle(&library, idle, t.identifier, platform.folder)?;
-            let name = format!(
-                "binaries/{}/{}.{}",
-                platform.folder, t.identifier, platform.extension
+    for version in Version::ALL {
+        if selection.platforms(version).is_empty() {
+            println!(
+                "no {} platform chosen: no {} FMUs written",
+                version.name(),
+                version.name()
             );
-            libraries.push((name, library));
+            continue;
         }
-        let xml = (t.xml)()?;
-        let fmu = out.join(format!("{}.fmu", t.identifier));
-        let documentation = (t.documentation)();
-        let licenses = licenses::files(&root, t.identifier)?;
-        let mut entries = vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
-        for (name, library) in &libraries {
-            entries.push((name.clone(), library.as_slice(), 0o755));
+        let folder = version.folder(&out);
+        std::fs::create_dir_all(&folder).map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+        for t in targets.iter().filter(|t| t.version == version) {
+            write_fmu(&root, &build, t, &folder)?;
         }
-        entries.push(("documentation/index.html".into(), documentation.as_bytes(), 0o644));
-        for (name, text) in &licenses {
-            entries.push((name.clone(), text.as_slice(), 0o644));
-        }
-        write_zip(&fmu, &entries)?;
-        println!("wrote {}", fmu.display());
-    }
-    if idle {
         // The idle FMUs are for timing a master only: no SSP archive of them.
-        Ok(())
-    } else {
-        write_ssp(&out)
+        if !idle {
+            write_ssp(&folder)?;
+        }
     }
+    Ok(())
+}
+
+/// `<folder>/<modelIdentifier>.fmu` of `t`, with the libraries `build` made for its version's
+/// chosen platforms.
+fn write_fmu(root: &Path, build: &Build, t: &Target, folder: &Path) -> Result<(), String> {
+    let mut libraries = Vec::new();
+    for platform in build.selection.platforms(t.version) {
+        let library = build.library(t, platform)?;
+        check_idle(&library, build.idle, t.identifier, platform.folder)?;
+        let name = format!(
+            "binaries/{}/{}.{}",
+            platform.folder, t.identifier, platform.extension
+        );
+        libraries.push((name, library));
+    }
+    let xml = (t.xml)()?;
+    let fmu = folder.join(format!("{}.fmu", t.identifier));
+    let documentation = (t.documentation)();
+    let licenses = licenses::files(root, t.package)?;
+    let mut entries = vec![("modelDescription.xml".into(), xml.as_bytes(), 0o644)];
+    for (name, library) in &libraries {
+        entries.push((name.clone(), library.as_slice(), 0o755));
+    }
+    entries.push(("documentation/index.html".into(), documentation.as_bytes(), 0o644));
+    for (name, text) in &licenses {
+        entries.push((name.clone(), text.as_slice(), 0o644));
+    }
+    write_zip(&fmu, &entries)?;
+    println!("wrote {}", fmu.display());
+    Ok(())
 }
 
 /// Fails when a library is an idle build and a normal one is packaged, or the other way round.
 fn check_idle(library: &[u8], idle: bool, identifier: &str, folder: &str) -> Result<(), String> {
+    // The FMI 3.0 layer steps through fmi2's instance code, which holds the marker.
     let marker = fmi2::instance::IDLE_MARKER.as_bytes();
     let built_idle = library.windows(marker.len()).any(|w| w == marker);
     if built_idle == idle {
@@ -256,10 +279,9 @@ fn check_idle(library: &[u8], idle: bool, identifier: &str, folder: &str) -> Res
     Err(format!("the {folder} library of {identifier} is {what}"))
 }
 
-/// `DualArm.ssp` from the FMUs just written.
+/// `DualArm.ssp` from the FMUs just written to `out`, of either FMI version: the system
+/// structure is the same, as the two versions' variables have the same names and types.
 fn write_ssp(out: &Path) -> Result<(), String> {
-    use fmu_controller::Controller;
-    use fmu_plant::Plant;
     let ssd = ssp::system_structure::<Plant, Controller>()?;
     let read = |id: &str| {
         let p = out.join(format!("{id}.fmu"));

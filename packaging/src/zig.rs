@@ -48,10 +48,27 @@ pub fn command(zigbuild: &Path) -> Result<Command, String> {
 /// zig's name of the Rust target `triple` (with the glibc version of facts.toml for Linux).
 pub fn target(triple: &str) -> Result<String, String> {
     let target = facts::target(triple)
-        .ok_or_else(|| format!("{triple} is not a target of facts.toml's [[platforms]]"))?;
-    match (triple, target.glibc) {
-        ("x86_64-unknown-linux-gnu", Some(glibc)) => Ok(format!("x86_64-linux-gnu.{glibc}")),
-        ("x86_64-pc-windows-gnu", _) => Ok("x86_64-windows-gnu".into()),
+        .ok_or_else(|| format!("{triple} is not a target of facts.toml's [[targets]]"))?;
+    let (arch, system) = triple.split_once('-').unwrap_or((triple, ""));
+    match (system, target.glibc) {
+        ("unknown-linux-gnu", Some(glibc)) => Ok(format!("{arch}-linux-gnu.{glibc}")),
+        ("pc-windows-gnu", _) => Ok(format!("{arch}-windows-gnu")),
         _ => Err(format!("no zig target is known for {triple}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::target;
+
+    #[test]
+    fn linux_targets_name_their_glibc() {
+        for arch in ["x86_64", "aarch64"] {
+            let triple = format!("{arch}-unknown-linux-gnu");
+            let glibc = facts::target(&triple).and_then(|t| t.glibc).unwrap();
+            assert_eq!(target(&triple).unwrap(), format!("{arch}-linux-gnu.{glibc}"));
+        }
+        assert_eq!(target("x86_64-pc-windows-gnu").unwrap(), "x86_64-windows-gnu");
+        assert!(target("x86_64-apple-darwin").is_err());
     }
 }

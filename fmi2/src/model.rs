@@ -56,7 +56,8 @@ pub enum StepFailure {
     },
 }
 
-/// A model that the layer can export as an FMI 2.0 Co-Simulation FMU.
+/// A model that the layer can export as an FMI 2.0 Co-Simulation FMU (and the fmi3 crate as an
+/// FMI 3.0 one, from the same implementation).
 ///
 /// The whole model, parameters, inputs, outputs and internal state, is one plain value: the layer
 /// saves and restores FMU states by cloning and serializing it.

@@ -10,6 +10,35 @@
 //!
 //! Nothing here is global and mutable: every instance owns its data, so instances are
 //! independent, also across threads.
+//!
+//! # What this layer takes from FMI 3.0.2
+//! - 2.5: the FMU exports every function of `fmi3Functions.h`, also those of interface types
+//!   and capabilities it lacks; those return fmi3Error after logging why (the standard's
+//!   recommendation). Here: 41 functions do their work, 34 refuse with the capability named
+//!   ([`state::Rule::Refused`]).
+//! - 2.3.1: fmi3InstantiateModelExchange / ScheduledExecution of an FMU without that interface
+//!   type return NULL after logging the reason; `instanceName` must not be empty or white space;
+//!   `eventModeUsed = true` is an error without `hasEventMode`; `resourcePath` is a native path
+//!   with a trailing separator, or NULL. After a call returned fmi3Error the FMU is in
+//!   Terminated; after fmi3Fatal only fmi3FreeInstance is allowed.
+//! - 2.3.1, 2.2.3 (logging): `loggingOn = false` switches the debug categories off. A call that
+//!   does not return fmi3OK "must provide the reason by calling logMessage", so refusals, errors,
+//!   discards and fatal errors are always reported, as in the FMI 2.0 layer; everything else
+//!   follows loggingOn and fmi3SetDebugLogging. `#` in a message is doubled (its escape
+//!   character for value references).
+//! - 2.3.2: fmi3EnterInitializationMode carries tolerance, start and stop time (FMI 2.0's
+//!   fmi2SetupExperiment is gone); fmi3Get* in Instantiated returns the start values; a step
+//!   past `stopTime` is an error.
+//! - 2.4.7.4: exactly one `independent` variable, `time`, a Float64 without start that fmi3Set*
+//!   refuses; value references are unique over all types ([`vr`]).
+//! - 2.2.6.2: Enumerations are read and written with fmi3GetInt64 / fmi3SetInt64; `nValues`
+//!   counts the values of all referenced variables (here one per scalar).
+//! - 2.2.3 and 4.2.1: fmi3Discard means the FMU is in the same state as before the call, so
+//!   fmi3DoStep returns it only for a step that changed nothing; `eventHandlingNeeded`,
+//!   `terminateSimulation` and `earlyReturn` are false, `lastSuccessfulTime` the time reached.
+//! - 4.2.1: in Step Mode only inputs and tunable parameters may be set. The rule that fmi3Get*
+//!   may not follow fmi3Set* without an fmi3DoStep between binds the importer; these FMUs answer
+//!   such a call with the values as they are.
 
 pub mod api;
 pub mod description;

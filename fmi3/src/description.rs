@@ -149,20 +149,8 @@ fn time() -> v3::Variable {
 
 /// The variable at `position` of the table, with its FMI 3.0 value reference.
 fn variable<M>(position: usize, v: &Variable<M>) -> v3::Variable {
-    let name = v.name.clone();
-    let value_reference = vr::of_index(position);
-    let description = Some(v.description.clone());
-    let causality = Some(v.causality);
-    let variability = Some(v.variability);
-    let initial = initial(v.causality);
-    match &v.kind {
+    let typed = match &v.kind {
         Kind::Real { unit, start, .. } => v3::Variable::Float64(v3::Float64 {
-            name,
-            value_reference,
-            description,
-            causality,
-            variability,
-            initial,
             unit: unit.map(|u| u.name.to_string()),
             display_unit: display_unit(*unit),
             min: real_min(v.rule),
@@ -170,37 +158,27 @@ fn variable<M>(position: usize, v: &Variable<M>) -> v3::Variable {
             ..Default::default()
         }),
         Kind::Integer { start, .. } => v3::Variable::Int32(v3::Int32 {
-            name,
-            value_reference,
-            description,
-            causality,
-            variability,
-            initial,
             start: *start,
             ..Default::default()
         }),
         Kind::Boolean { start, .. } => v3::Variable::Boolean(v3::Boolean {
-            name,
-            value_reference,
-            description,
-            causality,
-            variability,
-            initial,
             start: *start,
             ..Default::default()
         }),
         Kind::Enumeration { declared, start, .. } => v3::Variable::Enumeration(v3::Enumeration {
-            name,
-            value_reference,
-            description,
-            causality,
-            variability,
-            initial,
             declared_type: declared.name.into(),
             start: start.map(i64::from),
             ..Default::default()
         }),
-    }
+    };
+    typed.with_shared(v3::Shared {
+        name: v.name.clone(),
+        value_reference: vr::of_index(position),
+        description: Some(v.description.clone()),
+        causality: Some(v.causality),
+        variability: Some(v.variability),
+        initial: initial(v.causality),
+    })
 }
 
 /// The modelDescription.xml of `M` as FMI 3.0 Co-Simulation.

@@ -331,37 +331,28 @@ fn root_types_categories_and_experiment_are_those_of_fmi_2_0() {
 #[test]
 fn capability_flags_are_those_of_the_contract() {
     let (_, md3, xml3) = both::<Plant>();
-    let cs = md3.co_simulation.unwrap();
-    assert_eq!(cs.model_identifier, "DualArmPlant");
+    assert_eq!(md3.co_simulation.unwrap().model_identifier, "DualArmPlant");
+    // Read from the text, so that the attributes' spelling (fmi3InterfaceType.xsd) counts too.
+    let element = xml3
+        .lines()
+        .find(|l| l.trim_start().starts_with("<CoSimulation "))
+        .unwrap();
     for (flag, value) in [
-        (
-            "canHandleVariableCommunicationStepSize",
-            cs.can_handle_variable_communication_step_size,
-        ),
-        ("canGetAndSetFMUState", cs.can_get_and_set_fmu_state),
-        ("canSerializeFMUState", cs.can_serialize_fmu_state),
+        ("canHandleVariableCommunicationStepSize", true),
+        ("canGetAndSetFMUState", true),
+        ("canSerializeFMUState", true),
+        ("canBeInstantiatedOnlyOncePerProcess", false),
+        ("providesIntermediateUpdate", false),
+        ("hasEventMode", false),
+        ("canReturnEarlyAfterIntermediateUpdate", false),
+        ("mightReturnEarlyFromDoStep", false),
+        ("providesDirectionalDerivatives", false),
+        ("providesAdjointDerivatives", false),
     ] {
-        assert_eq!(value, Some(true), "{flag}");
-    }
-    for (flag, value) in [
-        (
-            "canBeInstantiatedOnlyOncePerProcess",
-            cs.can_be_instantiated_only_once_per_process,
-        ),
-        ("providesIntermediateUpdate", cs.provides_intermediate_update),
-        ("hasEventMode", cs.has_event_mode),
-        (
-            "canReturnEarlyAfterIntermediateUpdate",
-            cs.can_return_early_after_intermediate_update,
-        ),
-        ("mightReturnEarlyFromDoStep", cs.might_return_early_from_do_step),
-        (
-            "providesDirectionalDerivatives",
-            cs.provides_directional_derivatives,
-        ),
-        ("providesAdjointDerivatives", cs.provides_adjoint_derivatives),
-    ] {
-        assert_eq!(value, Some(false), "{flag}");
+        assert!(
+            element.contains(&format!(" {flag}=\"{value}\"")),
+            "{flag}={value} in {element}"
+        );
     }
     assert!(!xml3.contains("<ModelExchange") && !xml3.contains("<ScheduledExecution"));
 }

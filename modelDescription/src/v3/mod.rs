@@ -26,4 +26,4 @@ pub use co_simulation::CoSimulation;
 pub use model_structure::{ModelStructure, Unknown};
 pub use root::ModelDescription;
 pub use type_definitions::{EnumerationType, Float64Type, TypeDefinition, TypeDefinitions};
-pub use variable::{Boolean, Enumeration, Float64, Int32, ModelVariables, Variable};
+pub use variable::{Boolean, Enumeration, Float64, Int32, ModelVariables, Shared, Variable};

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::{CoSimulation, ModelStructure, ModelVariables, TypeDefinitions};
-use crate::guid::name_based_guid;
+use crate::guid::fingerprint;
 use crate::{xml, DefaultExperiment, Error, LogCategories, UnitDefinitions};
 
 /// The root element `<fmiModelDescription>` of FMI 3.0 (`fmi3ModelDescription.xsd`).
@@ -110,10 +110,7 @@ impl ModelDescription {
     /// name-based UUID of the XML written with an empty token, in braces (`{...}`), so that any
     /// change of interface changes it and an unchanged one keeps it.
     pub fn computed_instantiation_token(&self) -> String {
-        let mut blank = self.clone();
-        blank.instantiation_token = String::new();
-        // Writing cannot fail for these types; should it, the Debug form is as deterministic.
-        name_based_guid(&blank.to_xml().unwrap_or_else(|_| format!("{blank:?}")))
+        fingerprint(self, |blank| blank.instantiation_token.clear())
     }
 
     /// Returns the description with its token set to [`Self::computed_instantiation_token`].

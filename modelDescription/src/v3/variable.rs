@@ -141,47 +141,72 @@ variable_element! {
     }
 }
 
-/// Reads one of the shared attributes, whatever the variable's type.
-macro_rules! shared {
-    ($self:ident.$field:ident) => {
+/// The attributes every variable element here has, to set them on one of any type.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Shared {
+    pub name: String,
+    pub value_reference: u32,
+    pub description: Option<String>,
+    pub causality: Option<Causality>,
+    pub variability: Option<Variability>,
+    pub initial: Option<Initial>,
+}
+
+/// Evaluates `$body` with `$v` bound to the element's struct, whatever the variable's type.
+macro_rules! each {
+    ($self:ident, $v:ident => $body:expr) => {
         match $self {
-            Variable::Float64(v) => &v.$field,
-            Variable::Int32(v) => &v.$field,
-            Variable::Boolean(v) => &v.$field,
-            Variable::Enumeration(v) => &v.$field,
+            Variable::Float64($v) => $body,
+            Variable::Int32($v) => $body,
+            Variable::Boolean($v) => $body,
+            Variable::Enumeration($v) => $body,
         }
     };
 }
 
 impl Variable {
+    /// The variable with its shared attributes set to `shared`, its type's own kept.
+    pub fn with_shared(mut self, shared: Shared) -> Self {
+        let v = &mut self;
+        each!(v, v => {
+            v.name = shared.name;
+            v.value_reference = shared.value_reference;
+            v.description = shared.description;
+            v.causality = shared.causality;
+            v.variability = shared.variability;
+            v.initial = shared.initial;
+        });
+        self
+    }
+
     /// `name`.
     pub fn name(&self) -> &str {
-        shared!(self.name)
+        each!(self, v => &v.name)
     }
 
     /// `valueReference`.
     pub fn value_reference(&self) -> u32 {
-        *shared!(self.value_reference)
+        *each!(self, v => &v.value_reference)
     }
 
     /// `description`.
     pub fn description(&self) -> Option<&str> {
-        shared!(self.description).as_deref()
+        each!(self, v => &v.description).as_deref()
     }
 
     /// `causality`, `None` if absent (`local`).
     pub fn causality(&self) -> Option<Causality> {
-        *shared!(self.causality)
+        *each!(self, v => &v.causality)
     }
 
     /// `variability`, `None` if absent.
     pub fn variability(&self) -> Option<Variability> {
-        *shared!(self.variability)
+        *each!(self, v => &v.variability)
     }
 
     /// `initial`, `None` if absent.
     pub fn initial(&self) -> Option<Initial> {
-        *shared!(self.initial)
+        *each!(self, v => &v.initial)
     }
 
     /// The element name: `Float64`, `Int32`, `Boolean` or `Enumeration`.

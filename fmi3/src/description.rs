@@ -17,6 +17,11 @@
 //!   (`theta[1]`), which in FMI 3.0's structured convention would denote array elements.
 //! - `<ModelStructure>` names unknowns and knowns by value reference (2.4.8), with an `<Output>`
 //!   for every output and an `<InitialUnknown>` for every output with `initial="calculated"`.
+//!   The dependencies are FMI 2.0's, renumbered: none for outputs (they change only in
+//!   fmi3DoStep), the parameters and the inputs the table names for initial unknowns. `time`,
+//!   which 2.4.8 counts among the knowns, is in neither list: the table does not say which
+//!   outputs depend on the start time, and FMI 2.0 had no variable to name it by.
+//! - The log categories are FMI 2.0's; their descriptions name the statuses `fmi3*`.
 //! - The law is an `<Enumeration>` of an `<EnumerationType>` (2.4.4), read and written with
 //!   fmi3GetInt64 / fmi3SetInt64.
 //! - The capability flags are those of `fmi3InterfaceType.xsd`: state get/set and

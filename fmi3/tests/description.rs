@@ -173,16 +173,6 @@ fn every_fmi2_variable_is_here_with_its_value_reference_plus_one<M: Model>() {
     assert_eq!(md3.unit_definitions, md2.unit_definitions);
 }
 
-#[test]
-fn every_plant_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one() {
-    every_fmi2_variable_is_here_with_its_value_reference_plus_one::<Plant>();
-}
-
-#[test]
-fn every_controller_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one() {
-    every_fmi2_variable_is_here_with_its_value_reference_plus_one::<Controller>();
-}
-
 fn time_is_the_only_independent_variable<M: Model>() {
     let (_, md3, _) = both::<M>();
     let independent: Vec<&Variable> = md3
@@ -207,12 +197,6 @@ fn time_is_the_only_independent_variable<M: Model>() {
     );
 }
 
-#[test]
-fn time_is_the_only_independent_variable_of_both() {
-    time_is_the_only_independent_variable::<Plant>();
-    time_is_the_only_independent_variable::<Controller>();
-}
-
 fn value_references_are_unique_and_in_table_order<M: Model>() {
     let (_, md3, _) = both::<M>();
     let vrs: Vec<u32> = md3
@@ -223,12 +207,6 @@ fn value_references_are_unique_and_in_table_order<M: Model>() {
         .collect();
     let expected: Vec<u32> = (0..vrs.len() as u32).collect();
     assert_eq!(vrs, expected);
-}
-
-#[test]
-fn value_references_are_unique_and_in_table_order_in_both() {
-    value_references_are_unique_and_in_table_order::<Plant>();
-    value_references_are_unique_and_in_table_order::<Controller>();
 }
 
 fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
@@ -277,10 +255,27 @@ fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
     }
 }
 
-#[test]
-fn model_structure_is_that_of_fmi_2_0_by_value_reference_in_both() {
-    model_structure_is_that_of_fmi_2_0_by_value_reference::<Plant>();
-    model_structure_is_that_of_fmi_2_0_by_value_reference::<Controller>();
+/// A test for each check, which runs it on both models.
+macro_rules! on_both_models {
+    ($($test:ident => $check:ident,)*) => {
+        $(
+            #[test]
+            fn $test() {
+                $check::<Plant>();
+                $check::<Controller>();
+            }
+        )*
+    };
+}
+
+on_both_models! {
+    every_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one
+        => every_fmi2_variable_is_here_with_its_value_reference_plus_one,
+    time_is_the_only_independent_variable_of_both => time_is_the_only_independent_variable,
+    value_references_are_unique_and_in_table_order_in_both
+        => value_references_are_unique_and_in_table_order,
+    model_structure_is_that_of_fmi_2_0_by_value_reference_in_both
+        => model_structure_is_that_of_fmi_2_0_by_value_reference,
 }
 
 #[test]

@@ -173,16 +173,6 @@ fn every_fmi2_variable_is_here_with_its_value_reference_plus_one<M: Model>() {
     assert_eq!(md3.unit_definitions, md2.unit_definitions);
 }
 
-#[test]
-fn every_plant_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one() {
-    every_fmi2_variable_is_here_with_its_value_reference_plus_one::<Plant>();
-}
-
-#[test]
-fn every_controller_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one() {
-    every_fmi2_variable_is_here_with_its_value_reference_plus_one::<Controller>();
-}
-
 fn time_is_the_only_independent_variable<M: Model>() {
     let (_, md3, _) = both::<M>();
     let independent: Vec<&Variable> = md3
@@ -207,12 +197,6 @@ fn time_is_the_only_independent_variable<M: Model>() {
     );
 }
 
-#[test]
-fn time_is_the_only_independent_variable_of_both() {
-    time_is_the_only_independent_variable::<Plant>();
-    time_is_the_only_independent_variable::<Controller>();
-}
-
 fn value_references_are_unique_and_in_table_order<M: Model>() {
     let (_, md3, _) = both::<M>();
     let vrs: Vec<u32> = md3
@@ -223,12 +207,6 @@ fn value_references_are_unique_and_in_table_order<M: Model>() {
         .collect();
     let expected: Vec<u32> = (0..vrs.len() as u32).collect();
     assert_eq!(vrs, expected);
-}
-
-#[test]
-fn value_references_are_unique_and_in_table_order_in_both() {
-    value_references_are_unique_and_in_table_order::<Plant>();
-    value_references_are_unique_and_in_table_order::<Controller>();
 }
 
 fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
@@ -277,10 +255,27 @@ fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
     }
 }
 
-#[test]
-fn model_structure_is_that_of_fmi_2_0_by_value_reference_in_both() {
-    model_structure_is_that_of_fmi_2_0_by_value_reference::<Plant>();
-    model_structure_is_that_of_fmi_2_0_by_value_reference::<Controller>();
+/// A test for each check, which runs it on both models.
+macro_rules! on_both_models {
+    ($($test:ident => $check:ident,)*) => {
+        $(
+            #[test]
+            fn $test() {
+                $check::<Plant>();
+                $check::<Controller>();
+            }
+        )*
+    };
+}
+
+on_both_models! {
+    every_variable_of_fmi_2_0_is_here_with_its_value_reference_plus_one
+        => every_fmi2_variable_is_here_with_its_value_reference_plus_one,
+    time_is_the_only_independent_variable_of_both => time_is_the_only_independent_variable,
+    value_references_are_unique_and_in_table_order_in_both
+        => value_references_are_unique_and_in_table_order,
+    model_structure_is_that_of_fmi_2_0_by_value_reference_in_both
+        => model_structure_is_that_of_fmi_2_0_by_value_reference,
 }
 
 #[test]
@@ -331,37 +326,28 @@ fn root_types_categories_and_experiment_are_those_of_fmi_2_0() {
 #[test]
 fn capability_flags_are_those_of_the_contract() {
     let (_, md3, xml3) = both::<Plant>();
-    let cs = md3.co_simulation.unwrap();
-    assert_eq!(cs.model_identifier, "DualArmPlant");
+    assert_eq!(md3.co_simulation.unwrap().model_identifier, "DualArmPlant");
+    // Read from the text, so that the attributes' spelling (fmi3InterfaceType.xsd) counts too.
+    let element = xml3
+        .lines()
+        .find(|l| l.trim_start().starts_with("<CoSimulation "))
+        .unwrap();
     for (flag, value) in [
-        (
-            "canHandleVariableCommunicationStepSize",
-            cs.can_handle_variable_communication_step_size,
-        ),
-        ("canGetAndSetFMUState", cs.can_get_and_set_fmu_state),
-        ("canSerializeFMUState", cs.can_serialize_fmu_state),
+        ("canHandleVariableCommunicationStepSize", true),
+        ("canGetAndSetFMUState", true),
+        ("canSerializeFMUState", true),
+        ("canBeInstantiatedOnlyOncePerProcess", false),
+        ("providesIntermediateUpdate", false),
+        ("hasEventMode", false),
+        ("canReturnEarlyAfterIntermediateUpdate", false),
+        ("mightReturnEarlyFromDoStep", false),
+        ("providesDirectionalDerivatives", false),
+        ("providesAdjointDerivatives", false),
     ] {
-        assert_eq!(value, Some(true), "{flag}");
-    }
-    for (flag, value) in [
-        (
-            "canBeInstantiatedOnlyOncePerProcess",
-            cs.can_be_instantiated_only_once_per_process,
-        ),
-        ("providesIntermediateUpdate", cs.provides_intermediate_update),
-        ("hasEventMode", cs.has_event_mode),
-        (
-            "canReturnEarlyAfterIntermediateUpdate",
-            cs.can_return_early_after_intermediate_update,
-        ),
-        ("mightReturnEarlyFromDoStep", cs.might_return_early_from_do_step),
-        (
-            "providesDirectionalDerivatives",
-            cs.provides_directional_derivatives,
-        ),
-        ("providesAdjointDerivatives", cs.provides_adjoint_derivatives),
-    ] {
-        assert_eq!(value, Some(false), "{flag}");
+        assert!(
+            element.contains(&format!(" {flag}=\"{value}\"")),
+            "{flag}={value} in {element}"
+        );
     }
     assert!(!xml3.contains("<ModelExchange") && !xml3.contains("<ScheduledExecution"));
 }

@@ -1,12 +1,13 @@
 """The command line: `paper` (the default: the paper's scenario), `run` (one scenario) and `sweep` (a study).
 
-    python -m dualarm [paper] [--out results] [--jobs N]
-    python -m dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR]
-    python -m dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume]
+    python -m dualarm [paper] [--out results] [--jobs N] [--fmi 2|3]
+    python -m dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR] [--fmi 2|3]
+    python -m dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume] [--fmi 2|3]
 
 Bad input (a malformed file, an unknown parameter, a value of the wrong type) is answered before
 any run starts, with the file's line and key and the closest real names; a value the FMU refuses
 becomes that run's status. An interrupted sweep keeps every finished run; `--resume` runs the rest.
+`--fmi 3` runs the FMI 3.0 FMUs instead of the FMI 2.0 ones: the same model, the same results.
 """
 
 from __future__ import annotations
@@ -26,6 +27,10 @@ from .tomlfile import FileError
 # What the command line answers with a message and exit status 2, never a traceback.
 BAD_INPUT = (FileError, ParameterError, StoreError, FileNotFoundError)
 INTERRUPTED = 130  # the shell's status for SIGINT
+# The FMI version of the FMUs a command runs: the pair packaged for FMI 2.0 (the default) or 3.0.
+FMI_OPTION = click.option("--fmi", type=click.Choice(["2", "3"]), default="2", show_default=True,
+                          callback=lambda _ctx, _param, value: int(value),
+                          help="the FMI version of the FMUs to run")
 
 
 class DefaultGroup(click.Group):
@@ -48,11 +53,14 @@ def cli():
 @click.option("--stop-time", type=float, default=paper.STOP_TIME, show_default=True)
 @click.option("--step", type=float, default=paper.STEP, show_default=True)
 @click.option("--no-csv", is_flag=True, help="skip the CSV files")
-def paper_command(out, jobs, stop_time, step, no_csv):
+@FMI_OPTION
+def paper_command(out, jobs, stop_time, step, no_csv, fmi):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
     from . import paperjob
 
-    sys.exit(paperjob.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv)))
+    with _answers():
+        sys.exit(paperjob.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
+                                               fmi=fmi)))
 
 
 @cli.command("run")
@@ -64,12 +72,13 @@ def paper_command(out, jobs, stop_time, step, no_csv):
 @click.option("--out", default="results/run", show_default=True, help="folder for the outputs")
 @click.option("--name", default=None, help="the run's label in the figures (default: its law)")
 @click.option("--no-animation", is_flag=True, help="skip the GIF")
-def run_command(scenario_file, sets, stop_time, step, out, name, no_animation):
+@FMI_OPTION
+def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
     from . import single
 
     with _answers():
-        sys.exit(single.main(scenario_file, sets, stop_time, step, out, name, not no_animation))
+        sys.exit(single.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi))
 
 
 @cli.command("sweep")
@@ -80,7 +89,8 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation):
               help="local worker processes (default: one per core; 0: one after another in this process)")
 @click.option("--resume", is_flag=True, help="run only the runs missing in --out")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
-def sweep_command(study_file, out, scheduler, workers, resume, no_progress):
+@FMI_OPTION
+def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from . import sweep
 
@@ -88,7 +98,7 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress):
         raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
 
     with _answers():
-        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress))
+        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi))
 
 
 class _answers:

@@ -16,7 +16,7 @@ import time
 from contextlib import contextmanager
 
 from . import facts, metrics, remote, scenario
-from .fmus import CONTROLLER, PLANT, fmu_path
+from .fmus import CONTROLLER, PLANT, fmu_folder, fmu_path
 from .master import cleanup, load_pair
 from .store import Store
 
@@ -70,22 +70,24 @@ def connect(scheduler: str | None = None, workers: int | None = None):
             cluster.close()
 
 
-def ship(client) -> str:
-    """Sends the package, facts.toml and the FMUs to every worker, present and future; returns
-    the plugin's name, which the runs take to find them."""
+def ship(client, fmi: int = 2) -> str:
+    """Sends the package, facts.toml and the FMUs (of FMI version `fmi`) to every worker, present
+    and future; returns the plugin's name, which the runs take to find them."""
     import cloudpickle
 
     cloudpickle.register_pickle_by_value(remote)
     package = os.path.dirname(os.path.abspath(__file__))
-    data = remote.bundle(str(facts.REPO), package, [fmu_path(PLANT), fmu_path(CONTROLLER)])
+    folder = fmu_folder(fmi)
+    fmus = [fmu_path(PLANT, folder=folder), fmu_path(CONTROLLER, folder=folder)]
+    data = remote.bundle(str(facts.REPO), package, fmus)
     payload = remote.Payload(data)
     client.register_plugin(payload)
     return payload.name
 
 
-def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=None) -> list[str]:
-    """Runs `payloads` (of `specs`) and writes each record as it arrives; on `client`, else
-    serially in this process. Returns the problems of runs that produced no record (a run lost
+def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=None, fmi: int = 2) -> list[str]:
+    """Runs `payloads` (of `specs`) on the FMUs of FMI version `fmi` and writes each record as it
+    arrives; on `client`, else serially in this process. Returns the problems of runs that produced no record (a run lost
     more often than dask allows), which stay missing for a later --resume."""
     keys = {s.run_id: s.key() for s in specs}
 
@@ -98,7 +100,7 @@ def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=
             on_record(record)
 
     if client is None:
-        loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"))
+        loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"), fmi=fmi)
         try:
             for payload in payloads:
                 finish(run_payload(loop, payload))
@@ -108,7 +110,7 @@ def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=
 
     from distributed import as_completed
 
-    plugin = ship(client)
+    plugin = ship(client, fmi)
     futures = client.map(on_worker, payloads, plugin=plugin, pure=False,
                          key=[f"{p['run_id']}-{keys[p['run_id']]}" for p in payloads])
     lost = []

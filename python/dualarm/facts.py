@@ -41,6 +41,11 @@ def fmu_dir() -> Path:
     return Path(os.environ.get(FMU_DIR_ENV, target_dir() / _PATHS["fmu_dir"]))
 
 
+def fmi3_dir() -> Path:
+    """The folder of the packaged FMI 3.0 FMUs: fmi3_dir ([paths]) inside `fmu_dir()`."""
+    return fmu_dir() / _PATHS["fmi3_dir"]
+
+
 def fmu_idle_dir() -> Path:
     """The folder of the benchmarks' idle FMUs: $DUALARM_IDLE_FMU_DIR, else fmu-idle/ beside fmu/."""
     return Path(os.environ.get(_PATHS["fmu_idle_dir_env"], target_dir() / _PATHS["fmu_idle_dir"]))

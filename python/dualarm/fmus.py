@@ -2,7 +2,8 @@
 
 Values are set by variable name, each converted to the FMI type the modelDescription declares;
 an Enumeration takes one of its items by name (``"law": "SMC"``), so that the item values are
-read from the modelDescription's type definitions and written nowhere else.
+read from the modelDescription's type definitions and written nowhere else. An FMU of either
+FMI version is driven through its version's adapter (``versions``).
 """
 
 from __future__ import annotations
@@ -11,13 +12,22 @@ import os
 from typing import Mapping
 
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave
 from fmpy.model_description import ModelDescription, ModelVariable
 
-from . import facts
+from . import facts, versions
 
 PLANT = "DualArmPlant"
 CONTROLLER = "DualArmController"
+# The type names of real and integer variables in FMI 2.0 and FMI 3.0 modelDescriptions.
+REALS = ("Real", "Float64")
+INTEGERS = ("Integer", "Int32")
+
+
+def fmu_folder(fmi: int = 2):
+    """The folder of the packaged FMUs of FMI version `fmi` (2 or 3)."""
+    if fmi not in (2, 3):
+        raise ValueError(f"FMI {fmi}: the FMUs are packaged for FMI 2 and 3")
+    return facts.fmu_dir() if fmi == 2 else facts.fmi3_dir()
 
 
 def fmu_path(name: str, suffix: str = ".fmu", folder: str | os.PathLike | None = None) -> str:
@@ -49,14 +59,14 @@ def enumeration(variable: ModelVariable) -> dict[str, int]:
 def typed(variable: ModelVariable, value):
     """`value` as the Python value of `variable`'s FMI type; an Enumeration item may be named."""
     kind = variable.type
-    if kind == "Real":
+    if kind in REALS:
         return float(value)
     if kind == "Enumeration" and isinstance(value, str):
         items = enumeration(variable)
         if value not in items:
             raise KeyError(f"{variable.name} has no item {value!r} (items: {', '.join(items)})")
         return items[value]
-    if kind in ("Integer", "Enumeration"):
+    if kind in INTEGERS or kind == "Enumeration":
         return int(value)
     if kind == "Boolean":
         return bool(value)
@@ -70,11 +80,13 @@ def start_value(variable: ModelVariable):
         return None
     if variable.type == "Boolean":
         return start in ("true", "1")
-    return float(start) if variable.type == "Real" else int(start)
+    return float(start) if variable.type in REALS else int(start)
 
 
-def set_values(slave: FMU2Slave, by_name: Mapping[str, ModelVariable], values: Mapping[str, object]) -> None:
-    """Sets variables of any type by name, one typed call per type (in the order of first use)."""
+def set_values(slave, by_name: Mapping[str, ModelVariable], values: Mapping[str, object], api=None) -> None:
+    """Sets variables of any type by name on an FMU2Slave or FMU3Slave (`api`: its version's
+    adapter, default FMI 2.0), one typed call per type (in the order of first use)."""
+    setters = (api or versions.Fmi2).setters
     groups: dict[str, tuple[list[int], list]] = {}
     for name, value in values.items():
         v = by_name[name]
@@ -82,12 +94,9 @@ def set_values(slave: FMU2Slave, by_name: Mapping[str, ModelVariable], values: M
         vrs.append(v.valueReference)
         vals.append(typed(v, value))
     for kind, (vrs, vals) in groups.items():
-        if kind == "Real":
-            slave.setReal(vrs, vals)
-        elif kind == "Boolean":
-            slave.setBoolean(vrs, vals)
-        else:
-            slave.setInteger(vrs, vals)
+        if kind not in setters:
+            raise TypeError(f"cannot set {kind} variables")
+        getattr(slave, setters[kind])(vrs, vals)
 
 
 class Unpacked:
@@ -96,6 +105,7 @@ class Unpacked:
     def __init__(self, path: str, directory: str | None = None):
         self.path = path
         self.md = read_model_description(path)
+        self.api = versions.of(self.md)
         self.dir = extract(path, unzipdir=directory)
         self.variables = variables(self.md)
 
@@ -116,33 +126,32 @@ class Unpacked:
         out.update({n: typed(self.variables[n], x) for n, x in (values or {}).items()})
         return out
 
-    def slave(self, name: str, guid: str | None = None) -> FMU2Slave:
-        """A new, not yet instantiated FMU2Slave on the extracted copy (`guid`: another GUID)."""
-        return FMU2Slave(
-            guid=self.md.guid if guid is None else guid,
-            unzipDirectory=self.dir,
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=name,
-        )
+    def slave(self, name: str, guid: str | None = None):
+        """A new, not yet instantiated FMU2Slave or FMU3Slave on the extracted copy (`guid`:
+        another GUID or instantiation token)."""
+        return self.api.slave(self.md.guid if guid is None else guid, self.dir,
+                              self.md.coSimulation.modelIdentifier, name)
 
 
 class Instance:
-    """One FMU2Slave instance with typed, name-based setting."""
+    """One instance (fmpy's FMU2Slave or FMU3Slave) with typed, name-based setting."""
 
     def __init__(self, unpacked: Unpacked, name: str, logger=None, logging_on: bool = False):
+        """`logger`: a messages.Log the instance logs to (default: fmpy's, which prints)."""
         self.unpacked = unpacked
+        self.api = unpacked.api
         self.slave = unpacked.slave(name)
         self.instantiated = False
         self.initialized = False
-        self.slave.instantiate(loggingOn=logging_on, callbacks=logger)
+        self.api.instantiate(self.slave, name, logging_on, logger)
         self.instantiated = True
 
     def set(self, values: Mapping[str, object]):
         """Sets variables by name, each with the FMI type its description declares."""
-        set_values(self.slave, self.unpacked.variables, values)
+        set_values(self.slave, self.unpacked.variables, values, self.api)
 
     def get_real(self, names):
-        return self.slave.getReal([self.unpacked.vr(n) for n in names])
+        return self.api.get_real(self.slave, [self.unpacked.vr(n) for n in names])
 
     def close(self):
         """Terminates (if initialized) and frees the instance; safe to call twice."""

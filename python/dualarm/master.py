@@ -1,13 +1,14 @@
-"""A Gauss-Seidel co-simulation master for the dual-arm FMUs on fmpy's FMU2Slave.
+"""A Gauss-Seidel co-simulation master for the dual-arm FMUs on fmpy's FMU2Slave or FMU3Slave.
 
 The plant steps first, then the controller: after ``plant.doStep(t, h)`` the plant's outputs are
 its values at t + h; the controller takes them as its measurement at t + h, steps, and publishes
 the torques for t + h, which the plant uses over its next step. Because the controller's outputs
 have no direct feedthrough (they change only in doStep), this order adds no delay.
 
-FMI 2.0 call rules followed here: each FMU's outputs are read after its doStep and before its
+FMI call rules followed here: each FMU's outputs are read after its doStep and before its
 inputs are set again (never get-after-set without a step), every status is checked (fmpy raises
-on fmi2Error and worse), and every instance is terminated and freed, also on error.
+on Error and worse), and every instance is terminated and freed, also on error. The pair is of
+one FMI version, 2.0 or 3.0 (`load_pair`'s `fmi`), whose adapter (``versions``) makes the calls.
 
 The per-step loop calls the FMUs' C functions directly (``calls="raw"``, the default) or goes
 through fmpy's wrappers (``calls="fmpy"``): see ``loops``. The FMUs' connections are built once
@@ -24,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import facts, messages
-from .fmus import CONTROLLER, PLANT, Instance, Unpacked, fmu_path
+from .fmus import CONTROLLER, PLANT, Instance, Unpacked, fmu_folder, fmu_path
 from .loops import STEPPERS
 from .wiring import Grid, Wiring
 
@@ -56,6 +57,9 @@ class ClosedLoop:
     """The plant and the controller wired in a loop, stepped Gauss-Seidel at a fixed step."""
 
     def __init__(self, plant: Unpacked, controller: Unpacked):
+        if plant.api is not controller.api:
+            raise ValueError(f"the plant is an FMI {plant.md.fmiVersion} FMU, the controller an FMI "
+                             f"{controller.md.fmiVersion} one: a loop takes a pair of one version")
         self.plant = plant
         self.controller = controller
         # The control laws, item name -> value, from the controller's modelDescription; runs
@@ -76,8 +80,8 @@ class ClosedLoop:
     ) -> Result:
         """Runs the closed loop from `start_time` to `stop_time` at `step` and returns what it
         recorded: the plant's `record_plant` and the controller's `record_controller` outputs
-        (plus the measurements and torques) at every communication point. `logger`: fmpy
-        callbacks both instances log through (default: fmpy's, which prints)."""
+        (plus the measurements and torques) at every communication point. `logger`: a
+        messages.Log both instances log to (default: fmpy's logger, which prints)."""
         return drain(self.steps(stop_time, step, plant_parameters, controller_parameters, record_plant,
                                 record_controller, start_time, calls, logger=logger))
 
@@ -111,8 +115,7 @@ class ClosedLoop:
             for inst, params in ((plant, plant_parameters), (ctrl, controller_parameters)):
                 if logger is not None:
                     messages.report_failures(inst.slave, inst.unpacked.md)
-                inst.slave.setupExperiment(startTime=start_time, stopTime=stop_time)
-                inst.slave.enterInitializationMode()
+                inst.api.enter_initialization(inst.slave, start_time, stop_time)
                 if params:
                     inst.set(params)
             yield from STEPPERS[calls](plant, ctrl, grid, wiring)
@@ -125,9 +128,10 @@ class ClosedLoop:
         )
 
 
-def load_pair(directory: str | None = None, fmus: str | None = None) -> ClosedLoop:
-    """The packaged plant and controller of the folder `fmus` (default: `facts.fmu_dir()`),
-    extracted into `directory` (default: a temporary one)."""
+def load_pair(directory: str | None = None, fmus: str | None = None, fmi: int = 2) -> ClosedLoop:
+    """The packaged plant and controller of the folder `fmus` (default: that of FMI version
+    `fmi`, `fmus.fmu_folder`), extracted into `directory` (default: a temporary one)."""
+    fmus = fmu_folder(fmi) if fmus is None else fmus
     return ClosedLoop(
         Unpacked(fmu_path(PLANT, folder=fmus), directory and os.path.join(directory, PLANT)),
         Unpacked(fmu_path(CONTROLLER, folder=fmus), directory and os.path.join(directory, CONTROLLER)),

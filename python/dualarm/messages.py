@@ -4,6 +4,8 @@ fmpy's native logger proxy (it formats the FMU's printf-style message) forwards 
 callback per process, the one of the latest `addLoggerProxy` call. So this module holds the one
 recorder of the process, for the runs and for the tests' host alike: it tells instances apart by
 the componentEnvironment each was instantiated with, which the FMU hands back (FMI 2.0, 2.1.5).
+FMI 3.0's logMessage gets the message as text and no instance name, and fmpy hands each instance
+a callback of its own, so an FMI 3.0 instance logs through a function that knows its name.
 """
 
 from __future__ import annotations
@@ -82,13 +84,28 @@ def forget(callbacks: fmi2CallbackFunctions) -> None:
         _sinks.pop(callbacks.componentEnvironment, None)
 
 
+def log_message(sink: Callable[[str, int, str, str], None], instance: str):
+    """An FMI 3.0 logMessage callback (fmpy's FMU3Slave.instantiate takes it) that hands the
+    messages of `instance` to `sink(instance, status, category, text)`."""
+
+    def log(_environment, status, category, message):
+        sink(instance, int(status), _decode(category), _decode(message))
+
+    return log
+
+
 @dataclass
 class Log:
-    """The callbacks to instantiate with, and what the instances logged through them:
-    (status, instance name, text) in order."""
+    """The callbacks to instantiate with (FMI 2.0: `callbacks`, FMI 3.0: `log_message(name)`),
+    and what the instances logged through them: (status, instance name, text) in order."""
 
     callbacks: fmi2CallbackFunctions
     records: list = field(default_factory=list)
+    sink: Callable[[str, int, str, str], None] | None = None
+
+    def log_message(self, instance: str):
+        """An FMI 3.0 logMessage callback for `instance` that records here."""
+        return log_message(self.sink, instance)
 
     def errors(self) -> list[str]:
         return [f"{instance}: {text}" for status, instance, text in self.records if status >= DISCARD]
@@ -113,4 +130,8 @@ def report_failures(slave, md) -> None:
 def collect() -> Log:
     """A new Log; use it as a context manager so that it stops collecting at the end."""
     records: list = []
-    return Log(callbacks(lambda instance, status, _category, text: records.append((status, instance, text))), records)
+
+    def sink(instance, status, _category, text):
+        records.append((status, instance, text))
+
+    return Log(callbacks(sink), records, sink)

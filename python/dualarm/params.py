@@ -19,7 +19,7 @@ from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
 
 from . import facts
-from .fmus import CONTROLLER, PLANT, enumeration, fmu_path, typed
+from .fmus import CONTROLLER, PLANT, enumeration, fmu_folder, fmu_path, typed
 
 FMUS = ("plant", "controller")
 _ELEMENT = re.compile(r"^(?P<base>.+)\[\d+\]$")
@@ -47,9 +47,11 @@ class Names:
         return cls(params(plant), params(controller))
 
     @classmethod
-    def packaged(cls) -> "Names":
-        """The parameters of the packaged FMUs (`fmus.fmu_path`)."""
-        return cls.of(read_model_description(fmu_path(PLANT)), read_model_description(fmu_path(CONTROLLER)))
+    def packaged(cls, fmi: int = 2) -> "Names":
+        """The parameters of the packaged FMUs of FMI version `fmi` (`fmus.fmu_folder`)."""
+        folder = fmu_folder(fmi)
+        return cls.of(read_model_description(fmu_path(PLANT, folder=folder)),
+                      read_model_description(fmu_path(CONTROLLER, folder=folder)))
 
     def by_fmu(self, fmu: str) -> dict:
         return self.plant if fmu == "plant" else self.controller

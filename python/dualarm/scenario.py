@@ -100,7 +100,7 @@ def simulate(loop: ClosedLoop, plant: dict, controller: dict, stop_time: float, 
         try:
             result = loop.run(stop_time=stop_time, step=step, plant_parameters=plant,
                               controller_parameters=controller, record_plant=record_plant,
-                              record_controller=record_controller, logger=log.callbacks)
+                              record_controller=record_controller, logger=log)
         except Exception as e:  # noqa: BLE001 - any failure of one run is that run's status
             said = log.errors()
             return Outcome(None, "error: " + ("; ".join(said) if said else f"{type(e).__name__}: {e}"))

@@ -10,22 +10,22 @@ import tempfile
 
 import pandas as pd
 
-from . import animation, figures, metrics, scenario
+from . import animation, figures, fmus, metrics, scenario
 from .master import cleanup, load_pair
 from .params import Names
 
 
 def outputs(md) -> list[str]:
     """The Real outputs of an FMU (the recording is of Reals; the grasp flag follows t_grasp)."""
-    return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type in fmus.REALS]
 
 
-def main(path, sets, stop_time, step, out, name, animate) -> int:
+def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2) -> int:
     chosen = scenario.load(path) if path else scenario.Scenario()
     values = {**chosen.values, **scenario.parse_sets(sets)}
     chosen = dataclasses.replace(chosen, values=values, stop_time=stop_time or chosen.stop_time,
                                  step=step or chosen.step)
-    loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"))
+    loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"), fmi=fmi)
     try:
         names = Names.of(loop.plant.md, loop.controller.md)
         plant, controller = scenario.checked(chosen, names, path)

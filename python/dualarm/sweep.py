@@ -15,9 +15,9 @@ from .params import Names
 from .store import Store
 
 
-def main(path, out, scheduler, workers, resume, progress) -> int:
+def main(path, out, scheduler, workers, resume, progress, fmi: int = 2) -> int:
     s = study.load(path)
-    names = Names.packaged()
+    names = Names.packaged(fmi)
     s.check(names)
     specs = s.runs()
     payloads = {spec.run_id: spec.payload(names) for spec in specs}
@@ -33,10 +33,10 @@ def main(path, out, scheduler, workers, resume, progress) -> int:
     lost = []
     with tqdm(total=len(todo), disable=not progress or not todo, unit="run", smoothing=0.1) as bar:
         if workers == 0:
-            engine.run(todo, todo_payloads, store, progress=bar)
+            engine.run(todo, todo_payloads, store, progress=bar, fmi=fmi)
         elif todo:
             with engine.connect(scheduler, workers) as client:
-                lost = engine.run(todo, todo_payloads, store, client=client, progress=bar)
+                lost = engine.run(todo, todo_payloads, store, client=client, progress=bar, fmi=fmi)
     table = store.table(specs, store.read())
     written = store.save(table)
     text = report.text(table, s)

@@ -61,7 +61,7 @@ class Wiring:
     plant_u_vr: ctypes.Array  # the plant's torque inputs
     controller_grasp_vr: ctypes.Array
     plant_grasp_vr: ctypes.Array
-    grasp: ctypes.Array  # the one fmi2Boolean passed from controller to plant
+    grasp: ctypes.Array  # the one Boolean (fmi2Boolean or fmi3Boolean) passed from controller to plant
     plant_record: np.ndarray  # (n_steps + 1) x len(plant_outputs)
     controller_record: np.ndarray  # (n_steps + 1) x len(controller_outputs)
 
@@ -79,7 +79,7 @@ class Wiring:
             plant_u_vr=_refs(plant, TORQUES),
             controller_grasp_vr=_refs(controller, [GRASP]),
             plant_grasp_vr=_refs(plant, [GRASP]),
-            grasp=(ctypes.c_int * 1)(),
+            grasp=(plant.api.boolean * 1)(),
             plant_record=np.empty((n_steps + 1, len(plant_outputs))),
             controller_record=np.empty((n_steps + 1, len(controller_outputs))),
         )

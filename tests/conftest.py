@@ -3,18 +3,18 @@ of it, instances with a recording logger that are always freed, and the referenc
 refused-call tests.
 
 `fmu` runs a test on each FMU in turn (the conformance tests); a test module about one FMU
-overrides it with that FMU's package, and `make` and `reference` follow."""
+overrides it with that FMU's package, and `make` and `reference` follow. `fmu3`, `make3` and
+`reference3` are the same for the FMI 3.0 FMUs (`facts.fmi3_dir()`), `packages3` both of them."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
-from fmpy.fmi2 import FMU2Slave
-
 import controller_spec
 import fmi_host
 import plant_spec
+from dualarm import facts, versions
 from dualarm.fmus import Unpacked, fmu_path
 from fmu_spec import Spec
 
@@ -23,11 +23,11 @@ _REPORT = pytest.StashKey[dict]()
 SPECS = {spec.name: spec for spec in (plant_spec.SPEC, controller_spec.SPEC)}
 
 
-def locate(name: str, suffix: str = ".fmu") -> Path:
-    """The packaged file `name` + `suffix`; a test fails (never skips) where it is missing, so
-    that a green run means the file was tested."""
+def locate(name: str, suffix: str = ".fmu", folder=None) -> Path:
+    """The packaged file `name` + `suffix` (in `folder`, default the FMI 2.0 FMUs'); a test fails
+    (never skips) where it is missing, so that a green run means the file was tested."""
     try:
-        return Path(fmu_path(name, suffix))
+        return Path(fmu_path(name, suffix, folder))
     except FileNotFoundError as e:
         pytest.fail(str(e), pytrace=False)
 
@@ -36,37 +36,46 @@ class Fmu(Unpacked):
     """One packaged FMU for the session: its archive, model description, an extracted copy, and
     what the tests require of it."""
 
-    def __init__(self, spec: Spec, tmp_path_factory):
-        super().__init__(str(locate(spec.model_identifier)),
+    def __init__(self, spec: Spec, tmp_path_factory, folder=None):
+        super().__init__(str(locate(spec.model_identifier, folder=folder)),
                          str(tmp_path_factory.mktemp(spec.model_identifier)))
         self.spec = spec
 
 
 def _instances(fmu: Fmu, default_name: str):
-    """Factory of instances of `fmu`. Each has its own `messages` list (LogRecords of everything
-    the FMU logged, after fmpy's proxy formatted it). All are terminated where possible and
-    freed at teardown, whatever the test did to them."""
-    created: list[FMU2Slave] = []
+    """Factory of instances of `fmu` (FMU2Slave or FMU3Slave, by its FMI version). Each has its
+    own `messages` list (LogRecords of everything the FMU logged, after fmpy's proxy formatted
+    it). All are terminated where possible and freed at teardown, whatever the test did to them."""
+    created: list[fmi_host.Slave] = []
+    fmi3 = fmu.api is versions.Fmi3
 
     def make(*, name: str = default_name, guid: str | None = None, logging_on: bool = False,
-             instantiate: bool = True) -> FMU2Slave:
+             instantiate: bool = True) -> fmi_host.Slave:
         slave = fmu.slave(name, guid)
-        slave.recording_callbacks, slave.messages = fmi_host.recording_callbacks()
+        if fmi3:
+            slave.recording_log_message, slave.messages = fmi_host.recording_log_message(name)
+        else:
+            slave.recording_callbacks, slave.messages = fmi_host.recording_callbacks()
         created.append(slave)
         if instantiate:
-            slave.instantiate(callbacks=slave.recording_callbacks, loggingOn=logging_on)
+            if fmi3:
+                slave.instantiate(logMessage=slave.recording_log_message, loggingOn=logging_on)
+            else:
+                slave.instantiate(callbacks=slave.recording_callbacks, loggingOn=logging_on)
         return slave
 
     yield make
 
+    prefix = "fmi3" if fmi3 else "fmi2"
     for slave in reversed(created):
         # Raw calls: they return a status instead of raising, so teardown always completes.
         if slave.component:
-            slave.dll.fmi2Terminate(slave.component)
-            slave.dll.fmi2FreeInstance(slave.component)
+            getattr(slave.dll, prefix + "Terminate")(slave.component)
+            getattr(slave.dll, prefix + "FreeInstance")(slave.component)
             slave.component = None
         slave.freeLibrary()
-        fmi_host.forget_callbacks(slave.recording_callbacks)
+        if not fmi3:
+            fmi_host.forget_callbacks(slave.recording_callbacks)
 
 
 @pytest.fixture(scope="session")
@@ -101,6 +110,32 @@ def reference(make, fmu):
     """`fmu`'s reference run of the refused-call tests, on an instance of its own."""
     run = fmu.spec.scenario.run(make(name="reference"), fmu.md)
     fmu.spec.check_reference(run)
+    return run
+
+
+@pytest.fixture(scope="session")
+def packages3(tmp_path_factory) -> dict[str, Fmu]:
+    """Both FMI 3.0 FMUs, by spec name."""
+    return {name: Fmu(spec, tmp_path_factory, facts.fmi3_dir()) for name, spec in SPECS.items()}
+
+
+@pytest.fixture(scope="session", params=list(SPECS))
+def fmu3(request, packages3) -> Fmu:
+    """Each FMI 3.0 FMU in turn (by spec name; tests may parametrize it indirectly)."""
+    return packages3[request.param]
+
+
+@pytest.fixture
+def make3(fmu3):
+    """Factory of instances of `fmu3` (see _instances)."""
+    yield from _instances(fmu3, fmu3.spec.name)
+
+
+@pytest.fixture
+def reference3(make3, fmu3):
+    """`fmu3`'s reference run of the refused-call tests, on an instance of its own."""
+    run = fmu3.spec.scenario.run(make3(name="reference"), fmu3.md)
+    fmu3.spec.check_reference(run)
     return run
 
 

@@ -81,7 +81,7 @@ def law_values(md) -> dict[str, int]:
 def read(slave, md, names=None) -> dict:
     """The Real outputs `names` (default: all of them) by name."""
     names = REAL_OUTPUTS if names is None else names
-    return dict(zip(names, slave.getReal(H.vr(md, *names))))
+    return dict(zip(names, H.get_real(slave, md, H.vr(md, *names))))
 
 
 # --------------------------------------------------------------------------------------------

@@ -1,6 +1,8 @@
-"""Small FMI 2.0 Co-Simulation host helpers on top of fmpy's FMU2Slave.
+"""Small FMI Co-Simulation host helpers on top of fmpy's FMU2Slave and FMU3Slave.
 
-Kept free of pytest so that they can be used from scripts too.
+The runs take an instance of either version with its modelDescription, whose FMI version picks
+the master's adapter (`dualarm.versions`) for the calls that differ. Kept free of pytest so that
+they can be used from scripts too.
 """
 
 from __future__ import annotations
@@ -11,9 +13,13 @@ from typing import Callable, Iterable, Mapping, Sequence, Union
 
 import numpy as np
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions
+from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription, ModelVariable
 
-from dualarm import fmus, messages
+from dualarm import fmus, messages, versions
+
+# An instance of either FMI version.
+Slave = Union[FMU2Slave, FMU3Slave]
 
 # --------------------------------------------------------------------------------------------
 # Logging
@@ -37,6 +43,12 @@ def recording_callbacks() -> tuple[fmi2CallbackFunctions, list[LogRecord]]:
     return messages.callbacks(lambda *entry: records.append(LogRecord(*entry))), records
 
 
+def recording_log_message(instance: str) -> tuple[Callable, list[LogRecord]]:
+    """An FMI 3.0 logMessage callback for `instance` that appends to a fresh list, returned with it."""
+    records: list[LogRecord] = []
+    return messages.log_message(lambda *entry: records.append(LogRecord(*entry)), instance), records
+
+
 def texts(slave) -> list[str]:
     """The text of every message `slave` (an instance from the make, make_plant or
     make_controller fixture) logged."""
@@ -51,7 +63,7 @@ def forget_callbacks(callbacks: fmi2CallbackFunctions) -> None:
 # Raw FMI calls: status codes instead of exceptions, NULL pointers where asked
 
 
-def raw(slave: FMU2Slave, function: str, *args) -> int:
+def raw(slave: Slave, function: str, *args) -> int:
     return getattr(slave.dll, function)(slave.component, *args)
 
 
@@ -64,9 +76,9 @@ def reals(*values: float):
 
 
 def last_error(slave) -> LogRecord:
-    """The last message `slave` logged at status fmi2Error (3)."""
+    """The last message `slave` logged at status Error (3 in FMI 2.0 and 3.0)."""
     errors = [m for m in slave.messages if m.status == 3]
-    assert errors, f"nothing logged at status fmi2Error; log: {texts(slave)}"
+    assert errors, f"nothing logged at status Error; log: {texts(slave)}"
     return errors[-1]
 
 
@@ -86,15 +98,25 @@ def vr(md: ModelDescription, *names: str) -> list[int]:
         raise KeyError(f"{md.modelName}: {e.args[0]}") from None
 
 
-def set_values(slave: FMU2Slave, md: ModelDescription, values: Mapping[str, object]) -> None:
+def set_values(slave, md: ModelDescription, values: Mapping[str, object]) -> None:
     """Sets variables of any type by name, one typed call per type (the master's way: an
     Enumeration takes an item name too)."""
-    fmus.set_values(slave, variables(md), values)
+    fmus.set_values(slave, variables(md), values, versions.of(md))
+
+
+def get_real(slave, md: ModelDescription, refs) -> list[float]:
+    """The values of the Real (FMI 3.0: Float64) variables `refs`."""
+    return versions.of(md).get_real(slave, refs)
+
+
+def enter_initialization(slave, md: ModelDescription, start_time: float = 0.0,
+                         stop_time: float | None = None) -> None:
+    versions.of(md).enter_initialization(slave, start_time, stop_time)
 
 
 def real_outputs(md: ModelDescription) -> list[str]:
-    """Every Real output, in the order of the modelDescription."""
-    return [v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
+    """Every Real (FMI 3.0: Float64) output, in the order of the modelDescription."""
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type in fmus.REALS]
 
 
 # --------------------------------------------------------------------------------------------
@@ -113,7 +135,7 @@ def _input_at(signal: InputSignal, k: int, t: float):
 
 
 def initialize(
-    slave: FMU2Slave,
+    slave: Slave,
     md: ModelDescription,
     *,
     parameters: Mapping[str, object] | None = None,
@@ -126,13 +148,12 @@ def initialize(
     values.update({n: _input_at(s, 0, start_time) for n, s in (inputs or {}).items()})
     if values:
         set_values(slave, md, values)
-    slave.setupExperiment(startTime=start_time, stopTime=stop_time)
-    slave.enterInitializationMode()
+    enter_initialization(slave, md, start_time, stop_time)
     slave.exitInitializationMode()
 
 
 def step(
-    slave: FMU2Slave,
+    slave: Slave,
     md: ModelDescription,
     first: int,
     n_steps: int,
@@ -155,14 +176,14 @@ def step(
             set_values(slave, md, {n: _input_at(s, k, t) for n, s in inputs.items()})
         slave.doStep(t, h)
         times[i] = start_time + (k + 1) * h
-        data[i] = slave.getReal(out_refs)
+        data[i] = get_real(slave, md, out_refs)
     result = {name: data[:, j] for j, name in enumerate(outputs)}
     result["time"] = times
     return result
 
 
 def run(
-    slave: FMU2Slave,
+    slave: Slave,
     md: ModelDescription,
     n_steps: int,
     *,
@@ -177,7 +198,7 @@ def run(
     Real output), and 'time'."""
     outputs = real_outputs(md) if outputs is None else outputs
     initialize(slave, md, parameters=parameters, inputs=inputs, start_time=start_time)
-    initial = slave.getReal(vr(md, *outputs))
+    initial = get_real(slave, md, vr(md, *outputs))
     rest = step(slave, md, 0, n_steps, h=h, start_time=start_time, inputs=inputs, outputs=outputs)
     result = {name: np.concatenate([[initial[j]], rest[name]]) for j, name in enumerate(outputs)}
     result["time"] = np.concatenate([[start_time], rest["time"]])
@@ -220,36 +241,34 @@ class Scenario:
     steps: int
     h: float
 
-    def drive(self, slave: FMU2Slave, md: ModelDescription, state: str) -> None:
+    def drive(self, slave: Slave, md: ModelDescription, state: str) -> None:
         set_values(slave, md, self.inputs)
         if state == "Instantiated":
             return
-        slave.setupExperiment(startTime=0.0)
-        slave.enterInitializationMode()
+        enter_initialization(slave, md)
         if state == "InitializationMode":
             return
         slave.exitInitializationMode()
         if state == "Terminated":
             slave.terminate()
 
-    def finish(self, slave: FMU2Slave, md: ModelDescription, state: str) -> dict[str, np.ndarray]:
+    def finish(self, slave: Slave, md: ModelDescription, state: str) -> dict[str, np.ndarray]:
         if state == "Terminated":
             slave.reset()
             set_values(slave, md, self.inputs)
             state = "Instantiated"
         if state == "Instantiated":
-            slave.setupExperiment(startTime=0.0)
-            slave.enterInitializationMode()
+            enter_initialization(slave, md)
             state = "InitializationMode"
         if state == "InitializationMode":
             slave.exitInitializationMode()
-        initial = slave.getReal(vr(md, *self.outputs))
+        initial = get_real(slave, md, vr(md, *self.outputs))
         rest = step(slave, md, 0, self.steps, h=self.h, outputs=self.outputs)
         out = {n: np.concatenate([[initial[j]], rest[n]]) for j, n in enumerate(self.outputs)}
         out["time"] = np.concatenate([[0.0], rest["time"]])
         return out
 
-    def run(self, slave: FMU2Slave, md: ModelDescription, state: str = "StepComplete", disturb=None):
+    def run(self, slave: Slave, md: ModelDescription, state: str = "StepComplete", disturb=None):
         self.drive(slave, md, state)
         if disturb is not None:
             disturb(slave)

@@ -105,12 +105,16 @@ def make(fmu):
     yield from _instances(fmu, fmu.spec.name)
 
 
-@pytest.fixture
-def reference(make, fmu):
-    """`fmu`'s reference run of the refused-call tests, on an instance of its own."""
+def _reference(make, fmu):
     run = fmu.spec.scenario.run(make(name="reference"), fmu.md)
     fmu.spec.check_reference(run)
     return run
+
+
+@pytest.fixture
+def reference(make, fmu):
+    """`fmu`'s reference run of the refused-call tests, on an instance of its own."""
+    return _reference(make, fmu)
 
 
 @pytest.fixture(scope="session")
@@ -134,9 +138,7 @@ def make3(fmu3):
 @pytest.fixture
 def reference3(make3, fmu3):
     """`fmu3`'s reference run of the refused-call tests, on an instance of its own."""
-    run = fmu3.spec.scenario.run(make3(name="reference"), fmu3.md)
-    fmu3.spec.check_reference(run)
-    return run
+    return _reference(make3, fmu3)
 
 
 @pytest.fixture(scope="session")

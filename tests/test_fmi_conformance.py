@@ -20,10 +20,10 @@ import zipfile
 from ctypes import byref, c_double, c_int
 
 import pytest
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
+import fmi_checks
 import fmi_host as H
 from conftest import SPECS
 from dualarm import fmus
@@ -420,20 +420,7 @@ def test_non_finite_input_refused(make, fmu, reference, name, value):
 @pytest.mark.parametrize("fmu,bad", cases(lambda s: [(b.what, b) for b in s.bad_parameters]),
                          indirect=["fmu"])
 def test_bad_parameter_refused_at_exit_initialization_then_fixable(make, fmu, reference, bad):
-    spec, md = fmu.spec, fmu.md
-    slave = make()
-    H.set_values(slave, md, {**bad.values, **spec.scenario.inputs})
-    slave.setupExperiment(startTime=0.0)
-    slave.enterInitializationMode()
-    assert raw(slave, "fmi2ExitInitializationMode") == fmi2Error
-    text = last_error(slave).text
-    assert text.startswith("fmi2ExitInitializationMode: ") and all(w in text for w in bad.words), \
-        text
-    if bad.pattern is not None:
-        assert re.search(bad.pattern, text), text
-    # Still in initialization mode: correct the value and initialize.
-    H.set_values(slave, md, {n: spec.parameters[n] for n in bad.values})
-    assert_same_run(spec.scenario.finish(slave, md, "InitializationMode"), reference)
+    fmi_checks.check_bad_parameter(make, fmu, reference, bad)
 
 
 @pytest.mark.parametrize("t,h,words", [
@@ -471,89 +458,23 @@ def test_step_past_stop_time_refused(make, fmu):
 # 4. FMU state, reset, threads: the rest of a run reproduced bit for bit
 
 
-def flip(b: bytes, i: int) -> bytes:
-    a = bytearray(b)
-    a[i] ^= 0x10
-    return bytes(a)
-
-
-@pytest.mark.parametrize("damage", [
-    lambda b: b[:-1],
-    lambda b: b[: len(b) // 2],
-    lambda b: b[:9],
-    lambda b: b"",
-    lambda b: b + b"\0",
-    lambda b: flip(b, len(b) // 2),
-    lambda b: flip(b, 20),  # inside the GUID
-    lambda b: flip(b, len(b) - 1),  # the checksum
-    lambda b: b"\0" * len(b),
-], ids=["truncated by 1", "half", "header only", "empty", "extended", "payload bit",
-        "GUID bit", "checksum bit", "zeros"])
+@pytest.mark.parametrize("damage", fmi_checks.DAMAGES.values(), ids=fmi_checks.DAMAGES.keys())
 def test_damaged_serialized_state_is_refused(make, fmu, reference, damage):
-    slave = make()
-    seen = {}
-
-    def disturb(s):
-        state = s.getFMUstate()
-        good = s.serializeFMUstate(state)
-        s.freeFMUstate(state)
-        bad = damage(good)
-        assert bad != good
-        with pytest.raises(FMICallException) as err:
-            s.deSerializeFMUstate(bad)
-        seen["function"] = err.value.function
-        # The intact bytes still restore.
-        restored = s.deSerializeFMUstate(good)
-        s.setFMUstate(restored)
-        s.freeFMUstate(restored)
-
-    run = fmu.spec.scenario.run(slave, fmu.md, "StepComplete", disturb=disturb)
-    assert seen["function"] == "fmi2DeSerializeFMUstate"
-    assert last_error(slave).text.startswith("fmi2DeSerializeFMUstate: ")
-    assert_same_run(run, reference)
+    fmi_checks.check_damaged_state_refused(make, fmu, reference, damage)
 
 
 @pytest.mark.parametrize("terminate_first", [False, True], ids=["from StepComplete",
                                                                 "from Terminated"])
 def test_reset_then_new_run_equals_fresh_instance(make, fmu, terminate_first):
-    busy = fmu.spec.busy
-    used = make(name="reused")
-    # A first run with other parameters and inputs, which reset must all undo.
-    busy.other_run(used, fmu.md)
-    if terminate_first:
-        used.terminate()
-    used.reset()
-    again = busy.run(used, fmu.md)
-    fresh = busy.run(make(name="fresh"), fmu.md)
-    busy.check(fresh)
-    assert_same_run(again, fresh)
+    fmi_checks.check_reset(make, fmu, terminate_first)
 
 
 @pytest.mark.parametrize("fmu,save", cases(lambda s: [(what, step) for what, step
                                                       in s.busy.saves.items()]),
                          indirect=["fmu"])
-@pytest.mark.parametrize("how", ["get/set", "serialized, same instance",
-                                 "serialized, other instance"])
+@pytest.mark.parametrize("how", fmi_checks.STATE_REPLAYS)
 def test_fmu_state_reproduces_the_rest_of_the_run(make, fmu, how, save):
-    busy, md = fmu.spec.busy, fmu.md
-    slave = make()
-    busy.run_to(slave, md, save)
-    state = slave.getFMUstate()
-    first = busy.run_from(slave, md, save)
-    busy.check_rest(first)
-
-    if how == "get/set":
-        target = slave
-    else:
-        blob = slave.serializeFMUstate(state)
-        assert slave.serializeFMUstate(state) == blob, "serializing twice must give the same bytes"
-        slave.freeFMUstate(state)
-        target = slave if how == "serialized, same instance" else make(name="other")
-        state = target.deSerializeFMUstate(blob)
-    target.setFMUstate(state)
-    again = busy.run_from(target, md, save)
-    target.freeFMUstate(state)
-    assert_same_run(first, again)
+    fmi_checks.check_state_replay(make, fmu, how, save)
 
 
 def test_instances_in_threads_give_identical_results(make, fmu, report):

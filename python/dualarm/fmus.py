@@ -27,7 +27,7 @@ def fmu_folder(fmi: int = 2):
     """The folder of the packaged FMUs of FMI version `fmi` (2 or 3)."""
     if fmi not in (2, 3):
         raise ValueError(f"FMI {fmi}: the FMUs are packaged for FMI 2 and 3")
-    return facts.fmu_dir() if fmi == 2 else facts.fmi3_dir()
+    return facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
 
 
 def fmu_path(name: str, suffix: str = ".fmu", folder: str | os.PathLike | None = None) -> str:

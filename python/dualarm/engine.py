@@ -85,10 +85,12 @@ def ship(client, fmi: int = 2) -> str:
     return payload.name
 
 
-def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=None, fmi: int = 2) -> list[str]:
+def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=None,
+        fmi: int = 2) -> list[str]:
     """Runs `payloads` (of `specs`) on the FMUs of FMI version `fmi` and writes each record as it
-    arrives; on `client`, else serially in this process. Returns the problems of runs that produced no record (a run lost
-    more often than dask allows), which stay missing for a later --resume."""
+    arrives; on `client`, else serially in this process. Returns the problems of runs that
+    produced no record (a run lost more often than dask allows), which stay missing for a later
+    --resume."""
     keys = {s.run_id: s.key() for s in specs}
 
     def finish(record):

@@ -1,7 +1,7 @@
-"""The licences each FMU carries, alone and inside DualArm.ssp: documentation/licenses/ with the
-project's LICENSE-MIT and LICENSE-APACHE and a license.txt naming every crate its library is built
-from (the export crate's normal dependencies, read from `cargo tree`, not listed here), and
-modelDescription.xml's `license` and `copyright` attributes."""
+"""The licences each FMU carries, FMI 2.0 and FMI 3.0, alone and inside its DualArm.ssp:
+documentation/licenses/ with the project's LICENSE-MIT and LICENSE-APACHE and a license.txt naming
+every crate its library is built from (the export crate's normal dependencies, read from `cargo
+tree`, not listed here), and modelDescription.xml's `license` and `copyright` attributes."""
 
 from __future__ import annotations
 
@@ -27,9 +27,17 @@ except ModuleNotFoundError:  # Python 3.10
 LICENSES = "documentation/licenses"
 OWN = ("LICENSE-MIT", "LICENSE-APACHE")
 # The Rust targets packaging builds the libraries for: a crate that any of them links is in the FMU.
-TARGETS = [t["triple"] for p in facts.PLATFORMS for t in p["targets"]]
-# (modelIdentifier, export crate): the crate whose dependency tree is in that FMU's library.
-FMUS = [("DualArmPlant", "fmu-plant-export"), ("DualArmController", "fmu-controller-export")]
+TARGETS = list(facts.TARGETS)
+# (FMI version, modelIdentifier, export crate): the crate whose dependency tree is in that FMU's
+# library.
+FMUS = [
+    ("2.0", "DualArmPlant", "fmu-plant-export"),
+    ("2.0", "DualArmController", "fmu-controller-export"),
+    ("3.0", "DualArmPlant", "fmu-plant-export3"),
+    ("3.0", "DualArmController", "fmu-controller-export3"),
+]
+# Where each version's FMUs and SSP are, below the FMU folder.
+FOLDERS = {"2.0": "", "3.0": facts.FMI3_DIR}
 
 
 def _toml(name: str) -> dict:
@@ -65,7 +73,7 @@ def linked(metadata) -> dict[str, list[dict]]:
     neither is in the library. cargo tree gives the crates, with the features a build of that
     crate alone turns on (cargo metadata's graph has those of the whole workspace)."""
     trees = {}
-    for _, package in FMUS:
+    for _, _, package in FMUS:
         targets = [a for t in TARGETS for a in ("--target", t)]
         tree = cargo("tree", "--locked", "-p", package, "-e", "normal", *targets,
                      "--prefix", "none", "--format", "{p}")
@@ -75,11 +83,16 @@ def linked(metadata) -> dict[str, list[dict]]:
     return trees
 
 
-def fmu_bytes(where: str, model_identifier: str) -> bytes:
-    """The FMU as packaging wrote it (`fmu`) or as DualArm.ssp carries it (`ssp`)."""
+def packaged(version: str, name: str, suffix: str = ".fmu"):
+    """The path of `name` + `suffix` among the packaged files of FMI `version`."""
+    return locate(f"{FOLDERS[version]}/{name}" if FOLDERS[version] else name, suffix)
+
+
+def fmu_bytes(where: str, version: str, model_identifier: str) -> bytes:
+    """The FMU as packaging wrote it (`fmu`) or as its version's DualArm.ssp carries it (`ssp`)."""
     if where == "fmu":
-        return locate(model_identifier).read_bytes()
-    with zipfile.ZipFile(locate("DualArm", ".ssp")) as archive:
+        return packaged(version, model_identifier).read_bytes()
+    with zipfile.ZipFile(packaged(version, "DualArm", ".ssp")) as archive:
         return archive.read(f"resources/{model_identifier}.fmu")
 
 
@@ -88,15 +101,15 @@ def test_cargo_about_reads_the_trees_of_every_platform():
     assert sorted(_toml("about.toml")["targets"]) == sorted(TARGETS)
 
 
-def test_the_ssp_carries_the_fmus_unchanged():
-    for model_identifier, _ in FMUS:
-        assert fmu_bytes("ssp", model_identifier) == fmu_bytes("fmu", model_identifier), model_identifier
+@pytest.mark.parametrize("version, model_identifier, package", FMUS)
+def test_the_ssp_carries_the_fmus_unchanged(version, model_identifier, package):
+    assert fmu_bytes("ssp", version, model_identifier) == fmu_bytes("fmu", version, model_identifier)
 
 
 @pytest.mark.parametrize("where", ["fmu", "ssp"])
-@pytest.mark.parametrize("model_identifier, package", FMUS)
-def test_the_fmu_carries_its_licences(where, model_identifier, package, linked):
-    with zipfile.ZipFile(io.BytesIO(fmu_bytes(where, model_identifier))) as fmu:
+@pytest.mark.parametrize("version, model_identifier, package", FMUS)
+def test_the_fmu_carries_its_licences(where, version, model_identifier, package, linked):
+    with zipfile.ZipFile(io.BytesIO(fmu_bytes(where, version, model_identifier))) as fmu:
         names = set(fmu.namelist())
         for name in ("license.txt", *OWN):
             assert f"{LICENSES}/{name}" in names, f"{model_identifier}.fmu ({where}) has no {LICENSES}/{name}"
@@ -121,7 +134,7 @@ def test_the_fmu_carries_its_licences(where, model_identifier, package, linked):
     # committed: one that no longer matches the tree is written anew by scripts/licenses.sh.
     tree = {(krate["name"], krate["version"]) for krate in crates}
     assert listed == tree, (
-        f"packaging/licenses/{model_identifier}.txt is out of date (run `bash scripts/licenses.sh`): "
+        f"packaging/licenses/{package}.txt is out of date (run `bash scripts/licenses.sh`): "
         f"missing {sorted(tree - listed)}, not in the library {sorted(listed - tree)}"
     )
     for krate in crates:
@@ -133,10 +146,11 @@ def test_the_fmu_carries_its_licences(where, model_identifier, package, linked):
             assert krate["license"] == WORKSPACE_LICENSE, key
 
 
-@pytest.mark.parametrize("model_identifier, package", FMUS)
-def test_model_description_names_the_workspace_licence(model_identifier, package, metadata):
-    with zipfile.ZipFile(locate(model_identifier)) as fmu:
+@pytest.mark.parametrize("version, model_identifier, package", FMUS)
+def test_model_description_names_the_workspace_licence(version, model_identifier, package, metadata):
+    with zipfile.ZipFile(packaged(version, model_identifier)) as fmu:
         root = ET.fromstring(fmu.read("modelDescription.xml"))
+    assert root.get("fmiVersion") == version
     assert root.get("license") == WORKSPACE_LICENSE
     assert root.get("copyright") == COPYRIGHT
     export = next(p for p in metadata["packages"] if p["name"] == package)

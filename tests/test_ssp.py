@@ -1,4 +1,7 @@
-"""DualArm.ssp, the wired system as SSP 1.0, run by fmpy's SSP master and compared with ours.
+"""DualArm.ssp, the wired system as SSP 1.0, run by fmpy's SSP master and compared with ours; and
+the FMI 3.0 pair's DualArm.ssp, the same system of the FMI 3.0 FMUs, read and checked against
+their modelDescriptions (fmpy's SSP master instantiates FMI 2.0 FMUs only, so it runs the FMI 2.0
+archive alone).
 
 fmpy's SSP master differs from ours in three ways, each allowed for here:
 1. Every connector starts at 0 and is only updated after the first step, so in [0, h] the
@@ -14,16 +17,23 @@ fmpy's SSP master differs from ours in three ways, each allowed for here:
 
 from __future__ import annotations
 
+import zipfile
+
 import numpy as np
 import pytest
+from fmpy import read_model_description
 from fmpy.ssp.ssd import read_ssd
 from fmpy.ssp.simulation import simulate_ssp
 
 from conftest import locate
-from dualarm import paper
+from dualarm import facts, paper
 from dualarm.master import load_pair
 
 STOP, H = 5.0, 1e-4
+
+
+# Each FMI version's DualArm.ssp, below the FMU folder.
+SSPS = {"2.0": "DualArm", "3.0": f"{facts.FMI3_DIR}/DualArm"}
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +48,9 @@ def both(ssp_path, tmp_path_factory):
     return ssp, ours
 
 
-def test_ssd_is_valid_and_wires_the_loop(ssp_path):
-    ssd = read_ssd(ssp_path, validate=True)  # raises on an XSD violation
+@pytest.mark.parametrize("version", SSPS)
+def test_ssd_is_valid_and_wires_the_loop(version):
+    ssd = read_ssd(str(locate(SSPS[version], ".ssp")), validate=True)  # raises on an XSD violation
     names = {c.name: c.source for c in ssd.system.elements}
     assert names == {"plant": "resources/DualArmPlant.fmu", "controller": "resources/DualArmController.fmu"}
     wires = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
@@ -47,6 +58,23 @@ def test_ssd_is_valid_and_wires_the_loop(ssp_path):
     expected |= {("controller", f"u[{j}]", "plant", f"u[{j}]") for j in range(1, 5)}
     expected |= {("controller", "grasp", "plant", "grasp")}
     assert wires == expected
+
+
+@pytest.mark.parametrize("version", SSPS)
+def test_connectors_are_variables_of_the_fmus_it_carries(version, tmp_path):
+    path = locate(SSPS[version], ".ssp")
+    ssd = read_ssd(str(path), validate=True)
+    with zipfile.ZipFile(path) as archive:
+        archive.extractall(tmp_path)
+    for component in ssd.system.elements:
+        md = read_model_description(str(tmp_path / component.source))
+        assert md.fmiVersion == version, component.source
+        variables = {v.name: v for v in md.modelVariables}
+        assert component.connectors, component.name
+        for connector in component.connectors:
+            variable = variables.get(connector.name)
+            assert variable is not None, f"{component.source} has no variable {connector.name}"
+            assert variable.causality == connector.kind, connector.name
 
 
 def test_first_step_sees_zero_connectors(both):

@@ -66,46 +66,60 @@ pub struct Target {
     dir: &'static str,
     library: &'static str,
     identifier: &'static str,
-    xml: fn() -> Result<String, String>,
+    xml: Xml,
     documentation: fn() -> String,
 }
 
-impl Target {
-    fn fmi2<M: Model>(package: &'static str, dir: &'static str, library: &'static str) -> Self {
-        Target {
-            version: Version::Fmi2,
-            package,
-            dir,
-            library,
-            identifier: M::INFO.model_identifier,
-            xml: fmi2::description::model_description_xml::<M>,
-            documentation: fmi2::description::documentation_html::<M>,
-        }
-    }
+/// What writes a model's modelDescription.xml.
+type Xml = fn() -> Result<String, String>;
 
-    fn fmi3<M: Model>(package: &'static str, dir: &'static str, library: &'static str) -> Self {
+impl Target {
+    fn new<M: Model>(
+        version: Version,
+        package: &'static str,
+        dir: &'static str,
+        library: &'static str,
+    ) -> Self {
+        let (xml, documentation): (Xml, fn() -> String) = match version {
+            Version::Fmi2 => (
+                fmi2::description::model_description_xml::<M>,
+                fmi2::description::documentation_html::<M>,
+            ),
+            Version::Fmi3 => (
+                fmi3::description::model_description_xml::<M>,
+                fmi3::description::documentation_html::<M>,
+            ),
+        };
         Target {
-            version: Version::Fmi3,
+            version,
             package,
             dir,
             library,
             identifier: M::INFO.model_identifier,
-            xml: fmi3::description::model_description_xml::<M>,
-            documentation: fmi3::description::documentation_html::<M>,
+            xml,
+            documentation,
         }
     }
 }
 
 pub fn targets() -> Vec<Target> {
+    use Version::{Fmi2, Fmi3};
     vec![
-        Target::fmi2::<Plant>("fmu-plant-export", "fmu-plant/export", "dual_arm_plant"),
-        Target::fmi2::<Controller>(
+        Target::new::<Plant>(Fmi2, "fmu-plant-export", "fmu-plant/export", "dual_arm_plant"),
+        Target::new::<Controller>(
+            Fmi2,
             "fmu-controller-export",
             "fmu-controller/export",
             "dual_arm_controller",
         ),
-        Target::fmi3::<Plant>("fmu-plant-export3", "fmu-plant/export3", "dual_arm_plant_fmi3"),
-        Target::fmi3::<Controller>(
+        Target::new::<Plant>(
+            Fmi3,
+            "fmu-plant-export3",
+            "fmu-plant/export3",
+            "dual_arm_plant_fmi3",
+        ),
+        Target::new::<Controller>(
+            Fmi3,
             "fmu-controller-export3",
             "fmu-controller/export3",
             "dual_arm_controller_fmi3",

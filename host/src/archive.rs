@@ -1,4 +1,5 @@
-//! Unpacking a `.fmu` into a private temporary directory, and the `file:` URI of a path.
+//! Unpacking a `.fmu` into a private temporary directory, reading one of its files, and the
+//! `file:` URI of a path.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -49,6 +50,20 @@ pub(crate) fn extract(fmu: &Path, dir: &Path) -> Result<(), String> {
         .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
     zip.extract(dir)
         .map_err(|e| format!("cannot extract {}: {e}", fmu.display()))
+}
+
+/// The text of the file `name` of the archive `fmu`, without unpacking the rest.
+pub(crate) fn read_text(fmu: &Path, name: &str) -> Result<String, String> {
+    let file = std::fs::File::open(fmu).map_err(|e| format!("cannot open {}: {e}", fmu.display()))?;
+    let mut zip = zip::ZipArchive::new(std::io::BufReader::new(file))
+        .map_err(|e| format!("{} is not a zip archive: {e}", fmu.display()))?;
+    let mut entry = zip
+        .by_name(name)
+        .map_err(|e| format!("{} has no {name}: {e}", fmu.display()))?;
+    let mut text = String::new();
+    std::io::Read::read_to_string(&mut entry, &mut text)
+        .map_err(|e| format!("cannot read {name} of {}: {e}", fmu.display()))?;
+    Ok(text)
 }
 
 /// `file:///...` for an absolute path, percent-encoding everything but unreserved characters and

@@ -1,8 +1,9 @@
-//! The paper's closed loop through the C ABI of the plant and controller FMUs: the plant steps
-//! first, then the controller, as the fmpy master does (`python/dualarm/master.py`), with one
-//! law at the paper's gain (facts.toml) and every Real output of both recorded at every step.
+//! The paper's closed loop through the C ABI of the plant and controller FMUs, of either FMI
+//! version: the plant steps first, then the controller, as the fmpy master does
+//! (`python/dualarm/master.py`), with one law at the paper's gain (facts.toml) and every
+//! Real (FMI 3.0: Float64) output of both recorded at every step, `time` not being an output.
 
-use crate::{array_names, Error, Library, Result, Type};
+use crate::{array_names, Error, Fmu, Result, Slave, Type};
 
 /// The paper's gain of `law` (facts.toml's `[paper.gains]`): its variable's name and value.
 pub fn paper_gain(law: &str) -> Result<(&'static str, f64)> {
@@ -21,10 +22,10 @@ pub fn paper_gain(law: &str) -> Result<(&'static str, f64)> {
 
 /// Runs `steps` communication steps of `h` from t = 0 with the controller's `law` (an item of
 /// its enumeration) at the paper's gain, and hands `record` the plant's and then the
-/// controller's Real outputs after each step.
-pub fn run(
-    plant_lib: &Library,
-    ctrl_lib: &Library,
+/// controller's Real outputs after each step, in the order of their ModelVariables.
+pub fn run<P: Fmu, C: Fmu>(
+    plant_lib: &P,
+    ctrl_lib: &C,
     law: &str,
     steps: usize,
     h: f64,
@@ -46,11 +47,9 @@ pub fn run(
 
     let mut plant = plant_lib.instantiate("plant")?;
     let mut ctrl = ctrl_lib.instantiate("controller")?;
-    for inst in [&mut plant, &mut ctrl] {
-        inst.setup_experiment(None, 0.0, Some(steps as f64 * h))?;
-        inst.enter_initialization_mode()?;
-    }
-    ctrl.set_integer(&law_vr, &[law_value])?;
+    plant.enter_initialization(0.0, Some(steps as f64 * h))?;
+    ctrl.enter_initialization(0.0, Some(steps as f64 * h))?;
+    ctrl.set_enumeration(&law_vr, &[law_value])?;
     ctrl.set_real(&gain_vrs, &[value; 4])?;
     plant.exit_initialization_mode()?;
     let y = plant.get_real(&p_meas)?;

@@ -68,6 +68,22 @@ pub enum Error {
 }
 
 impl Error {
+    /// The error for a variable the FMU does not have.
+    pub(crate) fn no_variable(name: &str) -> Error {
+        Error::Usage(format!("the FMU has no variable {name:?}"))
+    }
+
+    /// `Ok` when as many values as value references were given.
+    pub(crate) fn same_length(vrs: usize, values: usize) -> Result<()> {
+        if vrs == values {
+            Ok(())
+        } else {
+            Err(Error::Usage(format!(
+                "{vrs} value references but {values} values"
+            )))
+        }
+    }
+
     /// The status of a failed call, if this is one.
     pub fn status(&self) -> Option<Status> {
         match self {

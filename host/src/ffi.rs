@@ -44,53 +44,8 @@ pub struct CallbackFunctions {
 
 type Vr = *const ValueReference;
 
-macro_rules! functions {
-    ($($field:ident: $symbol:literal => $ty:ty,)*) => {
-        /// Every function of the FMI 2.0 Co-Simulation API, resolved from the shared library.
-        /// The pointers are valid while the [`crate::Library`] that resolved them is alive.
-        #[derive(Clone, Copy)]
-        pub struct Functions {
-            $(
-                #[doc = concat!("`", $symbol, "`.")]
-                pub $field: $ty,
-            )*
-        }
-
-        impl Functions {
-            /// The C names, in the order of the standard's header.
-            pub const NAMES: &'static [&'static str] = &[$($symbol),*];
-
-            /// Resolves every function; names all the missing ones if any is.
-            ///
-            /// # Safety
-            /// The library's symbols must have the types of the FMI 2.0 headers.
-            pub(crate) unsafe fn resolve(lib: &libloading::Library) -> Result<Functions, String> {
-                let mut missing = Vec::new();
-                $(
-                    // SAFETY: the caller vouches for the symbol's type.
-                    let $field: Option<$ty> = match unsafe { lib.get::<$ty>($symbol) } {
-                        Ok(symbol) => Some(*symbol),
-                        Err(_) => {
-                            missing.push($symbol);
-                            None
-                        }
-                    };
-                )*
-                let missing_list = missing.join(", ");
-                let absent = || format!(
-                    "{} of the {} FMI 2.0 functions missing: {missing_list}",
-                    missing.len(),
-                    Self::NAMES.len()
-                );
-                Ok(Functions {
-                    $($field: $field.ok_or_else(absent)?,)*
-                })
-            }
-        }
-    };
-}
-
-functions! {
+crate::symbols::functions! {
+    "FMI 2.0";
     get_types_platform: "fmi2GetTypesPlatform" => unsafe extern "C" fn() -> *const c_char,
     get_version: "fmi2GetVersion" => unsafe extern "C" fn() -> *const c_char,
     set_debug_logging: "fmi2SetDebugLogging" =>

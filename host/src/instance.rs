@@ -1,15 +1,14 @@
 //! One FMU instance: the safe wrappers of the FMI 2.0 calls on it, its FMU states as handles it
 //! owns, and `fmi2FreeInstance` when it is dropped.
 
-use std::collections::HashMap;
 use std::ffi::{c_char, CString};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use crate::ffi::{self, Boolean, Component, Functions, RawStatus};
 use crate::library::Shared;
 use crate::logger::{Callback, Environment, Message};
-use crate::{Error, Result, Status};
+use crate::states::States;
+use crate::{Error, FmuState, Result, Status};
 
 /// Options of [`crate::Library::instantiate_with`].
 #[derive(Clone, Default)]
@@ -24,22 +23,12 @@ pub struct Options {
     pub callback: Option<Callback>,
 }
 
-/// A handle to an FMU state of one [`Instance`]; freed by [`Instance::free_fmu_state`] or with
-/// the instance.
-#[derive(Debug, PartialEq, Eq, Hash)]
-pub struct FmuState {
-    instance: u64,
-    key: u64,
-}
-
 /// One FMU instance. Dropping it frees its FMU states and the instance.
 pub struct Instance {
     shared: Arc<Shared>,
     c: Component,
     env: Box<Environment>,
-    id: u64,
-    states: HashMap<u64, ffi::FmuState>,
-    next_state: u64,
+    states: States,
 }
 
 // SAFETY: FMI 2.0 lets a host call an instance from any thread as long as calls do not overlap,
@@ -51,14 +40,11 @@ impl Instance {
     /// Takes over the instance `c` that `fmi2Instantiate` returned for `shared`'s library, with
     /// the environment it was given.
     pub(crate) fn new(shared: Arc<Shared>, c: Component, env: Box<Environment>) -> Instance {
-        static IDS: AtomicU64 = AtomicU64::new(1);
         Instance {
             shared,
             c,
             env,
-            id: IDS.fetch_add(1, Ordering::Relaxed),
-            states: HashMap::new(),
-            next_state: 0,
+            states: States::new(),
         }
     }
 
@@ -156,19 +142,9 @@ impl Instance {
         self.call("fmi2Reset", |f, c| unsafe { (f.reset)(c) })
     }
 
-    fn same_length(vrs: usize, values: usize) -> Result<()> {
-        if vrs == values {
-            Ok(())
-        } else {
-            Err(Error::Usage(format!(
-                "{vrs} value references but {values} values"
-            )))
-        }
-    }
-
     /// `fmi2GetReal` into `out` (as long as `vrs`).
     pub fn get_real_into(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
-        Self::same_length(vrs.len(), out.len())?;
+        Error::same_length(vrs.len(), out.len())?;
         // SAFETY: both arrays have `vrs.len()` elements.
         self.call("fmi2GetReal", |f, c| unsafe {
             (f.get_real)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
@@ -184,7 +160,7 @@ impl Instance {
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        Self::same_length(vrs.len(), values.len())?;
+        Error::same_length(vrs.len(), values.len())?;
         // SAFETY: both arrays have `vrs.len()` elements.
         self.call("fmi2SetReal", |f, c| unsafe {
             (f.set_real)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
@@ -203,7 +179,7 @@ impl Instance {
 
     /// `fmi2SetInteger` (Integer and Enumeration variables).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
-        Self::same_length(vrs.len(), values.len())?;
+        Error::same_length(vrs.len(), values.len())?;
         // SAFETY: both arrays have `vrs.len()` elements.
         self.call("fmi2SetInteger", |f, c| unsafe {
             (f.set_integer)(c, vrs.as_ptr(), vrs.len(), values.as_ptr())
@@ -222,7 +198,7 @@ impl Instance {
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
-        Self::same_length(vrs.len(), values.len())?;
+        Error::same_length(vrs.len(), values.len())?;
         let raw: Vec<Boolean> = values.iter().map(|&b| Boolean::from(b)).collect();
         // SAFETY: both arrays have `vrs.len()` elements.
         self.call("fmi2SetBoolean", |f, c| unsafe {
@@ -257,45 +233,26 @@ impl Instance {
         Ok(b != 0)
     }
 
-    fn state_ptr(&self, state: &FmuState) -> Result<ffi::FmuState> {
-        if state.instance != self.id {
-            return Err(Error::Usage("the FMU state belongs to another instance".into()));
-        }
-        self.states
-            .get(&state.key)
-            .copied()
-            .ok_or_else(|| Error::Usage("the FMU state was freed".into()))
-    }
-
-    fn track(&mut self, p: ffi::FmuState) -> FmuState {
-        self.next_state += 1;
-        self.states.insert(self.next_state, p);
-        FmuState {
-            instance: self.id,
-            key: self.next_state,
-        }
-    }
-
     /// `fmi2GetFMUstate` into a new state.
     pub fn get_fmu_state(&mut self) -> Result<FmuState> {
         let mut p: ffi::FmuState = std::ptr::null_mut();
         // SAFETY: `p` is a valid out-parameter, NULL asks for a new state.
         self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
-        Ok(self.track(p))
+        Ok(self.states.track(p))
     }
 
     /// `fmi2GetFMUstate` into an existing state (the FMU may reuse its memory).
     pub fn update_fmu_state(&mut self, state: &FmuState) -> Result<()> {
-        let mut p = self.state_ptr(state)?;
+        let mut p = self.states.get(state)?;
         // SAFETY: `p` is a live state of this instance.
         self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
-        self.states.insert(state.key, p);
+        self.states.update(state, p);
         Ok(())
     }
 
     /// `fmi2SetFMUstate`.
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<()> {
-        let p = self.state_ptr(state)?;
+        let p = self.states.get(state)?;
         // SAFETY: `p` is a live state of this instance.
         self.call("fmi2SetFMUstate", |f, c| unsafe { (f.set_fmu_state)(c, p) })
     }
@@ -303,18 +260,18 @@ impl Instance {
     /// `fmi2FreeFMUstate`. If the FMU refuses, the state stays with the instance and is tried
     /// again when the instance is dropped.
     pub fn free_fmu_state(&mut self, state: FmuState) -> Result<()> {
-        let mut p = self.state_ptr(&state)?;
+        let mut p = self.states.get(&state)?;
         // SAFETY: `p` is a live state of this instance.
         self.call("fmi2FreeFMUstate", |f, c| unsafe {
             (f.free_fmu_state)(c, &mut p)
         })?;
-        self.states.remove(&state.key);
+        self.states.remove(state);
         Ok(())
     }
 
     /// `fmi2SerializedFMUstateSize`, then `fmi2SerializeFMUstate`.
     pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
-        let p = self.state_ptr(state)?;
+        let p = self.states.get(state)?;
         let mut size = 0usize;
         // SAFETY: `size` is a valid out-parameter.
         self.call("fmi2SerializedFMUstateSize", |f, c| unsafe {
@@ -335,7 +292,7 @@ impl Instance {
         self.call("fmi2DeSerializeFMUstate", |f, c| unsafe {
             (f.deserialize_fmu_state)(c, bytes.as_ptr() as *const c_char, bytes.len(), &mut p)
         })?;
-        Ok(self.track(p))
+        Ok(self.states.track(p))
     }
 
     /// The FMU states this instance still holds.
@@ -350,7 +307,7 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         let f = self.shared.functions;
-        for (_, mut p) in self.states.drain() {
+        for mut p in self.states.drain() {
             // SAFETY: a live state of this live instance.
             unsafe { (f.free_fmu_state)(self.c, &mut p) };
         }

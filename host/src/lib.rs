@@ -1,4 +1,4 @@
-//! A small FMI 2.0 Co-Simulation host for tests and benches, on Linux and Windows.
+//! A small FMI 2.0 and FMI 3.0 Co-Simulation host for tests and benches, on Linux and Windows.
 //!
 //! It loads an FMU's shared library the way a master does (the library of `binaries/<platform>/`
 //! for the platform it is built for, by `dlopen` on Linux and `LoadLibraryEx` with the DLL's
@@ -8,6 +8,11 @@
 //! does. The wrappers are safe: slices instead of
 //! pointer and length, FMU states as handles owned by their instance, and every instance freed
 //! when dropped. An enumeration is set by its item's name, the value read from TypeDefinitions.
+//!
+//!
+//! The FMI 3.0 FMUs load with [`fmi3::Library`] (see [`fmi3`]); [`fmi_version`] tells which
+//! an FMU is, and the traits [`Fmu`] and [`Slave`] run either with one code (the closed loop,
+//! the programs).
 //!
 //! ```no_run
 //! # fn main() -> Result<(), fmu_host::Error> {
@@ -23,20 +28,31 @@
 pub mod cli;
 pub mod closed_loop;
 pub mod ffi;
+pub mod fmi3;
 pub mod logger;
 
 mod archive;
+mod cosim;
+mod dynlib;
 mod error;
 mod instance;
+mod interface;
 mod items;
 mod library;
 mod locate;
+mod states;
+mod symbols;
 mod variable;
+mod version;
+mod xml;
 
 pub use model_description::{Causality, ModelDescription, Variability};
 
+pub use cosim::{Fmu, Slave};
 pub use error::{Error, Result, Status};
-pub use instance::{FmuState, Instance, Options};
+pub use instance::{Instance, Options};
 pub use library::{binary_path, Library, PLATFORM};
-pub use locate::{fmu_dir, packaged};
+pub use locate::{fmu_dir, packaged, packaged3};
+pub use states::FmuState;
 pub use variable::{array_names, Type, Value, Variable};
+pub use version::{fmi_version, Version};

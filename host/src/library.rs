@@ -1,17 +1,18 @@
 //! A loaded FMU: its model description read, its shared library opened with every `fmi2*`
 //! function resolved, its variables by name, and `fmi2Instantiate`.
 
-use std::collections::HashMap;
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use model_description::{ModelDescription, ScalarVariable};
 
 use crate::archive::{self, TempDir};
+use crate::dynlib::{self, cstr};
 use crate::ffi::{self, Boolean, CallbackFunctions, Functions};
+use crate::interface::Interface;
 use crate::logger::{self, Environment};
-use crate::{locate, Causality, Error, Instance, Options, Result, Status, Type, Variable};
+use crate::{locate, xml, Error, Instance, Options, Result, Status, Type, Variable, Version};
 
 /// What an instance and its library share. Field order is drop order: the shared library is
 /// closed before the directory it was extracted to is removed.
@@ -19,8 +20,7 @@ pub(crate) struct Shared {
     pub(crate) functions: Functions,
     _library: libloading::Library,
     description: ModelDescription,
-    variables: Vec<Variable>,
-    by_name: HashMap<String, usize>,
+    interface: Interface,
     root: PathBuf,
     resource_uri: CString,
     guid: CString,
@@ -62,6 +62,13 @@ impl Library {
         let xml_path = root.join("modelDescription.xml");
         let xml = std::fs::read_to_string(&xml_path)
             .map_err(|e| load(format!("cannot read modelDescription.xml: {e}")))?;
+        if let Ok(v) = xml::fmi_version(&xml) {
+            if Version::of_attribute(&v) == Some(Version::Fmi3) {
+                return Err(load(format!(
+                    "fmiVersion is {v:?}: an FMI 3.0 FMU loads with fmu_host::fmi3::Library"
+                )));
+            }
+        }
         let description = ModelDescription::from_xml(&xml).map_err(|e| load(e.to_string()))?;
         let identifier = description
             .co_simulation
@@ -70,7 +77,7 @@ impl Library {
             .ok_or_else(|| load("modelDescription.xml has no <CoSimulation> element".into()))?;
         let so = binary_path(&root, &identifier);
         let library =
-            open_library(&so, resident).map_err(|e| load(format!("cannot load {}: {e}", so.display())))?;
+            dynlib::open(&so, resident).map_err(|e| load(format!("cannot load {}: {e}", so.display())))?;
         // SAFETY: an FMU exports the FMI 2.0 functions with the types of the standard's headers.
         let functions =
             unsafe { Functions::resolve(&library) }.map_err(|e| load(format!("{}: {e}", so.display())))?;
@@ -79,17 +86,14 @@ impl Library {
         if version != "2.0" {
             return Err(load(format!("fmi2GetVersion returns {version:?}, not \"2.0\"")));
         }
-        let variables: Vec<Variable> = description
-            .model_variables
-            .variables
-            .iter()
-            .map(Variable::from_scalar)
-            .collect();
-        let by_name = variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.name.clone(), i))
-            .collect();
+        let interface = Interface::new(
+            description
+                .model_variables
+                .variables
+                .iter()
+                .map(Variable::from_scalar)
+                .collect(),
+        );
         let absolute = std::path::absolute(&root).unwrap_or_else(|_| root.clone());
         let resource_uri = CString::new(archive::file_uri(&absolute.join("resources")))
             .map_err(|_| load("the path contains a NUL byte".into()))?;
@@ -100,8 +104,7 @@ impl Library {
                 functions,
                 _library: library,
                 description,
-                variables,
-                by_name,
+                interface,
                 root,
                 resource_uri,
                 guid,
@@ -127,27 +130,22 @@ impl Library {
 
     /// Every variable, in the order of ModelVariables.
     pub fn variables(&self) -> &[Variable] {
-        &self.shared.variables
+        self.shared.interface.variables()
     }
 
     /// The value references of the outputs of base type `ty`, in the order of ModelVariables.
     pub fn outputs(&self, ty: Type) -> Vec<u32> {
-        self.shared
-            .variables
-            .iter()
-            .filter(|v| v.causality == Causality::Output && v.ty == ty)
-            .map(|v| v.vr)
-            .collect()
+        self.shared.interface.outputs(ty)
     }
 
     /// The variable called `name`.
     pub fn variable(&self, name: &str) -> Option<&Variable> {
-        self.shared.by_name.get(name).map(|&i| &self.shared.variables[i])
+        self.shared.interface.variable(name)
     }
 
     /// The variable called `name` as modelDescription.xml declares it.
     pub fn scalar_variable(&self, name: &str) -> Option<&ScalarVariable> {
-        let i = *self.shared.by_name.get(name)?;
+        let i = self.shared.interface.index(name)?;
         self.shared.description.model_variables.variables.get(i)
     }
 
@@ -158,14 +156,7 @@ impl Library {
 
     /// The value references of `names`; names the first unknown one.
     pub fn vrs<S: AsRef<str>>(&self, names: &[S]) -> Result<Vec<u32>> {
-        names
-            .iter()
-            .map(|n| {
-                let n = n.as_ref();
-                self.vr(n)
-                    .ok_or_else(|| Error::Usage(format!("the FMU has no variable {n:?}")))
-            })
-            .collect()
+        self.shared.interface.vrs(names)
     }
 
     /// The resolved C functions, for tests that call the API directly.
@@ -235,37 +226,6 @@ pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
         .join(format!("{identifier}.{extension}"))
 }
 
-/// Opens the shared library `path`, resolving everything now as Python's ctypes (fmpy) does:
-/// an unresolved dependency fails here and not in the middle of a simulation. `resident` keeps
-/// it mapped after it is closed (`RTLD_NODELETE`; on Windows it is not unmapped early anyway
-/// for a leak checker, which Windows hosts do not run).
-fn open_library(path: &Path, resident: bool) -> std::result::Result<libloading::Library, libloading::Error> {
-    #[cfg(unix)]
-    {
-        let mut flags = libc::RTLD_NOW | libc::RTLD_LOCAL;
-        if resident {
-            flags |= libc::RTLD_NODELETE;
-        }
-        // SAFETY: loading runs the library's initializers; an FMU is meant to be loaded this way.
-        unsafe { libloading::os::unix::Library::open(Some(path), flags) }.map(libloading::Library::from)
-    }
-    #[cfg(windows)]
-    {
-        let _ = resident;
-        // The FMI 2.0 standard (section 2.1.1): the DLL's own folder is searched for the DLLs it
-        // depends on, as LoadLibraryEx with LOAD_WITH_ALTERED_SEARCH_PATH does for an absolute path.
-        let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
-        // SAFETY: as above.
-        unsafe {
-            libloading::os::windows::Library::load_with_flags(
-                absolute,
-                libloading::os::windows::LOAD_WITH_ALTERED_SEARCH_PATH,
-            )
-        }
-        .map(libloading::Library::from)
-    }
-}
-
 /// Host memory functions for `fmi2CallbackFunctions` (masters pass them even when the FMU says
 /// it does not use them).
 unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut std::ffi::c_void {
@@ -276,17 +236,4 @@ unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut std::ffi::c_void {
 unsafe extern "C" fn free(p: *mut std::ffi::c_void) {
     // SAFETY: `p` came from `calloc` above, or is NULL.
     unsafe { libc::free(p) }
-}
-
-/// A C string returned by the FMU, as text.
-///
-/// # Safety
-/// `p` is NULL or NUL-terminated.
-unsafe fn cstr(p: *const c_char) -> String {
-    if p.is_null() {
-        String::new()
-    } else {
-        // SAFETY: per the contract.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
 }

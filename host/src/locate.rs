@@ -8,10 +8,20 @@ use crate::{Error, Result};
 
 pub use facts::fmu_dir;
 
-/// The packaged `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that says how to
-/// build it.
+/// The packaged FMI 2.0 `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that
+/// says how to build it.
 pub fn packaged(identifier: &str) -> Result<PathBuf> {
-    let path = fmu_dir().join(format!("{identifier}.fmu"));
+    packaged_in(&fmu_dir(), identifier)
+}
+
+/// The packaged FMI 3.0 `<identifier>.fmu`, in the folder `[paths] fmi3_dir` of facts.toml
+/// inside [`fmu_dir`].
+pub fn packaged3(identifier: &str) -> Result<PathBuf> {
+    packaged_in(&fmu_dir().join(facts::FMI3_DIR), identifier)
+}
+
+fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {
+    let path = dir.join(format!("{identifier}.fmu"));
     if path.is_file() {
         Ok(path)
     } else {

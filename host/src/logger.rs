@@ -146,7 +146,34 @@ impl Environment {
         self.records().anomalies.clone()
     }
 
-    fn receive(
+    /// The environment at `p`, which the FMU passes back to a callback. An FMU that passes
+    /// anything but the environment it was given would make a real master dereference garbage:
+    /// the process stops loudly instead of guessing, as logger.c does for FMI 2.0.
+    ///
+    /// # Safety
+    /// `p` is NULL or points to at least the 8 bytes of a magic number.
+    pub(crate) unsafe fn from_ptr<'a>(p: *mut c_void) -> &'a Environment {
+        // SAFETY: per the contract, the first 8 bytes are readable; the magic number says the
+        // rest is an Environment.
+        if p.is_null() || unsafe { *(p as *const u64) } != MAGIC {
+            eprintln!(
+                "fmu-host: the FMU called back with an instanceEnvironment ({p:?}) that is not \
+                 the one given to it"
+            );
+            std::process::abort();
+        }
+        // SAFETY: checked above.
+        unsafe { &*(p as *const Environment) }
+    }
+
+    /// The instance's name as C text.
+    pub(crate) fn instance_name(&self) -> &CStr {
+        &self.instance_name
+    }
+
+    /// Records one message (the FMU's strings as it passed them, `text` already formatted,
+    /// `length` its full length or -1).
+    pub(crate) fn receive(
         &self,
         instance_name: *const c_char,
         status: c_int,

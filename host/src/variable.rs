@@ -6,16 +6,19 @@ use model_description::{Causality, ScalarVariable, Variability, VariableKind};
 /// The base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Type {
-    /// `Real`.
+    /// `Real` (FMI 3.0: `Float64`).
     Real,
-    /// `Integer`.
+    /// `Integer` (FMI 3.0: `Int32`).
     Integer,
     /// `Boolean`.
     Boolean,
     /// `String`.
     String,
-    /// `Enumeration` (read and written as Integer).
+    /// `Enumeration` (read and written as Integer in FMI 2.0, as Int64 in FMI 3.0).
     Enumeration,
+    /// Another FMI 3.0 type (`Float32`, an integer type other than `Int32`, `Binary`, `Clock`),
+    /// which the host neither reads nor writes.
+    Other,
 }
 
 /// A start value from modelDescription.xml.

@@ -1,5 +1,5 @@
 //! `fmu-cycles FMU [--cycles N] [--steps N] [--reload]`: runs N (default 1000) whole instance
-//! life cycles of any FMU, the load for a leak check under valgrind:
+//! life cycles of any FMU, FMI 2.0 or 3.0, the load for a leak check under valgrind:
 //!
 //! instantiate, setup, initialize, a short run with inputs set by name (the plant's `grasp`
 //! closes halfway), get the FMU state, serialize and deserialize it, set it, free the states,
@@ -14,7 +14,9 @@
 
 use std::error::Error;
 
-use fmu_host::{cli, Causality, Instance, Library, Type, Value};
+use std::path::Path;
+
+use fmu_host::{cli, fmi3, fmi_version, Causality, Fmu, Library, Slave, Type, Value, Version};
 
 struct Args {
     fmu: String,
@@ -44,15 +46,17 @@ struct Io {
     grasp: Option<u32>,
     real_outputs: Vec<u32>,
     integer_outputs: Vec<u32>,
+    enumeration_outputs: Vec<u32>,
     boolean_outputs: Vec<u32>,
 }
 
-fn io(lib: &Library) -> Io {
+fn io(lib: &impl Fmu) -> Io {
     let mut io = Io {
         real_inputs: Vec::new(),
         grasp: None,
         real_outputs: Vec::new(),
         integer_outputs: Vec::new(),
+        enumeration_outputs: Vec::new(),
         boolean_outputs: Vec::new(),
     };
     for v in lib.variables() {
@@ -66,7 +70,8 @@ fn io(lib: &Library) -> Io {
             }
             (Causality::Input, Type::Boolean) if v.name == "grasp" => io.grasp = Some(v.vr),
             (Causality::Output, Type::Real) => io.real_outputs.push(v.vr),
-            (Causality::Output, Type::Integer | Type::Enumeration) => io.integer_outputs.push(v.vr),
+            (Causality::Output, Type::Integer) => io.integer_outputs.push(v.vr),
+            (Causality::Output, Type::Enumeration) => io.enumeration_outputs.push(v.vr),
             (Causality::Output, Type::Boolean) => io.boolean_outputs.push(v.vr),
             _ => {}
         }
@@ -78,7 +83,7 @@ const H: f64 = 1e-3;
 
 /// `steps` communication steps from `t`: inputs near their start values, outputs read back.
 fn run(
-    inst: &mut Instance,
+    inst: &mut impl Slave,
     io: &Io,
     t: &mut f64,
     steps: usize,
@@ -89,6 +94,7 @@ fn run(
     for k in 0..steps {
         inst.get_real_into(&io.real_outputs, &mut outputs)?;
         inst.get_integer(&io.integer_outputs)?;
+        inst.get_enumeration(&io.enumeration_outputs)?;
         inst.get_boolean(&io.boolean_outputs)?;
         let values: Vec<f64> = io
             .real_inputs
@@ -106,13 +112,12 @@ fn run(
 }
 
 /// One life cycle; returns the number of messages the FMU logged.
-fn cycle(lib: &Library, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dyn Error>> {
+fn cycle<L: Fmu>(lib: &L, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dyn Error>> {
     let mut inst = lib.instantiate(&format!("cycle{i}"))?;
     if i % 2 == 1 {
         inst.set_debug_logging(true, &[])?;
     }
-    inst.setup_experiment(None, 0.0, None)?;
-    inst.enter_initialization_mode()?;
+    inst.enter_initialization(0.0, None)?;
     inst.exit_initialization_mode()?;
     let mut t = 0.0;
     run(&mut inst, io, &mut t, steps, steps / 2)?;
@@ -137,19 +142,27 @@ fn cycle(lib: &Library, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dyn 
     run(&mut inst, io, &mut t, steps / 4, 0)?;
     inst.terminate()?;
     let messages = inst.environment().count();
-    inst.free();
+    drop(inst);
     Ok(messages)
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
     let args = args()?;
-    let lib = Library::load_resident(&args.fmu)?;
+    match fmi_version(&args.fmu)? {
+        Version::Fmi2 => cycles::<Library>(&args),
+        Version::Fmi3 => cycles::<fmi3::Library>(&args),
+    }
+}
+
+fn cycles<L: Fmu>(args: &Args) -> Result<(), Box<dyn Error>> {
+    let path = Path::new(&args.fmu);
+    let lib = L::load_resident(path)?;
     let io = io(&lib);
     let start = std::time::Instant::now();
     let mut messages = 0;
     for i in 0..args.cycles {
         let result = if args.reload {
-            Library::load(&args.fmu)
+            L::load(path)
                 .map_err(Box::from)
                 .and_then(|fresh| cycle(&fresh, &io, i, args.steps))
         } else {
@@ -159,7 +172,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     }
     println!(
         "{}: {} cycles{} of {} + {} steps, {messages} messages logged, in {:.1} s",
-        lib.model_description().model_name,
+        lib.model_name(),
         args.cycles,
         if args.reload {
             ", each with its own load of the library,"

@@ -1,11 +1,13 @@
 //! `fmu-instances FMU [--count N] [--steps N]`: keeps N (default 1000) instances of one FMU
-//! alive at once in this process, each initialized and stepped a few times, checks that they
+//! (FMI 2.0 or 3.0) alive at once in this process, each initialized and stepped a few times, checks that they
 //! all give the results of a lone instance, and reports the memory per instance (resident set
 //! from /proc/self/statm before and after, divided by N) and the size of one serialized state.
 
 use std::error::Error;
 
-use fmu_host::{cli, Instance, Library, Type};
+use std::path::Path;
+
+use fmu_host::{cli, fmi3, fmi_version, Fmu, Library, Slave, Type, Version};
 
 fn args() -> Result<(String, usize, usize), String> {
     let usage = "usage: fmu-instances FMU [--count N] [--steps N]";
@@ -38,7 +40,7 @@ fn rss() -> Result<u64, Box<dyn Error>> {
 const H: f64 = 1e-3;
 
 /// Initializes and steps `inst` to `steps * H` and returns its Real outputs (as bits).
-fn advance(inst: &mut Instance, outs: &[u32], steps: usize) -> Result<Vec<u64>, Box<dyn Error>> {
+fn advance(inst: &mut impl Slave, outs: &[u32], steps: usize) -> Result<Vec<u64>, Box<dyn Error>> {
     inst.initialize(0.0, None)?;
     for k in 0..steps {
         inst.do_step(k as f64 * H, H)?;
@@ -48,7 +50,14 @@ fn advance(inst: &mut Instance, outs: &[u32], steps: usize) -> Result<Vec<u64>, 
 
 fn main() -> Result<(), Box<dyn Error>> {
     let (fmu, count, steps) = args()?;
-    let lib = Library::load(&fmu)?;
+    match fmi_version(&fmu)? {
+        Version::Fmi2 => instances::<Library>(&fmu, count, steps),
+        Version::Fmi3 => instances::<fmi3::Library>(&fmu, count, steps),
+    }
+}
+
+fn instances<L: Fmu>(fmu: &str, count: usize, steps: usize) -> Result<(), Box<dyn Error>> {
+    let lib = L::load(Path::new(fmu))?;
     let outs = lib.outputs(Type::Real);
 
     // The lone instance first, so that one-time allocations (the FMU's tables, the allocator's
@@ -80,7 +89,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     let per_instance = after.saturating_sub(before) as f64 / count as f64;
     println!(
         "{}: {count} instances alive, each initialized and stepped {} times, all equal to a lone instance",
-        lib.model_description().model_name,
+        lib.model_name(),
         steps + 1
     );
     println!(

@@ -1,0 +1,303 @@
+//! One FMI 3.0 Co-Simulation instance: the safe wrappers of the fmi3 calls on it, its FMU
+//! states as handles it owns, and `fmi3FreeInstance` when it is dropped.
+
+use std::ffi::{c_char, CString};
+use std::sync::Arc;
+
+use crate::fmi3::ffi::{self, Boolean, Functions, RawStatus};
+use crate::fmi3::library::Shared;
+use crate::logger::{Environment, Message};
+use crate::states::States;
+use crate::{Error, FmuState, Result, Status};
+
+/// What `fmi3DoStep` returns besides its status (3.0.2, 4.2.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutcome {
+    /// `eventHandlingNeeded`.
+    pub event_handling_needed: bool,
+    /// `terminateSimulation`.
+    pub terminate_simulation: bool,
+    /// `earlyReturn`.
+    pub early_return: bool,
+    /// `lastSuccessfulTime`: the time the step reached.
+    pub last_successful_time: f64,
+}
+
+/// One FMI 3.0 instance. Dropping it frees its FMU states and the instance.
+pub struct Instance {
+    shared: Arc<Shared>,
+    c: ffi::Instance,
+    env: Box<Environment>,
+    states: States,
+}
+
+// SAFETY: FMI 3.0 (2.2.1) lets a host call an instance from any thread as long as calls do not
+// overlap, which `&mut self` on every call ensures; the FMUs of this project share no mutable
+// state between instances.
+unsafe impl Send for Instance {}
+
+/// The wrappers of `fmi3Get<Type>` and `fmi3Set<Type>` for one C type.
+macro_rules! values {
+    ($($get:ident, $get_into:ident, $set:ident, $ty:ty, $zero:expr, $get_c:literal, $set_c:literal;)*) => {$(
+        #[doc = concat!("`", $get_c, "` into `out` (as long as `vrs`: scalars only).")]
+        pub fn $get_into(&mut self, vrs: &[u32], out: &mut [$ty]) -> Result<()> {
+            Error::same_length(vrs.len(), out.len())?;
+            // SAFETY: both arrays have `vrs.len()` elements.
+            self.call($get_c, |f, c| unsafe {
+                (f.$get)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+            })
+        }
+
+        #[doc = concat!("`", $get_c, "` (scalars only).")]
+        pub fn $get(&mut self, vrs: &[u32]) -> Result<Vec<$ty>> {
+            let mut out = vec![$zero; vrs.len()];
+            self.$get_into(vrs, &mut out)?;
+            Ok(out)
+        }
+
+        #[doc = concat!("`", $set_c, "` (scalars only).")]
+        pub fn $set(&mut self, vrs: &[u32], values: &[$ty]) -> Result<()> {
+            Error::same_length(vrs.len(), values.len())?;
+            // SAFETY: both arrays have `vrs.len()` elements.
+            self.call($set_c, |f, c| unsafe {
+                (f.$set)(c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
+            })
+        }
+    )*};
+}
+
+impl Instance {
+    /// Takes over the instance `c` that `fmi3InstantiateCoSimulation` returned for `shared`'s
+    /// library, with the environment it was given.
+    pub(crate) fn new(shared: Arc<Shared>, c: ffi::Instance, env: Box<Environment>) -> Instance {
+        Instance {
+            shared,
+            c,
+            env,
+            states: States::new(),
+        }
+    }
+
+    /// The instance pointer, for tests that call [`crate::fmi3::Library::functions`] directly.
+    pub fn instance(&self) -> ffi::Instance {
+        self.c
+    }
+
+    /// The resolved C functions.
+    pub fn functions(&self) -> &Functions {
+        &self.shared.functions
+    }
+
+    /// This instance's logger environment.
+    pub fn environment(&self) -> &Environment {
+        &self.env
+    }
+
+    /// The recent messages (the last 64).
+    pub fn messages(&self) -> Vec<Message> {
+        self.env.messages_since(0)
+    }
+
+    /// Runs a call and turns its status into a result with the messages it logged.
+    fn call(
+        &mut self,
+        function: &'static str,
+        call: impl FnOnce(&Functions, ffi::Instance) -> RawStatus,
+    ) -> Result<()> {
+        let seq = self.env.count();
+        let status = status(call(&self.shared.functions, self.c));
+        status.check(function, || self.env.texts_since(seq))
+    }
+
+    /// `fmi3SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
+        let names = categories
+            .iter()
+            .map(|c| CString::new(*c).map_err(|_| Error::Usage("a category contains a NUL byte".into())))
+            .collect::<Result<Vec<_>>>()?;
+        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        // SAFETY: `ptrs` holds `ptrs.len()` valid strings.
+        self.call("fmi3SetDebugLogging", |f, c| unsafe {
+            (f.set_debug_logging)(c, Boolean::from(on), ptrs.len(), ptrs.as_ptr())
+        })
+    }
+
+    /// `fmi3EnterInitializationMode`.
+    pub fn enter_initialization_mode(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<()> {
+        // SAFETY: plain values.
+        self.call("fmi3EnterInitializationMode", |f, c| unsafe {
+            (f.enter_initialization_mode)(
+                c,
+                Boolean::from(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        })
+    }
+
+    /// `fmi3ExitInitializationMode`: without event mode, the instance is in Step Mode after it.
+    pub fn exit_initialization_mode(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi3ExitInitializationMode", |f, c| unsafe {
+            (f.exit_initialization_mode)(c)
+        })
+    }
+
+    /// Enter and exit initialization mode, with no tolerance.
+    pub fn initialize(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
+        self.enter_initialization_mode(None, start, stop)?;
+        self.exit_initialization_mode()
+    }
+
+    /// `fmi3Terminate`.
+    pub fn terminate(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi3Terminate", |f, c| unsafe { (f.terminate)(c) })
+    }
+
+    /// `fmi3Reset`.
+    pub fn reset(&mut self) -> Result<()> {
+        // SAFETY: a live instance.
+        self.call("fmi3Reset", |f, c| unsafe { (f.reset)(c) })
+    }
+
+    values! {
+        get_float64, get_float64_into, set_float64, f64, 0.0, "fmi3GetFloat64", "fmi3SetFloat64";
+        get_int32, get_int32_into, set_int32, i32, 0, "fmi3GetInt32", "fmi3SetInt32";
+        get_int64, get_int64_into, set_int64, i64, 0, "fmi3GetInt64", "fmi3SetInt64";
+    }
+
+    /// `fmi3GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32]) -> Result<Vec<bool>> {
+        let mut out: Vec<Boolean> = vec![0; vrs.len()];
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi3GetBoolean", |f, c| unsafe {
+            (f.get_boolean)(c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
+        })?;
+        Ok(out.into_iter().map(|b| b != 0).collect())
+    }
+
+    /// `fmi3SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()> {
+        Error::same_length(vrs.len(), values.len())?;
+        let raw: Vec<Boolean> = values.iter().map(|&b| Boolean::from(b)).collect();
+        // SAFETY: both arrays have `vrs.len()` elements.
+        self.call("fmi3SetBoolean", |f, c| unsafe {
+            (f.set_boolean)(c, vrs.as_ptr(), vrs.len(), raw.as_ptr(), raw.len())
+        })
+    }
+
+    /// `fmi3DoStep` with noSetFMUStatePriorToCurrentPoint = true, as fmpy calls it. A failed
+    /// step is an [`Error::Call`] whose [`Error::status`] says Discard or Error.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<StepOutcome> {
+        let (mut event, mut terminate, mut early) = (0u8, 0u8, 0u8);
+        let mut last = f64::NAN;
+        // SAFETY: plain values and valid out-parameters.
+        self.call("fmi3DoStep", |f, c| unsafe {
+            (f.do_step)(c, t, h, 1, &mut event, &mut terminate, &mut early, &mut last)
+        })?;
+        Ok(StepOutcome {
+            event_handling_needed: event != 0,
+            terminate_simulation: terminate != 0,
+            early_return: early != 0,
+            last_successful_time: last,
+        })
+    }
+
+    /// `fmi3GetFMUState` into a new state.
+    pub fn get_fmu_state(&mut self) -> Result<FmuState> {
+        let mut p: ffi::FmuState = std::ptr::null_mut();
+        // SAFETY: `p` is a valid out-parameter, NULL asks for a new state.
+        self.call("fmi3GetFMUState", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+        Ok(self.states.track(p))
+    }
+
+    /// `fmi3GetFMUState` into an existing state (the FMU may reuse its memory).
+    pub fn update_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+        let mut p = self.states.get(state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi3GetFMUState", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+        self.states.update(state, p);
+        Ok(())
+    }
+
+    /// `fmi3SetFMUState`.
+    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+        let p = self.states.get(state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi3SetFMUState", |f, c| unsafe { (f.set_fmu_state)(c, p) })
+    }
+
+    /// `fmi3FreeFMUState`. If the FMU refuses, the state stays with the instance and is tried
+    /// again when the instance is dropped.
+    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<()> {
+        let mut p = self.states.get(&state)?;
+        // SAFETY: `p` is a live state of this instance.
+        self.call("fmi3FreeFMUState", |f, c| unsafe {
+            (f.free_fmu_state)(c, &mut p)
+        })?;
+        self.states.remove(state);
+        Ok(())
+    }
+
+    /// `fmi3SerializedFMUStateSize`, then `fmi3SerializeFMUState`.
+    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
+        let p = self.states.get(state)?;
+        let mut size = 0usize;
+        // SAFETY: `size` is a valid out-parameter.
+        self.call("fmi3SerializedFMUStateSize", |f, c| unsafe {
+            (f.serialized_fmu_state_size)(c, p, &mut size)
+        })?;
+        let mut bytes = vec![0u8; size];
+        // SAFETY: `bytes` has `size` bytes.
+        self.call("fmi3SerializeFMUState", |f, c| unsafe {
+            (f.serialize_fmu_state)(c, p, bytes.as_mut_ptr(), size)
+        })?;
+        Ok(bytes)
+    }
+
+    /// `fmi3DeserializeFMUState` into a new state.
+    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
+        let mut p: ffi::FmuState = std::ptr::null_mut();
+        // SAFETY: `bytes` has `bytes.len()` bytes; `p` is a valid out-parameter.
+        self.call("fmi3DeserializeFMUState", |f, c| unsafe {
+            (f.deserialize_fmu_state)(c, bytes.as_ptr(), bytes.len(), &mut p)
+        })?;
+        Ok(self.states.track(p))
+    }
+
+    /// The FMU states this instance still holds.
+    pub fn live_fmu_states(&self) -> usize {
+        self.states.len()
+    }
+
+    /// `fmi3FreeInstance` (also done by dropping).
+    pub fn free(self) {}
+}
+
+/// `fmi3Status`: the values of `fmi2Status` without `fmi2Pending`, so 5 is no status here.
+fn status(raw: RawStatus) -> Status {
+    match Status::from_raw(raw) {
+        Status::Pending => Status::Invalid(raw),
+        s => s,
+    }
+}
+
+impl Drop for Instance {
+    fn drop(&mut self) {
+        let f = self.shared.functions;
+        for mut p in self.states.drain() {
+            // SAFETY: a live state of this live instance.
+            unsafe { (f.free_fmu_state)(self.c, &mut p) };
+        }
+        // SAFETY: the instance is live and freed once; the environment is dropped after this.
+        unsafe { (f.free_instance)(self.c) };
+    }
+}

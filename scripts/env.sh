@@ -105,3 +105,18 @@ ensure_wine() {
             "$ROOT/tests/wine/bcryptprimitives.c" -ladvapi32
     fi
 }
+
+# QEMU's user-mode emulator (Debian's qemu-user gives qemu-aarch64) and the aarch64 C library and
+# libgcc_s that a glibc aarch64 program loads (Debian's cross packages, under
+# /usr/aarch64-linux-gnu). Exports QEMU_LD_PREFIX, where qemu-aarch64 finds them.
+ensure_qemu() {
+    if ! command -v qemu-aarch64 >/dev/null || [ ! -e /usr/aarch64-linux-gnu/lib/ld-linux-aarch64.so.1 ] \
+        || [ ! -e /usr/aarch64-linux-gnu/lib/libgcc_s.so.1 ]; then
+        step "installing QEMU user mode and the aarch64 C library (apt: qemu-user, libc6-arm64-cross, libgcc-s1-arm64-cross)"
+        local sudo=""
+        [ "$(id -u)" -eq 0 ] || sudo="sudo"
+        $sudo apt-get update -qq
+        $sudo apt-get install -y -qq qemu-user libc6-arm64-cross libgcc-s1-arm64-cross >/dev/null
+    fi
+    export QEMU_LD_PREFIX=/usr/aarch64-linux-gnu
+}

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # All tests: formatting and lints, the FMUs built for every platform, the Rust tests, valgrind
 # memcheck (instance life cycles, library loads and unloads) and the 1000-instance check on both
-# FMUs, a short fuzzing run, the Windows host's tests under Wine, `fmpy validate`, and the pytest
-# suite (fmpy, the libraries of every platform read back, the closed loop under Wine).
+# FMUs of both FMI versions, a short fuzzing run, the Windows host's tests under Wine, the host
+# built for aarch64 Linux, `fmpy validate`, and the pytest suite (fmpy, the libraries of every
+# platform read back, the closed loop under Wine and under QEMU on aarch64).
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 ensure_libclang
@@ -31,6 +32,17 @@ for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmControl
     "$HOST_BIN/fmu-instances" "$fmu"
 done
 
+# The same on the FMI 3.0 FMUs (the folder is facts.toml's [paths] fmi3_dir in the FMUs' folder).
+FMI3_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmu_dir() / facts.FMI3_DIR)')"
+for fmu in "$FMI3_FMU_DIR"/DualArmPlant.fmu "$FMI3_FMU_DIR"/DualArmController.fmu; do
+    step "valgrind memcheck: 1000 instance life cycles of FMI 3.0 $(basename "$fmu")"
+    memcheck "$HOST_BIN/fmu-cycles" "$fmu"
+    step "valgrind memcheck: 20 loads and unloads of FMI 3.0 $(basename "$fmu")'s library, one cycle each"
+    memcheck "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
+    step "1000 instances of FMI 3.0 $(basename "$fmu") alive in one process"
+    "$HOST_BIN/fmu-instances" "$fmu"
+done
+
 step "fuzzing (cargo-fuzz, ${DUALARM_FUZZ_SECONDS:-60} s per target)"
 bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-60}"
 step "the Windows host under Wine: its tests against the win64 libraries"
@@ -41,6 +53,10 @@ ZIGBUILD="$VENV/bin/cargo-zigbuild"
 PATH="$VENV/bin:$PATH" CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUNNER=wine \
     "$ZIGBUILD" test --quiet --target x86_64-pc-windows-gnu -p fmu-host
 PATH="$VENV/bin:$PATH" "$ZIGBUILD" build --quiet --target x86_64-pc-windows-gnu -p fmu-host --bins
+
+step "the host for aarch64 Linux, for QEMU's user-mode emulator (tests/test_aarch64_qemu.py)"
+ensure_qemu
+PATH="$VENV/bin:$PATH" "$ZIGBUILD" build --quiet --target aarch64-unknown-linux-gnu -p fmu-host --bins
 
 step "fmpy validate"
 for fmu in "$DUALARM_FMU_DIR"/*.fmu; do

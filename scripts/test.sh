@@ -23,23 +23,15 @@ command -v valgrind >/dev/null || { apt-get update -qq && apt-get install -y -qq
 memcheck() {
     valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 "$@"
 }
-for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmController.fmu; do
-    step "valgrind memcheck: 1000 instance life cycles of $(basename "$fmu")"
+# Both FMI versions' FMUs (the FMI 3.0 ones in facts.toml's [paths] fmi3_dir of the FMUs' folder).
+FMI3_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmi3_fmu_dir())')"
+for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmController.fmu \
+    "$FMI3_FMU_DIR"/DualArmPlant.fmu "$FMI3_FMU_DIR"/DualArmController.fmu; do
+    step "valgrind memcheck: 1000 instance life cycles of ${fmu#"$DUALARM_FMU_DIR"/}"
     memcheck "$HOST_BIN/fmu-cycles" "$fmu"
-    step "valgrind memcheck: 20 loads and unloads of $(basename "$fmu")'s library, one cycle each"
+    step "valgrind memcheck: 20 loads and unloads of ${fmu#"$DUALARM_FMU_DIR"/}'s library, one cycle each"
     memcheck "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
-    step "1000 instances of $(basename "$fmu") alive in one process"
-    "$HOST_BIN/fmu-instances" "$fmu"
-done
-
-# The same on the FMI 3.0 FMUs (the folder is facts.toml's [paths] fmi3_dir in the FMUs' folder).
-FMI3_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmu_dir() / facts.FMI3_DIR)')"
-for fmu in "$FMI3_FMU_DIR"/DualArmPlant.fmu "$FMI3_FMU_DIR"/DualArmController.fmu; do
-    step "valgrind memcheck: 1000 instance life cycles of FMI 3.0 $(basename "$fmu")"
-    memcheck "$HOST_BIN/fmu-cycles" "$fmu"
-    step "valgrind memcheck: 20 loads and unloads of FMI 3.0 $(basename "$fmu")'s library, one cycle each"
-    memcheck "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
-    step "1000 instances of FMI 3.0 $(basename "$fmu") alive in one process"
+    step "1000 instances of ${fmu#"$DUALARM_FMU_DIR"/} alive in one process"
     "$HOST_BIN/fmu-instances" "$fmu"
 done
 

@@ -233,85 +233,17 @@ impl Instance {
         Ok(b != 0)
     }
 
-    /// `fmi2GetFMUstate` into a new state.
-    pub fn get_fmu_state(&mut self) -> Result<FmuState> {
-        let mut p: ffi::FmuState = std::ptr::null_mut();
-        // SAFETY: `p` is a valid out-parameter, NULL asks for a new state.
-        self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
-        Ok(self.states.track(p))
-    }
-
-    /// `fmi2GetFMUstate` into an existing state (the FMU may reuse its memory).
-    pub fn update_fmu_state(&mut self, state: &FmuState) -> Result<()> {
-        let mut p = self.states.get(state)?;
-        // SAFETY: `p` is a live state of this instance.
-        self.call("fmi2GetFMUstate", |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
-        self.states.update(state, p);
-        Ok(())
-    }
-
-    /// `fmi2SetFMUstate`.
-    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<()> {
-        let p = self.states.get(state)?;
-        // SAFETY: `p` is a live state of this instance.
-        self.call("fmi2SetFMUstate", |f, c| unsafe { (f.set_fmu_state)(c, p) })
-    }
-
-    /// `fmi2FreeFMUstate`. If the FMU refuses, the state stays with the instance and is tried
-    /// again when the instance is dropped.
-    pub fn free_fmu_state(&mut self, state: FmuState) -> Result<()> {
-        let mut p = self.states.get(&state)?;
-        // SAFETY: `p` is a live state of this instance.
-        self.call("fmi2FreeFMUstate", |f, c| unsafe {
-            (f.free_fmu_state)(c, &mut p)
-        })?;
-        self.states.remove(state);
-        Ok(())
-    }
-
-    /// `fmi2SerializedFMUstateSize`, then `fmi2SerializeFMUstate`.
-    pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
-        let p = self.states.get(state)?;
-        let mut size = 0usize;
-        // SAFETY: `size` is a valid out-parameter.
-        self.call("fmi2SerializedFMUstateSize", |f, c| unsafe {
-            (f.serialized_fmu_state_size)(c, p, &mut size)
-        })?;
-        let mut bytes = vec![0u8; size];
-        // SAFETY: `bytes` has `size` bytes.
-        self.call("fmi2SerializeFMUstate", |f, c| unsafe {
-            (f.serialize_fmu_state)(c, p, bytes.as_mut_ptr() as *mut c_char, size)
-        })?;
-        Ok(bytes)
-    }
-
-    /// `fmi2DeSerializeFMUstate` into a new state.
-    pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
-        let mut p: ffi::FmuState = std::ptr::null_mut();
-        // SAFETY: `bytes` has `bytes.len()` bytes; `p` is a valid out-parameter.
-        self.call("fmi2DeSerializeFMUstate", |f, c| unsafe {
-            (f.deserialize_fmu_state)(c, bytes.as_ptr() as *const c_char, bytes.len(), &mut p)
-        })?;
-        Ok(self.states.track(p))
-    }
-
-    /// The FMU states this instance still holds.
-    pub fn live_fmu_states(&self) -> usize {
-        self.states.len()
-    }
-
     /// `fmi2FreeInstance` (also done by dropping).
     pub fn free(self) {}
 }
 
-impl Drop for Instance {
-    fn drop(&mut self) {
-        let f = self.shared.functions;
-        for mut p in self.states.drain() {
-            // SAFETY: a live state of this live instance.
-            unsafe { (f.free_fmu_state)(self.c, &mut p) };
-        }
-        // SAFETY: the instance is live and freed once; the environment is dropped after this.
-        unsafe { (f.free_instance)(self.c) };
-    }
-}
+crate::states::fmu_state_calls!(
+    Instance,
+    c_char,
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate"
+);

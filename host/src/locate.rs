@@ -14,10 +14,9 @@ pub fn packaged(identifier: &str) -> Result<PathBuf> {
     packaged_in(&fmu_dir(), identifier)
 }
 
-/// The packaged FMI 3.0 `<identifier>.fmu`, in the folder `[paths] fmi3_dir` of facts.toml
-/// inside [`fmu_dir`].
+/// The packaged FMI 3.0 `<identifier>.fmu` in [`facts::fmi3_fmu_dir`].
 pub fn packaged3(identifier: &str) -> Result<PathBuf> {
-    packaged_in(&fmu_dir().join(facts::FMI3_DIR), identifier)
+    packaged_in(&facts::fmi3_fmu_dir(), identifier)
 }
 
 fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {

@@ -73,3 +73,94 @@ impl States {
         self.pointers.drain().map(|(_, p)| p)
     }
 }
+
+/// The FMU-state methods of an instance type with fields `states` ([`States`]), `c` (the
+/// instance pointer) and a `call(name, |functions, c| status)` method, for the C names of one
+/// FMI version (`get`, `set`, `free`, `size`, `serialize`, `deserialize`) and its byte type;
+/// and its `Drop`, which frees the states still held and then the instance.
+macro_rules! fmu_state_calls {
+    ($instance:ty, $byte:ty, $get:literal, $set:literal, $free:literal, $size:literal,
+     $serialize:literal, $deserialize:literal) => {
+        impl $instance {
+            #[doc = concat!("`", $get, "` into a new state.")]
+            pub fn get_fmu_state(&mut self) -> Result<FmuState> {
+                let mut p: *mut std::ffi::c_void = std::ptr::null_mut();
+                // SAFETY: `p` is a valid out-parameter, NULL asks for a new state.
+                self.call($get, |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+                Ok(self.states.track(p))
+            }
+
+            #[doc = concat!("`", $get, "` into an existing state (the FMU may reuse its memory).")]
+            pub fn update_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+                let mut p = self.states.get(state)?;
+                // SAFETY: `p` is a live state of this instance.
+                self.call($get, |f, c| unsafe { (f.get_fmu_state)(c, &mut p) })?;
+                self.states.update(state, p);
+                Ok(())
+            }
+
+            #[doc = concat!("`", $set, "`.")]
+            pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<()> {
+                let p = self.states.get(state)?;
+                // SAFETY: `p` is a live state of this instance.
+                self.call($set, |f, c| unsafe { (f.set_fmu_state)(c, p) })
+            }
+
+            #[doc = concat!("`", $free, "`. If the FMU refuses, the state stays with the instance")]
+            /// and is tried again when the instance is dropped.
+            pub fn free_fmu_state(&mut self, state: FmuState) -> Result<()> {
+                let mut p = self.states.get(&state)?;
+                // SAFETY: `p` is a live state of this instance.
+                self.call($free, |f, c| unsafe { (f.free_fmu_state)(c, &mut p) })?;
+                self.states.remove(state);
+                Ok(())
+            }
+
+            #[doc = concat!("`", $size, "`, then `", $serialize, "`.")]
+            pub fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>> {
+                let p = self.states.get(state)?;
+                let mut size = 0usize;
+                // SAFETY: `size` is a valid out-parameter.
+                self.call($size, |f, c| unsafe {
+                    (f.serialized_fmu_state_size)(c, p, &mut size)
+                })?;
+                let mut bytes = vec![0u8; size];
+                // SAFETY: `bytes` has `size` bytes.
+                self.call($serialize, |f, c| unsafe {
+                    (f.serialize_fmu_state)(c, p, bytes.as_mut_ptr() as *mut $byte, size)
+                })?;
+                Ok(bytes)
+            }
+
+            #[doc = concat!("`", $deserialize, "` into a new state.")]
+            pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState> {
+                let mut p: *mut std::ffi::c_void = std::ptr::null_mut();
+                // SAFETY: `bytes` has `bytes.len()` bytes; `p` is a valid out-parameter.
+                self.call($deserialize, |f, c| unsafe {
+                    (f.deserialize_fmu_state)(c, bytes.as_ptr() as *const $byte, bytes.len(), &mut p)
+                })?;
+                Ok(self.states.track(p))
+            }
+
+            /// The FMU states this instance still holds.
+            pub fn live_fmu_states(&self) -> usize {
+                self.states.len()
+            }
+        }
+
+        impl Drop for $instance {
+            fn drop(&mut self) {
+                let f = self.shared.functions;
+                for mut p in self.states.drain() {
+                    // SAFETY: a live state of this live instance.
+                    unsafe { (f.free_fmu_state)(self.c, &mut p) };
+                }
+                // SAFETY: the instance is live and freed once; the environment is dropped after
+                // this.
+                unsafe { (f.free_instance)(self.c) };
+            }
+        }
+    };
+}
+
+pub(crate) use fmu_state_calls;

@@ -27,7 +27,7 @@ impl Scratch {
     fn new(name: &str) -> Scratch {
         let dir = std::env::temp_dir().join(format!("fmu-host3-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(dir.join("binaries").join(fmi3::platform())).unwrap();
+        std::fs::create_dir_all(dir.join("binaries").join(fmi3::PLATFORM)).unwrap();
         Scratch(dir)
     }
 
@@ -36,8 +36,16 @@ impl Scratch {
         let s = Scratch::new(name);
         let from = load("DualArmPlant");
         let from = from.root();
-        std::fs::copy(from.join("modelDescription.xml"), s.0.join("modelDescription.xml")).unwrap();
-        std::fs::copy(binary_path(from, "DualArmPlant"), binary_path(&s.0, "DualArmPlant")).unwrap();
+        std::fs::copy(
+            from.join("modelDescription.xml"),
+            s.0.join("modelDescription.xml"),
+        )
+        .unwrap();
+        std::fs::copy(
+            binary_path(from, "DualArmPlant"),
+            binary_path(&s.0, "DualArmPlant"),
+        )
+        .unwrap();
         s
     }
 }
@@ -63,7 +71,9 @@ fn the_fmus_load_with_time_first_and_the_fmi2_names_one_above() {
         // (Real as Float64, Integer as Int32), causality and start value.
         assert_eq!(lib.variables().len(), lib2.variables().len() + 1);
         for v2 in lib2.variables() {
-            let v3 = lib.variable(&v2.name).unwrap_or_else(|| panic!("{id}: no {}", v2.name));
+            let v3 = lib
+                .variable(&v2.name)
+                .unwrap_or_else(|| panic!("{id}: no {}", v2.name));
             assert_eq!(v3.vr, v2.vr + 1, "{id}: {}", v2.name);
             assert_eq!((v3.ty, v3.causality), (v2.ty, v2.causality), "{id}: {}", v2.name);
             assert_eq!(v3.start, v2.start, "{id}: {}", v2.name);
@@ -106,13 +116,23 @@ fn an_fmu_and_its_directory_load_alike_and_the_directory_goes_with_the_last_user
 
 #[test]
 fn each_version_refuses_the_other_naming_the_right_loader() {
-    let e = fmu_host::Library::load(fmu_host::packaged3("DualArmPlant").unwrap()).err().unwrap();
+    let e = fmu_host::Library::load(fmu_host::packaged3("DualArmPlant").unwrap())
+        .err()
+        .unwrap();
     assert!(e.to_string().contains("fmu_host::fmi3::Library"), "{e}");
-    let e = Library::load(fmu_host::packaged("DualArmPlant").unwrap()).err().unwrap();
+    let e = Library::load(fmu_host::packaged("DualArmPlant").unwrap())
+        .err()
+        .unwrap();
     assert!(e.to_string().contains("fmu_host::Library"), "{e}");
     let v = |p: PathBuf| fmu_host::fmi_version(p).unwrap();
-    assert_eq!(v(fmu_host::packaged3("DualArmPlant").unwrap()), fmu_host::Version::Fmi3);
-    assert_eq!(v(fmu_host::packaged("DualArmPlant").unwrap()), fmu_host::Version::Fmi2);
+    assert_eq!(
+        v(fmu_host::packaged3("DualArmPlant").unwrap()),
+        fmu_host::Version::Fmi3
+    );
+    assert_eq!(
+        v(fmu_host::packaged("DualArmPlant").unwrap()),
+        fmu_host::Version::Fmi2
+    );
 }
 
 // Linux only: it borrows the C library the test runs with from /proc/self/maps.
@@ -123,7 +143,11 @@ fn a_library_without_the_fmi3_functions_is_refused_with_their_names() {
     let libc = maps
         .lines()
         .filter_map(|l| l.split_whitespace().nth(5))
-        .find(|p| Path::new(p).file_name().is_some_and(|n| n.to_string_lossy().starts_with("libc.so")))
+        .find(|p| {
+            Path::new(p)
+                .file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("libc.so"))
+        })
         .expect("libc in /proc/self/maps");
     let scratch = Scratch::plant("nosymbols");
     let so = binary_path(&scratch.0, "DualArmPlant");
@@ -133,7 +157,10 @@ fn a_library_without_the_fmi3_functions_is_refused_with_their_names() {
         panic!("loaded a library without FMI 3.0 functions")
     };
     let n = fmi3::ffi::Functions::NAMES.len();
-    assert!(e.contains(&format!("{n} of the {n} FMI 3.0 functions missing")), "{e}");
+    assert!(
+        e.contains(&format!("{n} of the {n} FMI 3.0 functions missing")),
+        "{e}"
+    );
     assert!(e.contains("fmi3GetVersion") && e.contains("fmi3DoStep"), "{e}");
 }
 
@@ -145,12 +172,21 @@ fn a_wrong_instantiation_token_fails_with_the_fmu_s_message() {
     let token = load("DualArmPlant").instantiation_token().to_string();
     let wrong = "{00000000-0000-0000-0000-000000000000}";
     std::fs::write(&xml_path, xml.replace(&token, wrong)).unwrap();
-    let Err(Error::Call { function, status, messages }) = Library::load(&scratch.0).unwrap().instantiate("p")
+    let Err(Error::Call {
+        function,
+        status,
+        messages,
+    }) = Library::load(&scratch.0).unwrap().instantiate("p")
     else {
         panic!("instantiated with a wrong instantiationToken")
     };
     assert_eq!((function, status), ("fmi3InstantiateCoSimulation", Status::Error));
-    assert!(!messages.is_empty(), "the refusal is logged");
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.contains("wrong instantiationToken") && m.contains(wrong)),
+        "{messages:?}"
+    );
 }
 
 /// The instance's FMU state, serialized: what a refused call must leave alone.
@@ -163,7 +199,11 @@ fn snapshot(inst: &mut Instance) -> Vec<u8> {
 
 /// Asserts that `call` is refused with fmi3Error and a logged message holding every one of
 /// `words`, and that the instance's state is what it was before.
-fn refused<T: std::fmt::Debug>(inst: &mut Instance, words: &[&str], call: impl FnOnce(&mut Instance) -> fmu_host::Result<T>) {
+fn refused<T: std::fmt::Debug>(
+    inst: &mut Instance,
+    words: &[&str],
+    call: impl FnOnce(&mut Instance) -> fmu_host::Result<T>,
+) {
     let before = snapshot(inst);
     let e = call(inst).expect_err("the call was accepted");
     let Error::Call { status, messages, .. } = &e else {
@@ -175,7 +215,11 @@ fn refused<T: std::fmt::Debug>(inst: &mut Instance, words: &[&str], call: impl F
     for w in words {
         assert!(text.contains(w), "the message does not name {w:?}: {text}");
     }
-    assert_eq!(snapshot(inst), before, "a refused call changed the instance ({e})");
+    assert_eq!(
+        snapshot(inst),
+        before,
+        "a refused call changed the instance ({e})"
+    );
 }
 
 #[test]
@@ -189,12 +233,16 @@ fn refused_calls_carry_the_fmu_s_message_and_change_nothing() {
     refused(&mut inst, &[], |i| i.do_step(0.0, 1e-3));
     inst.exit_initialization_mode().unwrap();
     // `time` is the independent variable: fmi3Set* may not write it (3.0.2, 2.4.7.4).
-    refused(&mut inst, &[], |i| i.set_float64(&[0], &[1.0]));
+    refused(&mut inst, &["time"], |i| i.set_float64(&[0], &[1.0]));
     refused(&mut inst, &[], |i| i.exit_initialization_mode());
     let e = inst.set_float64(&[1, 2], &[0.0]).unwrap_err();
     assert!(matches!(e, Error::Usage(_)));
     inst.do_step(0.0, 1e-3).unwrap();
-    assert!(inst.environment().anomalies().is_empty(), "{:?}", inst.environment().anomalies());
+    assert!(
+        inst.environment().anomalies().is_empty(),
+        "{:?}",
+        inst.environment().anomalies()
+    );
 }
 
 #[test]
@@ -220,7 +268,11 @@ fn trace(inst: &mut Instance, lib: &Library, from: usize, steps: usize) -> Vec<V
         .map(|k| {
             inst.set_float64(&u, &[20.0, -5.0, 15.0, 3.0]).unwrap();
             inst.do_step(k as f64 * H, H).unwrap();
-            inst.get_float64(&outs).unwrap().iter().map(|x| x.to_bits()).collect()
+            inst.get_float64(&outs)
+                .unwrap()
+                .iter()
+                .map(|x| x.to_bits())
+                .collect()
         })
         .collect()
 }
@@ -239,10 +291,17 @@ fn a_restored_state_continues_bit_for_bit_also_in_another_instance() {
     let bytes = a.serialize_fmu_state(&state).unwrap();
     let mut b = lib.instantiate("b").unwrap();
     b.initialize(0.0, None).unwrap();
-    assert!(matches!(b.set_fmu_state(&state), Err(Error::Usage(_))), "a state of another instance");
+    assert!(
+        matches!(b.set_fmu_state(&state), Err(Error::Usage(_))),
+        "a state of another instance"
+    );
     let copy = b.deserialize_fmu_state(&bytes).unwrap();
     b.set_fmu_state(&copy).unwrap();
-    assert_eq!(trace(&mut b, &lib, 300, 500), first, "deserialized into another instance");
+    assert_eq!(
+        trace(&mut b, &lib, 300, 500),
+        first,
+        "deserialized into another instance"
+    );
     a.update_fmu_state(&state).unwrap();
     a.free_fmu_state(state).unwrap();
     assert_eq!((a.live_fmu_states(), b.live_fmu_states()), (0, 1));
@@ -279,7 +338,10 @@ fn the_paper_loop_gives_the_fmi2_outputs_bit_for_bit_with_the_same_names() {
         let differing = three.iter().zip(&two).filter(|(a, b)| a != b).count();
         assert_eq!(differing, 0, "{law}: {differing} of {} values differ", two.len());
         // A mixed pair runs too and gives the same.
-        assert!(paper_loop(&plant, &ctrl2, law) == two, "{law}: FMI 3.0 plant, FMI 2.0 controller");
+        assert!(
+            paper_loop(&plant, &ctrl2, law) == two,
+            "{law}: FMI 3.0 plant, FMI 2.0 controller"
+        );
     }
 }
 

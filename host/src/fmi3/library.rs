@@ -37,24 +37,15 @@ pub struct Library {
 
 /// The FMI 3.0 platform tuple of this build, `<arch>-<sys>` (3.0.2, 2.5.1.4): the folder of
 /// `binaries/` whose library this host loads.
-pub fn platform() -> String {
-    let arch = match std::env::consts::ARCH {
-        "arm" => "aarch32",
-        arch => arch,
-    };
-    let sys = match std::env::consts::OS {
-        "macos" => "darwin",
-        os => os,
-    };
-    format!("{arch}-{sys}")
-}
+pub const PLATFORM: &str = facts::THIS_FMI3_PLATFORM;
 
 /// The library of the FMI 3.0 FMU extracted to `root` that this build of the host loads:
-/// `binaries/<platform tuple>/<identifier>.<so|dll|dylib>`.
+/// `binaries/<PLATFORM>/<identifier>.<extension>`.
 pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
+    let extension = facts::fmi3_platform(PLATFORM).map_or(std::env::consts::DLL_EXTENSION, |p| p.extension);
     root.join("binaries")
-        .join(platform())
-        .join(format!("{identifier}.{}", std::env::consts::DLL_EXTENSION))
+        .join(PLATFORM)
+        .join(format!("{identifier}.{extension}"))
 }
 
 impl Library {

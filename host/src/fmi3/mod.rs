@@ -2,7 +2,7 @@
 //! its C API safely, beside the FMI 2.0 API of the crate's root, which stays as it is.
 //!
 //! What differs from FMI 2.0 (FMI 3.0.2): the library is in `binaries/<arch>-<sys>/` (2.5.1.4,
-//! [`platform`]); the modelDescription names an `instantiationToken` instead of a GUID; the
+//! [`PLATFORM`]); the modelDescription names an `instantiationToken` instead of a GUID; the
 //! logger is not variadic ([`logger`]); `fmi3InstantiateCoSimulation` takes the resources as a
 //! native path; initialization takes tolerance, start and stop time
 //! (`fmi3EnterInitializationMode`, no `SetupExperiment`); values are read and written by C type
@@ -33,4 +33,4 @@ mod library;
 
 pub use description::{Description, EnumerationType};
 pub use instance::{Instance, StepOutcome};
-pub use library::{binary_path, platform, Library};
+pub use library::{binary_path, Library, PLATFORM};

@@ -13,7 +13,7 @@ use crate::fmi3::ffi::{Boolean, Functions};
 use crate::fmi3::{logger, Instance};
 use crate::interface::Interface;
 use crate::logger::Environment;
-use crate::{items, locate, Error, Options, Result, Status, Type, Variable};
+use crate::{items, locate, xml, Error, Options, Result, Status, Type, Variable, Version};
 
 /// What an instance and its library share. Field order is drop order: the shared library is
 /// closed before the directory it was extracted to is removed.
@@ -72,13 +72,13 @@ impl Library {
         let (root, extracted) = locate::root(path).map_err(load)?;
         let xml = std::fs::read_to_string(root.join("modelDescription.xml"))
             .map_err(|e| load(format!("cannot read modelDescription.xml: {e}")))?;
-        let description = Description::from_xml(&xml).map_err(load)?;
-        if !description.fmi_version.starts_with("3.") {
+        let version = xml::fmi_version(&xml).map_err(load)?;
+        if Version::of_attribute(&version) != Some(Version::Fmi3) {
             return Err(load(format!(
-                "fmiVersion is {:?}, not 3.x: an FMI 2.0 FMU loads with fmu_host::Library",
-                description.fmi_version
+                "fmiVersion is {version:?}, not 3.x: an FMI 2.0 FMU loads with fmu_host::Library"
             )));
         }
+        let description = Description::from_xml(&xml).map_err(load)?;
         let identifier = description
             .co_simulation
             .clone()

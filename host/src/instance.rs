@@ -1,14 +1,14 @@
 //! One FMU instance: the safe wrappers of the FMI 2.0 calls on it, its FMU states as handles it
 //! owns, and `fmi2FreeInstance` when it is dropped.
 
-use std::ffi::{c_char, CString};
+use std::ffi::c_char;
 use std::sync::Arc;
 
 use crate::ffi::{self, Boolean, Component, Functions, RawStatus};
 use crate::library::Shared;
-use crate::logger::{Callback, Environment, Message};
+use crate::logger::{Callback, Environment};
 use crate::states::States;
-use crate::{Error, FmuState, Result, Status};
+use crate::{Error, Result, Status};
 
 /// Options of [`crate::Library::instantiate_with`].
 #[derive(Clone, Default)]
@@ -37,59 +37,9 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
-    /// Takes over the instance `c` that `fmi2Instantiate` returned for `shared`'s library, with
-    /// the environment it was given.
-    pub(crate) fn new(shared: Arc<Shared>, c: Component, env: Box<Environment>) -> Instance {
-        Instance {
-            shared,
-            c,
-            env,
-            states: States::new(),
-        }
-    }
-
     /// The instance pointer, for tests that call [`crate::Library::functions`] directly.
     pub fn component(&self) -> Component {
         self.c
-    }
-
-    /// The resolved C functions.
-    pub fn functions(&self) -> &Functions {
-        &self.shared.functions
-    }
-
-    /// This instance's logger environment.
-    pub fn environment(&self) -> &Environment {
-        &self.env
-    }
-
-    /// The recent messages (the last 64).
-    pub fn messages(&self) -> Vec<Message> {
-        self.env.messages_since(0)
-    }
-
-    /// Runs a call and turns its status into a result with the messages it logged.
-    fn call(
-        &mut self,
-        function: &'static str,
-        call: impl FnOnce(&Functions, Component) -> RawStatus,
-    ) -> Result<()> {
-        let seq = self.env.count();
-        let status = Status::from_raw(call(&self.shared.functions, self.c));
-        status.check(function, || self.env.texts_since(seq))
-    }
-
-    /// `fmi2SetDebugLogging`.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
-        let names = categories
-            .iter()
-            .map(|c| CString::new(*c).map_err(|_| Error::Usage("a category contains a NUL byte".into())))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
-        // SAFETY: `ptrs` holds `ptrs.len()` valid strings.
-        self.call("fmi2SetDebugLogging", |f, c| unsafe {
-            (f.set_debug_logging)(c, Boolean::from(on), ptrs.len(), ptrs.as_ptr())
-        })
     }
 
     /// `fmi2SetupExperiment`.
@@ -237,8 +187,11 @@ impl Instance {
     pub fn free(self) {}
 }
 
-crate::states::fmu_state_calls!(
+crate::instance_methods::instance_methods!(
     Instance,
+    Component,
+    Status::from_raw,
+    "fmi2SetDebugLogging",
     c_char,
     "fmi2GetFMUstate",
     "fmi2SetFMUstate",

@@ -36,6 +36,7 @@ mod cosim;
 mod dynlib;
 mod error;
 mod instance;
+mod instance_methods;
 mod interface;
 mod items;
 mod library;

@@ -1,14 +1,13 @@
 //! One FMI 3.0 Co-Simulation instance: the safe wrappers of the fmi3 calls on it, its FMU
 //! states as handles it owns, and `fmi3FreeInstance` when it is dropped.
 
-use std::ffi::{c_char, CString};
 use std::sync::Arc;
 
 use crate::fmi3::ffi::{self, Boolean, Functions, RawStatus};
 use crate::fmi3::library::Shared;
-use crate::logger::{Environment, Message};
+use crate::logger::Environment;
 use crate::states::States;
-use crate::{Error, FmuState, Result, Status};
+use crate::{Error, Result, Status};
 
 /// What `fmi3DoStep` returns besides its status (3.0.2, 4.2.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -67,59 +66,9 @@ macro_rules! values {
 }
 
 impl Instance {
-    /// Takes over the instance `c` that `fmi3InstantiateCoSimulation` returned for `shared`'s
-    /// library, with the environment it was given.
-    pub(crate) fn new(shared: Arc<Shared>, c: ffi::Instance, env: Box<Environment>) -> Instance {
-        Instance {
-            shared,
-            c,
-            env,
-            states: States::new(),
-        }
-    }
-
     /// The instance pointer, for tests that call [`crate::fmi3::Library::functions`] directly.
     pub fn instance(&self) -> ffi::Instance {
         self.c
-    }
-
-    /// The resolved C functions.
-    pub fn functions(&self) -> &Functions {
-        &self.shared.functions
-    }
-
-    /// This instance's logger environment.
-    pub fn environment(&self) -> &Environment {
-        &self.env
-    }
-
-    /// The recent messages (the last 64).
-    pub fn messages(&self) -> Vec<Message> {
-        self.env.messages_since(0)
-    }
-
-    /// Runs a call and turns its status into a result with the messages it logged.
-    fn call(
-        &mut self,
-        function: &'static str,
-        call: impl FnOnce(&Functions, ffi::Instance) -> RawStatus,
-    ) -> Result<()> {
-        let seq = self.env.count();
-        let status = status(call(&self.shared.functions, self.c));
-        status.check(function, || self.env.texts_since(seq))
-    }
-
-    /// `fmi3SetDebugLogging`.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<()> {
-        let names = categories
-            .iter()
-            .map(|c| CString::new(*c).map_err(|_| Error::Usage("a category contains a NUL byte".into())))
-            .collect::<Result<Vec<_>>>()?;
-        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
-        // SAFETY: `ptrs` holds `ptrs.len()` valid strings.
-        self.call("fmi3SetDebugLogging", |f, c| unsafe {
-            (f.set_debug_logging)(c, Boolean::from(on), ptrs.len(), ptrs.as_ptr())
-        })
     }
 
     /// `fmi3EnterInitializationMode`.
@@ -223,8 +172,11 @@ fn status(raw: RawStatus) -> Status {
     }
 }
 
-crate::states::fmu_state_calls!(
+crate::instance_methods::instance_methods!(
     Instance,
+    ffi::Instance,
+    status,
+    "fmi3SetDebugLogging",
     ffi::Byte,
     "fmi3GetFMUState",
     "fmi3SetFMUState",

@@ -4,6 +4,7 @@ use std::fmt;
 use std::path::PathBuf;
 
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
+use fmi::fmi3::{Fmi3Error, Fmi3Res};
 
 #[derive(Debug)]
 pub enum Error {
@@ -14,16 +15,23 @@ pub enum Error {
         path: PathBuf,
         source: fmi::Error,
     },
-    /// fmi2Instantiate failed (or the shared library did not load).
+    /// fmi2Instantiate / fmi3InstantiateCoSimulation failed (or the shared library did not load).
     Instantiate {
         model: &'static str,
         source: fmi::Error,
     },
-    /// An FMI call returned fmi2Discard, fmi2Error or fmi2Fatal.
+    /// An FMI call returned Discard, Error or Fatal.
     Call {
         model: &'static str,
         call: &'static str,
-        status: Fmi2Error,
+        status: String,
+    },
+    /// fmi3DoStep set one of its flags (eventHandlingNeeded, terminateSimulation, earlyReturn),
+    /// which this loop neither allowed nor can follow.
+    StepRequest {
+        model: &'static str,
+        flag: &'static str,
+        time: f64,
     },
     UnknownVariable {
         model: &'static str,
@@ -73,6 +81,9 @@ impl fmt::Display for Error {
                 write!(f, "{model}: instantiation failed: {source}")
             }
             Error::Call { model, call, status } => write!(f, "{model}: {call} returned {status}"),
+            Error::StepRequest { model, flag, time } => {
+                write!(f, "{model}: fmi3DoStep set {flag} at t = {time}")
+            }
             Error::UnknownVariable { model, name } => {
                 write!(f, "{model} has no variable named {name:?}")
             }
@@ -123,7 +134,20 @@ pub(crate) trait Check {
 
 impl Check for Result<Fmi2Res, Fmi2Error> {
     fn check(self, model: &'static str, call: &'static str) -> Result<(), Error> {
-        self.map(|_| ())
-            .map_err(|status| Error::Call { model, call, status })
+        self.map(|_| ()).map_err(|status| Error::Call {
+            model,
+            call,
+            status: status.to_string(),
+        })
+    }
+}
+
+impl Check for Result<Fmi3Res, Fmi3Error> {
+    fn check(self, model: &'static str, call: &'static str) -> Result<(), Error> {
+        self.map(|_| ()).map_err(|status| Error::Call {
+            model,
+            call,
+            status: status.to_string(),
+        })
     }
 }

@@ -1,33 +1,27 @@
 //! The control law of a paper run, named by its item of the controller's `law` enumeration, and
 //! the gains the run sets with it.
 
-use fmi::fmi2::import::Fmi2Import;
-
-use crate::enumeration::{enumeration_items, Item};
 use crate::{Error, CONTROLLER};
 
 /// The controller's parameter that selects the control law.
 pub const LAW: &str = "law";
 
 /// A control law: an item of the controller's `law` enumeration, its value as the controller's
-/// modelDescription.xml declares it.
+/// modelDescription.xml declares it (FMI 3.0 item values are Int64, FMI 2.0 ones fit in it).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Law {
     pub name: String,
-    pub value: i32,
+    pub value: i64,
 }
 
 impl Law {
-    /// The item of the controller's `law` named `law`.
-    pub fn of(ctrl: &Fmi2Import, law: &str) -> Result<Law, Error> {
-        let items = enumeration_items(ctrl, CONTROLLER, LAW)?;
-        let found = items.iter().find(|i| i.name == law);
-        match found {
-            Some(Item { name, value }) => Ok(Law {
-                name: name.clone(),
-                value: *value,
-            }),
-            None => Err(Error::UnknownItem {
+    /// The item named `law` among `items`, the items of the controller's `law` type.
+    pub fn among(items: &[Law], law: &str) -> Result<Law, Error> {
+        items
+            .iter()
+            .find(|i| i.name == law)
+            .cloned()
+            .ok_or_else(|| Error::UnknownItem {
                 model: CONTROLLER,
                 name: LAW.to_owned(),
                 item: law.to_owned(),
@@ -35,8 +29,7 @@ impl Law {
                     .iter()
                     .map(|i| format!("{} = {}", i.name, i.value))
                     .collect(),
-            }),
-        }
+            })
     }
 
     /// The gains a paper run sets besides `law`, as `paper.Run.controller_parameters` builds

@@ -1,36 +1,45 @@
-//! `fmi-rs-master [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H]`: runs the dual-arm
-//! closed loop through the `fmi` crate and prints the recorded signals as CSV on stdout.
+//! `fmi-rs-master [--fmi 2|3] [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H]
+//! [--record paper|outputs]`: runs the dual-arm closed loop through the `fmi` crate and prints
+//! the recorded signals as CSV on stdout.
 
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use fmi_rs_master::{default_signals, run_closed_loop};
+use fmi_rs_master::{default_signals, run_closed_loop, Record, Recording, V2, V3};
 
-const USAGE: &str = "usage: fmi-rs-master [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H]
-  --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu
-                 (default: $DUALARM_FMU_DIR, else target/fmu)
+const USAGE: &str = "usage: fmi-rs-master [--fmi 2|3] [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H] [--record paper|outputs]
+  --fmi 2|3      the FMI version of the FMUs (default 2)
+  --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu of that version
+                 (default for FMI 2.0: $DUALARM_FMU_DIR, else target/fmu; needed for FMI 3.0)
   --law NAME     the control law, an item of the controller's law: PID, SMC or SMC_sign
                  (default SMC)
   --scale X      Kp (PID) or Gamma (SMC, SMC_sign) relative to the paper's (default 1)
   --stop T       stop time, s (default 5)
-  --step H       communication step, s (default 1e-4)";
+  --step H       communication step, s (default 1e-4)
+  --record WHAT  paper: the plant's angles, the controller's torques, errors and integrals
+                 (default); outputs: every Real / Float64 output of the plant, then the
+                 controller";
 
 struct Options {
-    fmu_dir: PathBuf,
+    fmi: u8,
+    fmu_dir: Option<PathBuf>,
     law: String,
     scale: f64,
     stop: f64,
     step: f64,
+    all_outputs: bool,
 }
 
 fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
     let mut o = Options {
-        fmu_dir: facts::fmu_dir(),
+        fmi: 2,
+        fmu_dir: None,
         law: "SMC".into(),
         scale: 1.0,
         stop: facts::PAPER_STOP_TIME,
         step: facts::PAPER_STEP,
+        all_outputs: false,
     };
     while let Some(flag) = args.next() {
         if flag == "-h" || flag == "--help" {
@@ -39,7 +48,21 @@ fn parse(mut args: impl Iterator<Item = String>) -> Result<Options, String> {
         let value = args.next().ok_or_else(|| format!("{flag} needs a value"))?;
         let bad = |e: &dyn std::fmt::Display| format!("{flag} {value}: {e}");
         match flag.as_str() {
-            "--fmu-dir" => o.fmu_dir = PathBuf::from(&value),
+            "--fmi" => {
+                o.fmi = match value.as_str() {
+                    "2" => 2,
+                    "3" => 3,
+                    _ => return Err(bad(&"must be 2 or 3")),
+                }
+            }
+            "--fmu-dir" => o.fmu_dir = Some(PathBuf::from(&value)),
+            "--record" => {
+                o.all_outputs = match value.as_str() {
+                    "paper" => false,
+                    "outputs" => true,
+                    _ => return Err(bad(&"must be paper or outputs")),
+                }
+            }
             "--law" => o.law = value,
             "--scale" => o.scale = value.parse().map_err(|e| bad(&e))?,
             "--stop" => o.stop = value.parse().map_err(|e| bad(&e))?,
@@ -72,7 +95,19 @@ fn main() -> ExitCode {
 
 fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
     let signals = default_signals();
-    let rec = run_closed_loop(&o.fmu_dir, &o.law, o.scale, o.stop, o.step, &signals)?;
+    let record = if o.all_outputs {
+        Record::RealOutputs
+    } else {
+        Record::Signals(&signals)
+    };
+    let rec: Recording = match (o.fmi, &o.fmu_dir) {
+        (2, dir) => {
+            let dir = dir.clone().unwrap_or_else(facts::fmu_dir);
+            run_closed_loop::<V2>(&dir, &o.law, o.scale, o.stop, o.step, record)?
+        }
+        (_, Some(dir)) => run_closed_loop::<V3>(dir, &o.law, o.scale, o.stop, o.step, record)?,
+        (_, None) => return Err("--fmi 3 needs --fmu-dir, the folder of the FMI 3.0 FMUs".into()),
+    };
     let mut out = BufWriter::new(std::io::stdout().lock());
     writeln!(out, "time,{}", rec.names.join(","))?;
     // `{:e}` prints the shortest digits that parse back to the same f64.

@@ -18,7 +18,8 @@ use fmi::import::peek_descr_path;
 use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 use fmi_rs_master::{
-    default_signals, enumeration_items, fmu_path, import, run_closed_loop, Error, Law, CONTROLLER, LAW, PLANT,
+    default_signals, enumeration_items, fmu_path, import, run_closed_loop, Error, Law, Record, Version,
+    CONTROLLER, LAW, PLANT, V2,
 };
 
 use facts::fmu_dir;
@@ -275,8 +276,15 @@ fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
     for model in [PLANT, CONTROLLER] {
         locate(model);
     }
-    let rec = run_closed_loop(&fmu_dir(), law, 1.0, STOP, STEP, &default_signals())
-        .unwrap_or_else(|e| panic!("law {law}: {e}"));
+    let rec = run_closed_loop::<V2>(
+        &fmu_dir(),
+        law,
+        1.0,
+        STOP,
+        STEP,
+        Record::Signals(&default_signals()),
+    )
+    .unwrap_or_else(|e| panic!("law {law}: {e}"));
     let n = (STOP / STEP).round() as usize;
     assert_eq!(rec.time.len(), n + 1);
     assert_eq!(rec.time[0], 0.0);
@@ -359,7 +367,7 @@ fn sliding_mode_beats_pid() {
 #[test]
 fn missing_fmu_names_the_build_command() {
     let dir = std::env::temp_dir().join("fmi-rs-master-no-fmus");
-    let err = run_closed_loop(&dir, "SMC", 1.0, STOP, STEP, &default_signals())
+    let err = run_closed_loop::<V2>(&dir, "SMC", 1.0, STOP, STEP, Record::Signals(&default_signals()))
         .err()
         .map(|e| e.to_string())
         .unwrap_or_default();
@@ -371,7 +379,14 @@ fn missing_fmu_names_the_build_command() {
 
 #[test]
 fn a_bad_stop_time_is_refused() {
-    let err = run_closed_loop(&fmu_dir(), "SMC", 1.0, 0.00015, STEP, &default_signals());
+    let err = run_closed_loop::<V2>(
+        &fmu_dir(),
+        "SMC",
+        1.0,
+        0.00015,
+        STEP,
+        Record::Signals(&default_signals()),
+    );
     assert!(err.is_err());
 }
 
@@ -388,13 +403,17 @@ fn the_law_items_come_from_the_type_definitions() {
         .iter()
         .flat_map(|t| &t.types)
         .any(|t| t.elem == SimpleTypeElement::Enumeration));
+    let laws = V2::items(&ctrl, CONTROLLER, LAW).unwrap_or_else(|e| panic!("{e}"));
     for item in &items {
-        let law = Law::of(&ctrl, &item.name).unwrap();
-        assert_eq!((law.name.as_str(), law.value), (item.name.as_str(), item.value));
+        let law = Law::among(&laws, &item.name).unwrap();
+        assert_eq!(
+            (law.name.as_str(), law.value),
+            (item.name.as_str(), i64::from(item.value))
+        );
     }
     // A law is named by its item, never by its value.
     for wrong in ["LQR", "0", "2"] {
-        match Law::of(&ctrl, wrong) {
+        match Law::among(&laws, wrong) {
             Err(e @ Error::UnknownItem { .. }) => {
                 assert!(e.to_string().contains("SMC_sign = "), "{e}")
             }

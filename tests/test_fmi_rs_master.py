@@ -1,10 +1,11 @@
 """A second master against ours: the Rust master in tests/fmi-rs (on the `fmi` crate) and the fmpy
-master run the paper's SMC and PID scenarios over the full 5 s at h = 1e-4 s.
+master run the paper's SMC and PID scenarios over the full 5 s at h = 1e-4 s, the Rust master on
+the FMI 2.0 pair and on the FMI 3.0 pair, the fmpy master on the FMI 2.0 pair.
 
 Both make the same FMI calls with the same values in the same order (see the Rust crate's docs),
 so their trajectories must agree bit for bit; a difference would mean that an FMU's result depends
-on its host (extraction folder, library loading, callbacks, instance name) or that one master
-deviates from the other's call sequence."""
+on its host (extraction folder, library loading, callbacks, instance name) or on its FMI version's
+layer, or that one master deviates from the other's call sequence."""
 
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ import pytest
 
 from conftest import REPO, locate
 from dualarm import facts, paper
+from dualarm.fmus import CONTROLLER, PLANT, fmu_path
 from dualarm.master import load_pair
 
 JOINTS = range(1, 5)
@@ -54,15 +56,21 @@ def rust_master():
     _cargo("build", "--release", "-q", "-p", "fmi-rs-master")
     build_seconds = time.perf_counter() - start
 
-    def run(law: str, scale: float = 1.0) -> dict:
+    def run(law: str, scale: float = 1.0, fmi: int = 2, record: str = "paper") -> dict:
+        """The run's CSV by column name; `fmi` picks the pair (2: `facts.fmu_dir()`, 3:
+        `facts.fmi3_fmu_dir()`), `record` the columns ("paper": COLUMNS, "outputs": every
+        Real / Float64 output of the plant, then the controller)."""
+        fmu_dir = facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
         proc = _cargo(
             "run", "--release", "-q", "-p", "fmi-rs-master", "--",
-            "--fmu-dir", str(facts.fmu_dir()), "--law", law, "--scale", repr(scale),
-            "--stop", repr(paper.STOP_TIME), "--step", repr(paper.STEP),
+            "--fmi", str(fmi), "--fmu-dir", str(fmu_dir), "--law", law, "--scale", repr(scale),
+            "--stop", repr(paper.STOP_TIME), "--step", repr(paper.STEP), "--record", record,
         )
         header, _, body = proc.stdout.partition("\n")
         names = header.split(",")
-        assert names == ["time", *COLUMNS], header
+        if record == "paper":
+            assert names == ["time", *COLUMNS], header
+        assert names[0] == "time" and len(set(names)) == len(names), header
         data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2)
         return {name: data[:, i] for i, name in enumerate(names)}
 
@@ -104,3 +112,52 @@ def test_rust_and_fmpy_masters_agree_bit_for_bit(rust_master, fmpy_loop, report,
     )
     # Exact, not within a tolerance: the same calls with the same values must give the same bits.
     assert not differing, f"{law}: not bit-identical in {differing} (worst relative {worst:.3g})"
+
+
+def _real_outputs(unpacked) -> list[str]:
+    return [v.name for v in unpacked.md.modelVariables if v.causality == "output" and v.type == "Real"]
+
+
+@pytest.mark.parametrize("law", ["SMC", "PID"])
+@pytest.mark.parametrize("fmi", [3, 2], ids=["fmi3", "fmi2"])
+def test_every_output_through_rust_equals_fmi2_through_fmpy(rust_master, fmpy_loop, report, fmi, law):
+    """Every Real / Float64 output of both FMUs of the FMI `fmi` pair at every communication
+    point, from the Rust master, against the same output of the FMI 2.0 pair from the fmpy
+    master, as bits: FMI 3.0 against FMI 2.0, and (fmi = 2) the whole output set of the FMI 2.0
+    pair through both masters."""
+    folder = facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
+    for model in (PLANT, CONTROLLER):
+        try:
+            fmu_path(model, folder=folder)
+        except FileNotFoundError as e:
+            pytest.fail(str(e), pytrace=False)
+    start = time.perf_counter()
+    rust = rust_master(law, fmi=fmi, record="outputs")
+    report(f"{law}: Rust master on FMI {fmi}.0, every output, 5 s", f"{time.perf_counter() - start:.1f} s")
+    plant_outputs, ctrl_outputs = _real_outputs(fmpy_loop.plant), _real_outputs(fmpy_loop.controller)
+    run = paper.Run(law, law)
+    ours = fmpy_loop.run(
+        stop_time=paper.STOP_TIME, step=paper.STEP, plant_parameters=dict(run.plant),
+        controller_parameters=run.controller_parameters(),
+        record_plant=plant_outputs, record_controller=ctrl_outputs,
+    )
+
+    # The same outputs by name, in the same order: FMI 3.0's Float64 outputs are FMI 2.0's Reals.
+    assert list(rust)[1:] == plant_outputs + ctrl_outputs
+    n_rows = int(round(paper.STOP_TIME / paper.STEP)) + 1
+    assert len(rust["time"]) == len(ours.time) == n_rows
+    np.testing.assert_array_equal(rust["time"], ours.time)
+    differing = []
+    for name in plant_outputs + ctrl_outputs:
+        a, b = rust[name], ours[name]
+        assert np.all(np.isfinite(a)), name
+        # As bits, so that -0.0 against 0.0 would count as a difference.
+        if not np.array_equal(a.view(np.uint64), b.view(np.uint64)):
+            differing.append(name)
+    compared = n_rows * len(plant_outputs + ctrl_outputs)
+    report(
+        f"{law}: FMI {fmi}.0 (fmi-rs) vs FMI 2.0 (fmpy)",
+        f"{compared} values of {len(plant_outputs)} + {len(ctrl_outputs)} outputs, "
+        + ("bit-identical" if not differing else f"{len(differing)} outputs differ"),
+    )
+    assert not differing, f"{law}: FMI {fmi}.0 through fmi-rs not bit-identical to fmpy's FMI 2.0 in {differing}"

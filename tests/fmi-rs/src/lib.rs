@@ -28,7 +28,7 @@ pub use law::{Law, LAW};
 pub use signals::{default_signals, Recording, Side, Signal};
 pub use v2::V2;
 pub use v3::V3;
-pub use version::{Calls, Kind, Version};
+pub use version::{Calls, Instance, Kind, Version};
 
 pub const PLANT: &str = "DualArmPlant";
 pub const CONTROLLER: &str = "DualArmController";

@@ -10,22 +10,16 @@ use fmi::traits::FmiImport;
 
 use crate::enumeration::enumeration_items;
 use crate::error::Check;
-use crate::version::{Calls, Kind, Version};
+use crate::version::{Calls, Instance, Kind, Version};
 use crate::{Error, Law};
 
 /// FMI 2.0 Co-Simulation.
 pub struct V2;
 
-/// An FMI 2.0 instance and the model it is of.
-pub struct Instance2 {
-    inst: InstanceCS,
-    model: &'static str,
-}
-
 impl Version for V2 {
     const NAME: &'static str = "FMI 2.0";
     type Import = Fmi2Import;
-    type Instance = Instance2;
+    type Instance = Instance<InstanceCS>;
 
     fn import(fmu_dir: &Path, model: &'static str) -> Result<Fmi2Import, Error> {
         crate::fmu::import(fmu_dir, model)
@@ -76,11 +70,11 @@ impl Version for V2 {
             .collect()
     }
 
-    fn instantiate(imp: &Fmi2Import, model: &'static str, name: &str) -> Result<Instance2, Error> {
+    fn instantiate(imp: &Fmi2Import, model: &'static str, name: &str) -> Result<Instance<InstanceCS>, Error> {
         let inst = imp
             .instantiate_cs(name, false, false)
             .map_err(|source| Error::Instantiate { model, source })?;
-        Ok(Instance2 { inst, model })
+        Ok(Instance { inst, model })
     }
 }
 
@@ -92,7 +86,7 @@ fn kind_name(kind: Kind) -> &'static str {
     }
 }
 
-impl Calls for Instance2 {
+impl Calls for Instance<InstanceCS> {
     fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), Error> {
         self.inst
             .setup_experiment(None, start, Some(stop))

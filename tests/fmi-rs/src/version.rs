@@ -37,6 +37,13 @@ pub trait Version {
     fn instantiate(imp: &Self::Import, model: &'static str, name: &str) -> Result<Self::Instance, Error>;
 }
 
+/// An instance of the `fmi` crate's type `I` of one version, and the model it is of (for
+/// messages); [`Calls`] is implemented for each version's `I`.
+pub struct Instance<I> {
+    pub(crate) inst: I,
+    pub(crate) model: &'static str,
+}
+
 /// The calls the closed loop makes on an instance, each an error naming the model and the C
 /// function when it does not return OK or Warning.
 pub trait Calls {

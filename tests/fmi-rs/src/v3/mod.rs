@@ -17,22 +17,16 @@ pub use enumeration::{enumeration_variables, EnumerationVariable};
 pub use import::{import, without_unread_attributes, Import3, UNREAD_FLOAT64_ATTRIBUTES};
 
 use crate::error::Check;
-use crate::version::{Calls, Kind, Version};
+use crate::version::{Calls, Instance, Kind, Version};
 use crate::{Error, Law};
 
 /// FMI 3.0 Co-Simulation.
 pub struct V3;
 
-/// An FMI 3.0 instance and the model it is of.
-pub struct Instance3 {
-    inst: InstanceCS,
-    model: &'static str,
-}
-
 impl Version for V3 {
     const NAME: &'static str = "FMI 3.0";
     type Import = Import3;
-    type Instance = Instance3;
+    type Instance = Instance<InstanceCS>;
 
     fn import(fmu_dir: &Path, model: &'static str) -> Result<Import3, Error> {
         import(fmu_dir, model)
@@ -122,13 +116,13 @@ impl Version for V3 {
             .collect()
     }
 
-    fn instantiate(imp: &Import3, model: &'static str, name: &str) -> Result<Instance3, Error> {
+    fn instantiate(imp: &Import3, model: &'static str, name: &str) -> Result<Instance<InstanceCS>, Error> {
         // No event mode, no early return, no intermediate variables: what the FMUs declare.
         let inst = imp
             .fmu
             .instantiate_cs(name, false, false, false, false, &[])
             .map_err(|source| Error::Instantiate { model, source })?;
-        Ok(Instance3 { inst, model })
+        Ok(Instance { inst, model })
     }
 }
 
@@ -149,7 +143,7 @@ fn kind_name(kind: Kind) -> &'static str {
     }
 }
 
-impl Calls for Instance3 {
+impl Calls for Instance<InstanceCS> {
     fn enter_initialization(&mut self, start: f64, stop: f64) -> Result<(), Error> {
         self.inst
             .enter_initialization_mode(None, start, Some(stop))

@@ -11,7 +11,7 @@ use fmi_rs_master::{default_signals, run_closed_loop, Record, Recording, V2, V3}
 const USAGE: &str = "usage: fmi-rs-master [--fmi 2|3] [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H] [--record paper|outputs]
   --fmi 2|3      the FMI version of the FMUs (default 2)
   --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu of that version
-                 (default for FMI 2.0: $DUALARM_FMU_DIR, else target/fmu; needed for FMI 3.0)
+                 (default: $DUALARM_FMU_DIR, else target/fmu, and its fmi3/ for FMI 3.0)
   --law NAME     the control law, an item of the controller's law: PID, SMC or SMC_sign
                  (default SMC)
   --scale X      Kp (PID) or Gamma (SMC, SMC_sign) relative to the paper's (default 1)
@@ -100,13 +100,12 @@ fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
     } else {
         Record::Signals(&signals)
     };
-    let rec: Recording = match (o.fmi, &o.fmu_dir) {
-        (2, dir) => {
-            let dir = dir.clone().unwrap_or_else(facts::fmu_dir);
-            run_closed_loop::<V2>(&dir, &o.law, o.scale, o.stop, o.step, record)?
-        }
-        (_, Some(dir)) => run_closed_loop::<V3>(dir, &o.law, o.scale, o.stop, o.step, record)?,
-        (_, None) => return Err("--fmi 3 needs --fmu-dir, the folder of the FMI 3.0 FMUs".into()),
+    let rec: Recording = if o.fmi == 2 {
+        let dir = o.fmu_dir.clone().unwrap_or_else(facts::fmu_dir);
+        run_closed_loop::<V2>(&dir, &o.law, o.scale, o.stop, o.step, record)?
+    } else {
+        let dir = o.fmu_dir.clone().unwrap_or_else(facts::fmi3_fmu_dir);
+        run_closed_loop::<V3>(&dir, &o.law, o.scale, o.stop, o.step, record)?
     };
     let mut out = BufWriter::new(std::io::stdout().lock());
     writeln!(out, "time,{}", rec.names.join(","))?;

@@ -34,6 +34,11 @@ COLUMNS = (
 CARGO_TIMEOUT = 1800  # s; a cold build of the crate and its dependencies fits well within it
 
 
+def _fmu_dir(fmi: int):
+    """The folder of the packaged pair of FMI version `fmi` (2 or 3)."""
+    return facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
+
+
 def _cargo(*args: str) -> subprocess.CompletedProcess:
     cargo = shutil.which("cargo")
     if cargo is None:
@@ -57,13 +62,12 @@ def rust_master():
     build_seconds = time.perf_counter() - start
 
     def run(law: str, scale: float = 1.0, fmi: int = 2, record: str = "paper") -> dict:
-        """The run's CSV by column name; `fmi` picks the pair (2: `facts.fmu_dir()`, 3:
-        `facts.fmi3_fmu_dir()`), `record` the columns ("paper": COLUMNS, "outputs": every
-        Real / Float64 output of the plant, then the controller)."""
-        fmu_dir = facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
+        """The run's CSV by column name; `fmi` picks the pair (see `_fmu_dir`), `record` the
+        columns ("paper": COLUMNS, "outputs": every Real / Float64 output of the plant, then
+        the controller)."""
         proc = _cargo(
             "run", "--release", "-q", "-p", "fmi-rs-master", "--",
-            "--fmi", str(fmi), "--fmu-dir", str(fmu_dir), "--law", law, "--scale", repr(scale),
+            "--fmi", str(fmi), "--fmu-dir", str(_fmu_dir(fmi)), "--law", law, "--scale", repr(scale),
             "--stop", repr(paper.STOP_TIME), "--step", repr(paper.STEP), "--record", record,
         )
         header, _, body = proc.stdout.partition("\n")
@@ -125,10 +129,9 @@ def test_every_output_through_rust_equals_fmi2_through_fmpy(rust_master, fmpy_lo
     point, from the Rust master, against the same output of the FMI 2.0 pair from the fmpy
     master, as bits: FMI 3.0 against FMI 2.0, and (fmi = 2) the whole output set of the FMI 2.0
     pair through both masters."""
-    folder = facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
     for model in (PLANT, CONTROLLER):
         try:
-            fmu_path(model, folder=folder)
+            fmu_path(model, folder=_fmu_dir(fmi))
         except FileNotFoundError as e:
             pytest.fail(str(e), pytrace=False)
     start = time.perf_counter()

@@ -15,6 +15,8 @@ pub mod api;
 pub mod description;
 pub mod ffi;
 pub mod state;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod vr;
 
 /// The crate of the shared model side, for the exporting crates' macro expansion.

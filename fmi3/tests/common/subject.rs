@@ -71,6 +71,10 @@ pub trait Subject: Model {
     fn int32() -> Option<(&'static str, i32)>;
     /// A tunable Enumeration parameter and an item other than its start value.
     fn enumeration() -> Option<(&'static str, i64)>;
+    /// A fixed Float64 parameter, a value its range rule refuses, and the rule's text.
+    fn ranged() -> Option<(&'static str, f64, &'static str)> {
+        None
+    }
     /// Makes the step from `t` end in `target` (TerminatedAfterError or Fatal).
     fn break_step(_inst: &Inst<Self>, _t: f64, target: Column) {
         unreachable!("{} does not reach {target:?}", Self::LABEL)
@@ -78,6 +82,9 @@ pub trait Subject: Model {
 }
 
 impl Subject for Plant {
+    fn ranged() -> Option<(&'static str, f64, &'static str)> {
+        Some(("I[1]", -1.0, "must be > 0"))
+    }
     const LABEL: &'static str = "DualArmPlant";
     const H: f64 = 1e-3;
     type Foreign = Controller;
@@ -105,6 +112,9 @@ impl Subject for Plant {
 }
 
 impl Subject for Controller {
+    fn ranged() -> Option<(&'static str, f64, &'static str)> {
+        Some(("I[1]", -1.0, "must be > 0"))
+    }
     const LABEL: &'static str = "DualArmController";
     const H: f64 = 1e-3;
     type Foreign = Plant;

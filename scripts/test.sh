@@ -50,8 +50,8 @@ step "the host for aarch64 Linux, for QEMU's user-mode emulator (tests/test_aarc
 ensure_qemu
 PATH="$VENV/bin:$PATH" "$ZIGBUILD" build --quiet --target aarch64-unknown-linux-gnu -p fmu-host --bins
 
-step "fmpy validate"
-for fmu in "$DUALARM_FMU_DIR"/*.fmu; do
+step "fmpy validate (both FMI versions)"
+for fmu in "$DUALARM_FMU_DIR"/*.fmu "$FMI3_FMU_DIR"/*.fmu; do
     echo "$fmu"
     "$VENV/bin/fmpy" validate "$fmu"
 done

@@ -7,7 +7,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use fmu_host::fmi3::{self, binary_path, Instance, Library};
 use fmu_host::{array_names, closed_loop, Causality, Error, Fmu, Status, Type, Variability};
@@ -144,7 +144,7 @@ fn a_library_without_the_fmi3_functions_is_refused_with_their_names() {
         .lines()
         .filter_map(|l| l.split_whitespace().nth(5))
         .find(|p| {
-            Path::new(p)
+            std::path::Path::new(p)
                 .file_name()
                 .is_some_and(|n| n.to_string_lossy().starts_with("libc.so"))
         })

@@ -19,7 +19,7 @@ use fmi::schema::traits::FmiModelDescription;
 use fmi::traits::FmiImport;
 use fmi_rs_master::{
     default_signals, enumeration_items, fmu_path, import, run_closed_loop, Error, Law, Record, Version,
-    CONTROLLER, LAW, PLANT, V2,
+    CONTROLLER, LAW, PLANT, V2, V3,
 };
 
 use facts::fmu_dir;
@@ -364,17 +364,22 @@ fn sliding_mode_beats_pid() {
     }
 }
 
+/// For either version.
 #[test]
 fn missing_fmu_names_the_build_command() {
     let dir = std::env::temp_dir().join("fmi-rs-master-no-fmus");
-    let err = run_closed_loop::<V2>(&dir, "SMC", 1.0, STOP, STEP, Record::Signals(&default_signals()))
-        .err()
-        .map(|e| e.to_string())
-        .unwrap_or_default();
-    assert!(
-        err.contains("cargo run --release -p packaging"),
-        "unexpected error: {err:?}"
-    );
+    let signals = default_signals();
+    let errors = [
+        run_closed_loop::<V2>(&dir, "SMC", 1.0, STOP, STEP, Record::Signals(&signals)).err(),
+        run_closed_loop::<V3>(&dir, "SMC", 1.0, STOP, STEP, Record::Signals(&signals)).err(),
+    ];
+    for err in errors {
+        let err = err.map(|e| e.to_string()).unwrap_or_default();
+        assert!(
+            err.contains("cargo run --release -p packaging"),
+            "unexpected error: {err:?}"
+        );
+    }
 }
 
 #[test]

@@ -86,16 +86,3 @@ fn the_fmi3_pair_gives_the_fmi2_pairs_outputs_bit_for_bit() {
         }
     }
 }
-
-#[test]
-fn a_missing_fmi3_fmu_names_the_build_command() {
-    let dir = std::env::temp_dir().join("fmi-rs-master-no-fmi3-fmus");
-    let err = run_closed_loop::<V3>(&dir, "SMC", 1.0, 0.5, facts::PAPER_STEP, Record::RealOutputs)
-        .err()
-        .map(|e| e.to_string())
-        .unwrap_or_default();
-    assert!(
-        err.contains("cargo run --release -p packaging"),
-        "unexpected error: {err:?}"
-    );
-}

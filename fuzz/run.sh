@@ -41,7 +41,7 @@ cargo "${toolchain[@]}" fuzz build "${target_dir[@]}"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 failed=0
-for target in call_sequence deserialize; do
+for target in call_sequence deserialize fmi3_call_sequence fmi3_deserialize; do
     # Inputs that once failed, kept in regressions/<target>: each is run once first.
     regressions=(regressions/"$target"/*)
     if [ -e "${regressions[0]}" ]; then

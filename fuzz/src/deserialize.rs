@@ -45,29 +45,8 @@ pub fn deserialize<M: Model>(data: &[u8]) {
             assert_eq!(api::do_step::<M>(c, f64::from(k) * 1e-3, 1e-3, 1), Status::Ok);
         }
         let real = encoded::<M>(c);
-        let mut edit = |mut bytes: Vec<u8>| {
-            while !input.is_empty() {
-                let at = (input.byte() as usize) << 8 | input.byte() as usize;
-                let n = bytes.len().max(1);
-                match input.byte() % 4 {
-                    0 => bytes.truncate(at % (n + 1)),
-                    1 => bytes.insert(at % (bytes.len() + 1), input.byte()),
-                    _ => {
-                        if let Some(x) = bytes.get_mut(at % n) {
-                            *x = input.byte();
-                        }
-                    }
-                }
-            }
-            bytes
-        };
-        let crafted = matches!(mode % 4, 1 | 2);
-        let bytes = match mode % 4 {
-            0 => input.rest().to_vec(),
-            1 => frame(&guid, input.rest()),
-            2 => frame(&guid, &edit(payload_of(&real).to_vec())),
-            _ => edit(real.clone()),
-        };
+        let crafted = crafted(mode);
+        let bytes = build(mode, &mut input, &guid, &real);
         let before = encoded::<M>(c);
         let mut state: FmuState = null_mut();
         let status =
@@ -160,9 +139,42 @@ pub fn deserialize<M: Model>(data: &[u8]) {
     }
 }
 
+/// Whether the bytes of `mode` are framed with a recomputed checksum (so that they may be
+/// accepted without being the layer's own).
+pub(crate) fn crafted(mode: u8) -> bool {
+    matches!(mode % 4, 1 | 2)
+}
+
+/// The bytes to deserialize, by `mode`: the input as given, the input framed as a state of
+/// `guid`, the payload of `real` edited and framed, or `real` edited.
+pub(crate) fn build(mode: u8, input: &mut Input, guid: &CString, real: &[u8]) -> Vec<u8> {
+    let mut edit = |mut bytes: Vec<u8>| {
+        while !input.is_empty() {
+            let at = (input.byte() as usize) << 8 | input.byte() as usize;
+            let n = bytes.len().max(1);
+            match input.byte() % 4 {
+                0 => bytes.truncate(at % (n + 1)),
+                1 => bytes.insert(at % (bytes.len() + 1), input.byte()),
+                _ => {
+                    if let Some(x) = bytes.get_mut(at % n) {
+                        *x = input.byte();
+                    }
+                }
+            }
+        }
+        bytes
+    };
+    match mode % 4 {
+        0 => input.rest().to_vec(),
+        1 => frame(guid, input.rest()),
+        2 => frame(guid, &edit(payload_of(real).to_vec())),
+        _ => edit(real.to_vec()),
+    }
+}
+
 /// Whether a step of 1e-3 s costs what it normally does: every Real parameter with a positive
 /// start value is within three decades of it (see [`crate::pools::PARAMETER_FACTORS`]).
-fn steppable<M: Model>(model: &M) -> bool {
+pub(crate) fn steppable<M: Model>(model: &M) -> bool {
     M::variables().iter().all(|v| match (&v.kind, v.causality) {
         (
             Kind::Real {

@@ -1,4 +1,4 @@
-//! The fuzz harnesses of the FMI 2.0 layer, generic over the model.
+//! The fuzz harnesses of the FMI 2.0 and FMI 3.0 layers, generic over the model.
 //!
 //! Each target runs them for every model of the project, so a new model is one more line in
 //! each entry point of [`targets`].
@@ -12,9 +12,16 @@
 //! The call-sequence target reads its input as operations ([`op::Op`], one byte each, decoded
 //! in [`op`]), each followed by the instance it is called on and its arguments; the programs it
 //! runs on purpose are written with the same operations in [`regressions`].
+//!
+//! The FMI 3.0 targets (`fmi3_call_sequence`, [`fmi3_sequence`]; `fmi3_deserialize`,
+//! [`fmi3_state`]) go through `fmi3::api` and the fmi2 functions the FMI 3.0 macro calls, with
+//! the recording host of `fmi3::testing`.
 
 mod call_sequence;
 mod deserialize;
+mod fmi3_calls;
+mod fmi3_sequence;
+pub(crate) mod fmi3_state;
 mod host;
 mod input;
 mod inspect;
@@ -27,5 +34,6 @@ pub mod targets;
 
 pub use call_sequence::CallSequence;
 pub use deserialize::deserialize;
+pub use fmi3_sequence::Fmi3Sequence;
 pub use host::logger;
 pub use input::{Encode, Encoder, Input};

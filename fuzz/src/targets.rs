@@ -28,3 +28,25 @@ pub fn deserialize(data: &[u8]) {
         _ => crate::deserialize::deserialize::<Controller>(data),
     }
 }
+
+/// The `fmi3_call_sequence` target.
+pub fn fmi3_call_sequence(data: &[u8]) {
+    let Some((&model, data)) = data.split_first() else {
+        return;
+    };
+    match model % 2 {
+        0 => crate::Fmi3Sequence::<Plant>::run::<Controller>(data),
+        _ => crate::Fmi3Sequence::<Controller>::run::<Plant>(data),
+    }
+}
+
+/// The `fmi3_deserialize` target.
+pub fn fmi3_deserialize(data: &[u8]) {
+    let Some((&model, data)) = data.split_first() else {
+        return;
+    };
+    match model % 2 {
+        0 => crate::fmi3_state::deserialize::<Plant>(data),
+        _ => crate::fmi3_state::deserialize::<Controller>(data),
+    }
+}

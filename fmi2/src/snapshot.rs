@@ -16,16 +16,19 @@
 use serde::{de::DeserializeOwned, Serialize};
 
 use crate::ffi::{FmuState, Status};
-use crate::instance::Instance;
+use crate::instance::{fnv1a, Instance};
 use crate::instance_core::Core;
 use crate::outcome::{Failure, Outcome};
 use crate::Model;
 
 /// A saved FMU state: the instance core, tagged with the model so that a state of another
-/// model (or a freed one) is refused.
+/// model (or a freed one) is refused, and with a hash of the GUID or token of the FMU that made
+/// it, so that a state of the same model's other FMU (the FMI 2.0 and FMI 3.0 libraries, loaded
+/// in one process) is refused too.
 #[repr(C)]
 pub(crate) struct Snapshot<M: Model> {
     tag: u64,
+    identity: u64,
     pub(crate) core: Core<M>,
 }
 
@@ -33,11 +36,11 @@ impl<M: Model> Snapshot<M> {
     const TAG: u64 = !Instance::<M>::TAG;
 }
 
-/// The live state of `M` behind the handle `s`.
+/// The live state of `M` made by the FMU with `guid` behind the handle `s`.
 ///
 /// # Safety
 /// `s` is NULL or a state handed out by this FMU (the contract of [`crate::api`]).
-pub(crate) unsafe fn resolve<'a, M: Model>(s: FmuState) -> Outcome<&'a mut Snapshot<M>> {
+pub(crate) unsafe fn resolve<'a, M: Model>(s: FmuState, guid: &str) -> Outcome<&'a mut Snapshot<M>> {
     let p = s as *mut Snapshot<M>;
     if p.is_null() {
         return Err(Failure::refused("FMUstate is NULL"));
@@ -50,6 +53,11 @@ pub(crate) unsafe fn resolve<'a, M: Model>(s: FmuState) -> Outcome<&'a mut Snaps
     if snap.tag != Snapshot::<M>::TAG {
         return Err(Failure::refused("FMUstate is not a live state of this FMU"));
     }
+    if snap.identity != fnv1a(guid.as_bytes()) {
+        return Err(Failure::refused(
+            "FMUstate was made by another FMU of this model (another FMI version or build), not by this one",
+        ));
+    }
     Ok(snap)
 }
 
@@ -57,15 +65,16 @@ pub(crate) unsafe fn resolve<'a, M: Model>(s: FmuState) -> Outcome<&'a mut Snaps
 ///
 /// # Safety
 /// As for [`resolve`], for `*slot`.
-pub(crate) unsafe fn store<M: Model>(slot: &mut FmuState, core: Core<M>) -> Outcome<Status> {
+pub(crate) unsafe fn store<M: Model>(slot: &mut FmuState, core: Core<M>, guid: &str) -> Outcome<Status> {
     if slot.is_null() {
         *slot = Box::into_raw(Box::new(Snapshot {
             tag: Snapshot::<M>::TAG,
+            identity: fnv1a(guid.as_bytes()),
             core,
         })) as FmuState;
     } else {
         // SAFETY: forwarded contract.
-        unsafe { resolve::<M>(*slot) }?.core = core;
+        unsafe { resolve::<M>(*slot, guid) }?.core = core;
     }
     Ok(Status::Ok)
 }
@@ -74,12 +83,12 @@ pub(crate) unsafe fn store<M: Model>(slot: &mut FmuState, core: Core<M>) -> Outc
 ///
 /// # Safety
 /// As for [`resolve`], for `*slot`.
-pub(crate) unsafe fn free<M: Model>(slot: &mut FmuState) -> Outcome<Status> {
+pub(crate) unsafe fn free<M: Model>(slot: &mut FmuState, guid: &str) -> Outcome<Status> {
     if slot.is_null() {
         return Ok(Status::Ok);
     }
     // SAFETY: forwarded contract.
-    let snap = unsafe { resolve::<M>(*slot) }?;
+    let snap = unsafe { resolve::<M>(*slot, guid) }?;
     snap.tag = 0;
     // SAFETY: created by Box::into_raw in `store`, and the tag was valid.
     drop(unsafe { Box::from_raw(*slot as *mut Snapshot<M>) });

@@ -141,6 +141,19 @@ fn state_of_the_fmi2_fmu_is_refused<S: Subject>() {
     let mut s2 = null_mut();
     assert_eq!(fmi2.deserialize(&bytes3, &mut s2), Status::Error);
     assert!(s2.is_null());
+    // A live state handle of the FMI 2.0 FMU (both libraries loaded in one process) is refused
+    // as well, by fmi3SetFMUState and fmi3FreeFMUState, and stays the FMI 2.0 FMU's.
+    let mut live2 = null_mut();
+    assert_eq!(fmi2.get_state(&mut live2), Status::Ok);
+    inst.take();
+    assert_eq!(inst.set_state(live2), Status::Error);
+    assert_eq!(inst.free_state(&mut live2), Status::Error);
+    let errors = inst.errors();
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    assert!(errors[0].contains("another FMU of this model"), "{errors:?}");
+    assert!(inst.fingerprint() == before);
+    assert_eq!(fmi2.set_state(live2), Status::Ok);
+    assert_eq!(fmi2.free_state(&mut live2), Status::Ok);
 }
 
 /// Steps of varying size (canHandleVariableCommunicationStepSize) and a tunable gain (SMC's

@@ -20,7 +20,7 @@ pub unsafe fn get_fmu_state<M: Model>(f: impl Call, c: Component, state: *mut Fm
     unsafe {
         guard::<M, _>(c, f, |inst| {
             let slot = out(state, "FMUstate")?;
-            snapshot::store(slot, inst.save())
+            snapshot::store(slot, inst.save(), inst.guid())
         })
     }
 }
@@ -29,7 +29,7 @@ pub unsafe fn get_fmu_state<M: Model>(f: impl Call, c: Component, state: *mut Fm
 pub unsafe fn set_fmu_state<M: Model>(f: impl Call, c: Component, state: FmuState) -> Status {
     unsafe {
         guard::<M, _>(c, f, |inst| {
-            let snap = snapshot::resolve::<M>(state)?;
+            let snap = snapshot::resolve::<M>(state, inst.guid())?;
             inst.restore(&snap.core);
             Ok(Status::Ok)
         })
@@ -38,7 +38,11 @@ pub unsafe fn set_fmu_state<M: Model>(f: impl Call, c: Component, state: FmuStat
 
 /// `fmi2FreeFMUstate`: sets `*state` to NULL.
 pub unsafe fn free_fmu_state<M: Model>(f: impl Call, c: Component, state: *mut FmuState) -> Status {
-    unsafe { guard::<M, _>(c, f, |_| snapshot::free::<M>(out(state, "FMUstate")?)) }
+    unsafe {
+        guard::<M, _>(c, f, |inst| {
+            snapshot::free::<M>(out(state, "FMUstate")?, inst.guid())
+        })
+    }
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -51,7 +55,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
     unsafe {
         guard::<M, _>(c, f, |inst| {
             let size = out(size, "size")?;
-            let snap = snapshot::resolve::<M>(state)?;
+            let snap = snapshot::resolve::<M>(state, inst.guid())?;
             *size = snapshot::encode(inst.guid(), &snap.core)?.len();
             Ok(Status::Ok)
         })
@@ -68,7 +72,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, f, |inst| {
-            let snap = snapshot::resolve::<M>(state)?;
+            let snap = snapshot::resolve::<M>(state, inst.guid())?;
             let data = snapshot::encode(inst.guid(), &snap.core)?;
             if size < data.len() {
                 return Err(Failure::refused(format!(
@@ -98,7 +102,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             let data = slice(bytes as *const u8, size, "serializedState")?;
             let core: Core<M> = snapshot::decode(inst.guid(), data)?;
             core.check_restorable()?;
-            snapshot::store(slot, core)
+            snapshot::store(slot, core, inst.guid())
         })
     }
 }

@@ -8,6 +8,7 @@ use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
 
 use fmi2::api as shared;
+use fmi2::state::State;
 use fmi2::testing::white_box::encoded;
 use fmi2::{Model, Status};
 use fmi3::api;
@@ -210,8 +211,11 @@ impl<M: Model> Fmi3Sequence<M> {
                         let at = input.byte() as usize % bytes.len();
                         bytes[at] ^= input.byte() | 1;
                     }
-                    // Into an empty place: the one chosen is emptied first.
-                    if !self.states[k].is_null() {
+                    // Into an empty place: the one chosen is emptied first, through an instance
+                    // that can free it (a NULL or fatally failed one refuses the call anyway).
+                    let live =
+                        fmi2::api::guard::instance::<M>(c).is_some_and(|i| i.core().state() != State::Fatal);
+                    if live && !self.states[k].is_null() {
                         assert_eq!(
                             shared::free_fmu_state::<M>(F::FreeFmuState, c, &mut self.states[k]),
                             Status::Ok

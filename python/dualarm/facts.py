@@ -1,4 +1,4 @@
-"""The project's shared facts, read from the repository's facts.toml (Rust reads the same file)."""
+"""The project's shared facts, read from facts.toml (Rust reads the same file), found by `_locate`."""
 
 from __future__ import annotations
 
@@ -10,9 +10,33 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-REPO = Path(__file__).resolve().parents[2]
+# The environment variable that names another facts.toml.
+FACTS_ENV = "DUALARM_FACTS"
 
-with open(REPO / "facts.toml", "rb") as _f:
+
+def _locate() -> tuple[Path, Path]:
+    """(the facts.toml to read, the checkout whose target/ holds the builds): $DUALARM_FACTS, else
+    the copy beside this module (the package data of a wheel, or a dask worker's bundle), else
+    the checkout's own (the package imported from a source tree or an editable install). An
+    installed package outside a checkout takes the working directory's target/ (or, better,
+    $DUALARM_FMU_DIR)."""
+    here = Path(__file__).resolve().parent
+    checkout = here.parents[1]
+    in_checkout = (checkout / "facts.toml").is_file() and (checkout / "python" / here.name).is_dir()
+    root = checkout if in_checkout else Path.cwd()
+    if os.environ.get(FACTS_ENV):
+        return Path(os.environ[FACTS_ENV]), root
+    for path in (here / "facts.toml", checkout / "facts.toml" if in_checkout else None):
+        if path is not None and path.is_file():
+            return path, root
+    raise FileNotFoundError(f"facts.toml: neither ${FACTS_ENV}, nor {here / 'facts.toml'} (a wheel's "
+                            f"package data), nor a checkout around {here}")
+
+
+# The facts.toml read, and the repository: the checkout the package lives in, else the working directory.
+FILE, REPO = _locate()
+
+with open(FILE, "rb") as _f:
     _FACTS = tomllib.load(_f)
 
 SAME_INSTANT: float = _FACTS["time"]["same_instant"]

@@ -5,7 +5,7 @@
 Runs one process on one core. Measures, in one run:
 
 - the paper's SMC run (5 s at h = 1e-4 s, every signal of the paper scenario recorded) through
-  python/dualarm/master.py on our FMUs and on the idle FMUs (built with the `idle` feature:
+  python/dualarm/cosim/master.py on our FMUs and on the idle FMUs (built with the `idle` feature:
   every FMI call does its checks and dispatch, fmi2DoStep advances the time but computes
   nothing), each with the master's raw C calls (its default) and with fmpy's wrappers, as whole
   runs (each variant `--repeat` times, the order rotated every round, medians): the real-time
@@ -47,7 +47,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
 
 from dualarm import facts, paper  # noqa: E402
-from dualarm.master import ClosedLoop, drain, load_pair  # noqa: E402
+from dualarm.cosim.master import ClosedLoop, drain, load_pair  # noqa: E402
 
 SCENARIO = next(r for r in paper.RUNS if r.name == "SMC")
 

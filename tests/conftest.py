@@ -14,8 +14,9 @@ import pytest
 import controller_spec
 import fmi_host
 import plant_spec
-from dualarm import facts, versions
-from dualarm.fmus import Unpacked, fmu_path
+from dualarm import facts
+from dualarm.cosim import versions
+from dualarm.cosim.fmus import Unpacked, fmu_path
 from fmu_spec import Spec
 
 REPO = Path(__file__).resolve().parent.parent

@@ -10,8 +10,9 @@ import numpy as np
 
 import fmi_host as H
 from controller_reference import PI, joint_reference
-from dualarm import fmus, paper
-from dualarm.wiring import JOINTS
+from dualarm import paper
+from dualarm.cosim import fmus
+from dualarm.cosim.wiring import JOINTS
 from fmi_host import raw, reals, refs
 from fmu_spec import BadParameter, Busy, Roles, Spec
 

@@ -12,7 +12,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
-from dualarm import versions
+from dualarm.cosim import versions
 from fmi_host import Slave, assert_same_run, enter_initialization, last_error, raw, set_values
 
 

@@ -16,7 +16,7 @@ from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription, ModelVariable
 
-from dualarm import fmus, messages, versions
+from dualarm.cosim import fmus, messages, versions
 
 # An instance of either FMI version.
 Slave = Union[FMU2Slave, FMU3Slave]

@@ -22,7 +22,7 @@ import numpy as np
 import pytest
 
 from dualarm import facts
-from dualarm.fmus import fmu_path
+from dualarm.cosim.fmus import fmu_path
 
 AARCH64 = "aarch64-unknown-linux-gnu"
 LAWS = list(facts.PAPER["gains"])

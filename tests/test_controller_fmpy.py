@@ -20,8 +20,8 @@ from controller_reference import base, joint_reference, task_reference
 from controller_spec import (D_OMEGA, D_THETA, H_STEP, INPUTS, LAWS, ODD, OUTPUTS, PAPER_THETA,
                              PARAMETERS, REAL_OUTPUTS, SCENARIO, SCENARIO_INPUTS, TUNABLE,
                              law_parameters, law_values, per_joint, read)
-from dualarm.master import load_pair
-from dualarm.wiring import JOINTS
+from dualarm.cosim.master import load_pair
+from dualarm.cosim.wiring import JOINTS
 from fmi_host import assert_same_run, last_error, raw, reals, refs, texts
 
 

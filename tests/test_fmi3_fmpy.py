@@ -15,8 +15,9 @@ import numpy as np
 import pytest
 
 import fmi_host as H
-from dualarm import paper, versions
-from dualarm.master import load_pair
+from dualarm import paper
+from dualarm.cosim import versions
+from dualarm.cosim.master import load_pair
 
 PYTHON = Path(__file__).resolve().parents[1] / "python"
 LAWS = ["PID", "SMC", "SMC_sign"]

@@ -26,7 +26,7 @@ from fmpy.validation import validate_fmu
 import fmi_checks
 import fmi_host as H
 from conftest import SPECS
-from dualarm import fmus
+from dualarm.cosim import fmus
 from fmi_host import assert_same_run, last_error, raw, reals, refs, texts
 
 

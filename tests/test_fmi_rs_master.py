@@ -19,8 +19,8 @@ import pytest
 
 from conftest import REPO, locate
 from dualarm import facts, paper
-from dualarm.fmus import CONTROLLER, PLANT, fmu_path
-from dualarm.master import load_pair
+from dualarm.cosim.fmus import CONTROLLER, PLANT, fmu_path
+from dualarm.cosim.master import load_pair
 
 JOINTS = range(1, 5)
 # The Rust master's CSV columns after `time` (plant theta, controller u, e and integrals).

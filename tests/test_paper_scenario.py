@@ -6,15 +6,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from dualarm import paper
-from dualarm.master import load_pair
+from dualarm import metrics, paper
+from dualarm.cosim.master import load_pair
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     loop = load_pair(str(tmp_path_factory.mktemp("closed-loop")))
     results = {run.name: paper.simulate(loop, run) for run in paper.RUNS}
-    return results, {name: paper.metrics(r) for name, r in results.items()}
+    return results, {name: metrics.measure(r) for name, r in results.items()}
 
 
 @pytest.mark.parametrize("name", ["PID", "PID+20%", "PID-20%"])

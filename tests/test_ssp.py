@@ -27,7 +27,7 @@ from fmpy.ssp.simulation import simulate_ssp
 
 from conftest import locate
 from dualarm import facts, paper
-from dualarm.master import load_pair
+from dualarm.cosim.master import load_pair
 
 STOP, H = 5.0, 1e-4
 

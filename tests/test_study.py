@@ -7,11 +7,12 @@ import textwrap
 
 import pytest
 
-from dualarm import engine, metrics, study
-from dualarm.params import Names, ParameterError
-from dualarm.scenario import Scenario, parse_sets
-from dualarm.store import Store, StoreError
-from dualarm.tomlfile import FileError
+from dualarm import metrics
+from dualarm.studies import engine, study
+from dualarm.studies.params import Names, ParameterError
+from dualarm.studies.scenario import Scenario, parse_sets
+from dualarm.studies.store import Store, StoreError
+from dualarm.studies.tomlfile import FileError
 
 SHORT = 0.1  # s: long enough for the controller's first steps, short enough for many runs
 

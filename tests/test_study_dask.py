@@ -12,9 +12,9 @@ import sys
 import pandas as pd
 import pytest
 
-from dualarm import engine, study
-from dualarm.params import Names
-from dualarm.store import Store
+from dualarm.studies import engine, study
+from dualarm.studies.params import Names
+from dualarm.studies.store import Store
 
 STUDY = """\
 [study]

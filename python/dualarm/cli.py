@@ -1,8 +1,11 @@
-"""The command line: `paper` (the default: the paper's scenario), `run` (one scenario) and `sweep` (a study).
+"""The command line `dualarm` (or `python -m dualarm`): `paper` (the default), `run` (one scenario), `sweep` (a study).
 
-    python -m dualarm [paper] [--out results] [--jobs N] [--fmi 2|3]
-    python -m dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR] [--fmi 2|3]
-    python -m dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume] [--fmi 2|3]
+    dualarm [paper] [--out results] [--jobs N] [--fmi 2|3]
+    dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR] [--fmi 2|3]
+    dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume] [--fmi 2|3]
+
+Each module of `commands` is the command of its name. Every command takes `--fmu-dir DIR`, the
+folder of the packaged FMUs (default: $DUALARM_FMU_DIR, else target/fmu of the checkout).
 
 Bad input (a malformed file, an unknown parameter, a value of the wrong type) is answered before
 any run starts, with the file's line and key and the closest real names; a value the FMU refuses
@@ -19,10 +22,10 @@ from types import SimpleNamespace
 
 import click
 
-from . import paper
-from .params import ParameterError
-from .store import StoreError
-from .tomlfile import FileError
+from . import facts, paper
+from .studies.params import ParameterError
+from .studies.store import StoreError
+from .studies.tomlfile import FileError
 
 # What the command line answers with a message and exit status 2, never a traceback.
 BAD_INPUT = (FileError, ParameterError, StoreError, FileNotFoundError)
@@ -33,8 +36,21 @@ FMI_OPTION = click.option("--fmi", type=click.Choice(["2", "3"]), default="2", s
                           help="the FMI version of the FMUs to run")
 
 
+def _fmu_dir(_ctx, _param, value):
+    # Through the environment, so that the processes a command starts find the same folder.
+    if value is not None:
+        os.environ[facts.FMU_DIR_ENV] = os.path.abspath(value)
+    return value
+
+
+FMU_DIR_OPTION = click.option("--fmu-dir", type=click.Path(file_okay=False), default=None, expose_value=False,
+                              callback=_fmu_dir, is_eager=True,
+                              help=f"the folder of the packaged FMUs (default: ${facts.FMU_DIR_ENV}, else "
+                                   "target/fmu of the checkout, or of the working directory outside one)")
+
+
 class DefaultGroup(click.Group):
-    """A group whose command defaults to `paper`: `python -m dualarm --out DIR` is the paper job."""
+    """A group whose command defaults to `paper`: `dualarm --out DIR` is the paper job."""
 
     def parse_args(self, ctx, args):
         if not args or (args[0] not in self.commands and args[0] not in ("--help", "-h")):
@@ -49,17 +65,19 @@ def cli():
 
 @cli.command("paper")
 @click.option("--out", default="results", show_default=True, help="folder for CSV files and figures")
-@click.option("--jobs", type=int, default=os.cpu_count() or 1, help="parallel processes (default: one per core)")
+@click.option("--jobs", type=int, default=os.cpu_count() or 1,
+              help="parallel processes (default: one per core; 0: one after another in this process)")
 @click.option("--stop-time", type=float, default=paper.STOP_TIME, show_default=True)
 @click.option("--step", type=float, default=paper.STEP, show_default=True)
 @click.option("--no-csv", is_flag=True, help="skip the CSV files")
 @FMI_OPTION
+@FMU_DIR_OPTION
 def paper_command(out, jobs, stop_time, step, no_csv, fmi):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
-    from . import paperjob
+    from .commands import paper as command
 
     with _answers():
-        sys.exit(paperjob.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
+        sys.exit(command.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
                                                fmi=fmi)))
 
 
@@ -73,12 +91,13 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi):
 @click.option("--name", default=None, help="the run's label in the figures (default: its law)")
 @click.option("--no-animation", is_flag=True, help="skip the GIF")
 @FMI_OPTION
+@FMU_DIR_OPTION
 def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
-    from . import single
+    from .commands import run
 
     with _answers():
-        sys.exit(single.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi))
+        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi))
 
 
 @cli.command("sweep")
@@ -90,9 +109,10 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, f
 @click.option("--resume", is_flag=True, help="run only the runs missing in --out")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @FMI_OPTION
+@FMU_DIR_OPTION
 def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
-    from . import sweep
+    from .commands import sweep
 
     if scheduler and workers is not None:
         raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
@@ -118,5 +138,6 @@ class _answers:
         return False
 
 
-def main(argv=None) -> int:
-    return cli.main(args=argv, prog_name="python -m dualarm", standalone_mode=True)
+def main(argv=None, prog_name: str = "dualarm") -> int:
+    """The `dualarm` console script (and `python -m dualarm`)."""
+    return cli.main(args=argv, prog_name=prog_name, standalone_mode=True)

@@ -1,9 +1,10 @@
-"""What the workers of a dask cluster get from the client: the package, facts.toml and the two FMUs.
+"""What the workers of a dask cluster get from the client: the package, its facts.toml and the two FMUs.
 
 No shared file system is assumed: the client zips them once, the plugin carries the bytes, and each
-worker (also one that joins or is restarted later) unpacks them into its own local directory, in
-the repository's layout, and puts the package first on its path. The module uses the standard
-library and distributed only, and is pickled by value, so a worker needs nothing of ours installed.
+worker (also one that joins or is restarted later) unpacks them into its own local directory and
+puts the package first on its path; the package finds facts.toml beside its modules, as in a
+wheel. The module uses the standard library and distributed only, and is pickled by value, so a
+worker needs nothing of ours installed.
 """
 
 from __future__ import annotations
@@ -21,14 +22,18 @@ from distributed.diagnostics.plugin import WorkerPlugin
 FMU_FOLDER = "fmus"
 
 
-def bundle(repo: str, package: str, fmus: list[str]) -> bytes:
-    """A zip of facts.toml, the package's Python files (under python/) and the FMUs (under fmus/)."""
+def bundle(package: str, facts_file: str, fmus: list[str]) -> bytes:
+    """A zip of the package's Python files (under python/, its subpackages too) with `facts_file`
+    as the package's own facts.toml, and the FMUs (under fmus/)."""
     buffer = io.BytesIO()
+    name = os.path.basename(package)
     with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as z:
-        z.write(os.path.join(repo, "facts.toml"), "facts.toml")
-        for name in sorted(os.listdir(package)):
-            if name.endswith(".py"):
-                z.write(os.path.join(package, name), f"python/{os.path.basename(package)}/{name}")
+        for folder, dirs, files in os.walk(package):
+            dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+            for file in sorted(f for f in files if f.endswith(".py")):
+                path = os.path.join(folder, file)
+                z.write(path, f"python/{name}/{os.path.relpath(path, package)}")
+        z.write(facts_file, f"python/{name}/facts.toml")
         for path in fmus:
             z.write(path, f"{FMU_FOLDER}/{os.path.basename(path)}")
     return buffer.getvalue()

@@ -1,7 +1,7 @@
-"""`python -m dualarm.benchmark`: the study engine's cost, measured side by side in one invocation.
+"""`python -m dualarm.commands.benchmark`: the study engine's cost, measured side by side in one invocation.
 
-    python -m dualarm.benchmark overhead [--runs 12]        # alone, 1 worker, 2 workers
-    python -m dualarm.benchmark growth [--sizes 25,50,100,200]
+    python -m dualarm.commands.benchmark overhead [--runs 12]        # alone, 1 worker, 2 workers
+    python -m dualarm.commands.benchmark growth [--sizes 25,50,100,200]
 
 Each run is the paper's scenario (5 s at h = 1e-4 s, SMC) with its own disturbance seed.
 `overhead` runs the same runs one after another in this process, then as a study on a local
@@ -19,9 +19,9 @@ import time
 
 import click
 
-from . import engine, study
-from .params import Names
-from .store import Store
+from ..studies import engine, study
+from ..studies.params import Names
+from ..studies.store import Store
 
 
 def specs(n: int, folder: str):
@@ -107,4 +107,4 @@ def growth_command(sizes):
 
 
 if __name__ == "__main__":
-    main(prog_name="python -m dualarm.benchmark")
+    main(prog_name="python -m dualarm.commands.benchmark")

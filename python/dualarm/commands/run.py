@@ -1,4 +1,4 @@
-"""`python -m dualarm run`: one scenario, with every output of both FMUs as CSV and Parquet, its metrics,
+"""`dualarm run`: one scenario, with every output of both FMUs as CSV and Parquet, its metrics,
 the paper-style figures and an animation of the arms carrying the load."""
 
 from __future__ import annotations
@@ -10,9 +10,12 @@ import tempfile
 
 import pandas as pd
 
-from . import animation, figures, fmus, metrics, scenario
-from .master import cleanup, load_pair
-from .params import Names
+from .. import metrics
+from ..cosim import fmus
+from ..cosim.master import cleanup, load_pair
+from ..paper import animation, figures
+from ..studies import scenario
+from ..studies.params import Names
 
 
 def outputs(md) -> list[str]:

@@ -1,4 +1,4 @@
-"""`python -m dualarm sweep STUDY.toml`: a study's runs on dask (`engine`), its table, report and figures.
+"""`dualarm sweep STUDY.toml`: a study's runs on dask (`engine`), its table, report and figures.
 
 Writes to the output folder: runs/<run id>.json as each run finishes, then runs.parquet and
 runs.csv (one row per run, in the study's order), summary.csv, report.txt and the figures.
@@ -10,9 +10,11 @@ import os
 
 from tqdm import tqdm
 
-from . import engine, metrics, report, study, study_figures
-from .params import Names
-from .store import Store
+from .. import metrics
+from ..studies import engine, report, study
+from ..studies import figures as study_figures
+from ..studies.params import Names
+from ..studies.store import Store
 
 
 def main(path, out, scheduler, workers, resume, progress, fmi: int = 2) -> int:

@@ -14,7 +14,8 @@ from typing import Mapping
 from fmpy import extract, read_model_description
 from fmpy.model_description import ModelDescription, ModelVariable
 
-from . import facts, versions
+from .. import facts
+from . import versions
 
 PLANT = "DualArmPlant"
 CONTROLLER = "DualArmController"
@@ -34,8 +35,9 @@ def fmu_path(name: str, suffix: str = ".fmu", folder: str | os.PathLike | None =
     """The packaged file `name` + `suffix` in `folder` (default: `facts.fmu_dir()`)."""
     path = os.path.join(folder if folder is not None else facts.fmu_dir(), name + suffix)
     if not os.path.isfile(path):
-        raise FileNotFoundError(f"{path} not found: build it with `cargo run --release -p packaging` "
-                                f"(writes target/fmu/), or point {facts.FMU_DIR_ENV} at the folder holding it")
+        raise FileNotFoundError(f"{path} not found: build it with `cargo run --release -p packaging` (writes "
+                                f"target/fmu/ of the checkout), or point {facts.FMU_DIR_ENV} (the commands' "
+                                f"--fmu-dir) at the folder holding it")
     return path
 
 

@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import facts, messages
+from .. import facts
+from . import messages
 from .fmus import CONTROLLER, PLANT, Instance, Unpacked, fmu_folder, fmu_path
 from .loops import STEPPERS
 from .wiring import Grid, Wiring

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import facts
+from .. import facts
 from .fmus import Unpacked
 
 JOINTS = range(1, 5)

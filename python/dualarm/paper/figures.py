@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .wiring import JOINTS  # noqa: E402
+from ..cosim.wiring import JOINTS  # noqa: E402
 
 COLORS = {"PID": "tab:blue", "SMC_sign": "tab:orange", "SMC": "tab:green"}
 # The runs the paper's figures compare; a single run (`python -m dualarm run`) draws them for itself.

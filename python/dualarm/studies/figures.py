@@ -11,10 +11,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
-from . import metrics, report  # noqa: E402
-from .figures import COLORS, save  # noqa: E402
-from .study import TARGETS, Study  # noqa: E402
-from .wiring import JOINTS  # noqa: E402
+from ..cosim.wiring import JOINTS  # noqa: E402
+from ..metrics import OK  # noqa: E402
+from ..paper.figures import COLORS, save  # noqa: E402
+from ..paper.published import TARGETS  # noqa: E402
+from . import report  # noqa: E402
+from .study import Study  # noqa: E402
 
 # A study's figures are many panels: a lower resolution keeps them small.
 DPI = 90
@@ -36,7 +38,7 @@ def _log_scale(values) -> bool:
 
 def distributions(table, study: Study, folder) -> str:
     """One box plot per metric, a box per case."""
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     chosen = report.chosen(study)
     fig, axes = _grid(len(chosen))
     cases = [c.name for c in study.cases]
@@ -54,7 +56,7 @@ def distributions(table, study: Study, folder) -> str:
 def against(table, study: Study, axis: str, folder) -> str:
     """Each chosen metric against `axis`, a line per case (and per value of a second swept axis;
     over any other axes, and over the seeds, the median, with the 5-95 % band)."""
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     chosen = report.chosen(study)
     fig, axes = _grid(len(chosen))
     for ax, m in zip(axes, chosen):
@@ -87,7 +89,7 @@ def against(table, study: Study, axis: str, folder) -> str:
 def heatmaps(table, study: Study, axes2: list, folder) -> str:
     """Each chosen metric over the two grid axes, a panel per case (the median over any seeds
     and draws), the value written in each cell."""
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     chosen = report.chosen(study)
     cases = [c for c in study.cases if [a for a in study.axes(c) if a in study.grid | c.grid] == axes2]
     fig, panels = plt.subplots(len(chosen), len(cases), figsize=(3.6 * len(cases), 3.0 * len(chosen)), squeeze=False,
@@ -121,7 +123,7 @@ def target_figure(table, study: Study, folder) -> str | None:
         return None
     rows, scale = TARGETS[target["metric"]]
     row = rows[target["paper"]]
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     cases = [c for c in study.cases if len(study.axes(c)) == 1]
     fig, axes = _grid(len(cases))
     for ax, case in zip(axes, cases):

@@ -18,8 +18,8 @@ from typing import Mapping
 from fmpy import read_model_description
 from fmpy.model_description import ModelDescription
 
-from . import facts
-from .fmus import CONTROLLER, PLANT, enumeration, fmu_folder, fmu_path, typed
+from .. import facts
+from ..cosim.fmus import CONTROLLER, PLANT, enumeration, fmu_folder, fmu_path, typed
 
 FMUS = ("plant", "controller")
 _ELEMENT = re.compile(r"^(?P<base>.+)\[\d+\]$")

@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import metrics
-from .study import TARGETS, Study
-from .wiring import JOINTS
+from ..cosim.wiring import JOINTS
+from ..metrics import OK
+from ..paper.published import TARGETS
+from .study import Study
+from .summary import summary as summarise
 
 # The metrics a summary shows unless the study's [report] metrics says otherwise.
 DEFAULT_METRICS = ([f"ise_e[{j}]" for j in JOINTS] + [f"ise_u[{j}]" for j in JOINTS]
@@ -24,13 +26,13 @@ def _format(frame: pd.DataFrame) -> str:
 
 
 def summary(table: pd.DataFrame, study: Study) -> pd.DataFrame:
-    return metrics.summary(table, "case", chosen(study))
+    return summarise(table, "case", chosen(study))
 
 
 def compare(table: pd.DataFrame, study: Study, a: str, b: str) -> pd.DataFrame:
     """Case `a` against case `b`, run against run with equal swept values: per metric, the
     share of pairs where a is below b and the quantiles of a / b."""
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     cases = {c.name: c for c in study.cases}
     on = [k for k in study.axes(cases[a]) if k in study.axes(cases[b])]
     pairs = ok[ok["case"] == a].merge(ok[ok["case"] == b], on=on, suffixes=("_a", "_b"))
@@ -64,7 +66,7 @@ def targets(table: pd.DataFrame, study: Study) -> pd.DataFrame:
     metric = target["metric"]
     rows, scale = TARGETS[metric]
     row = rows[target["paper"]]
-    ok = table[table["status"] == metrics.OK]
+    ok = table[table["status"] == OK]
     out = []
     for case in study.cases:
         axes = study.axes(case)
@@ -86,9 +88,9 @@ def targets(table: pd.DataFrame, study: Study) -> pd.DataFrame:
 
 def text(table: pd.DataFrame, study: Study) -> str:
     """Everything the study answers, as printed and written to report.txt."""
-    ok = int((table["status"] == metrics.OK).sum())
+    ok = int((table["status"] == OK).sum())
     parts = [f"Study {study.name}: {len(table)} runs, {ok} ok, {len(table) - ok} failed"]
-    failed = table[table["status"] != metrics.OK]
+    failed = table[table["status"] != OK]
     for status, group in failed.groupby("status"):
         parts.append(f"  {len(group)} x {status} (e.g. {group['run_id'].iloc[0]})")
     parts += ["", "Summary per case (runs with status ok)", _format(summary(table, study))]

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from . import facts, messages
-from .master import ClosedLoop, Result
+from .. import facts
+from ..cosim import messages
+from ..cosim.master import ClosedLoop, Result
 from .params import Names, ParameterError, with_paper_gain
 from .tomlfile import Document, FileError, tomllib
 

@@ -14,7 +14,7 @@ import os
 
 import pandas as pd
 
-from .metrics import COLUMNS
+from ..metrics import COLUMNS
 
 class StoreError(RuntimeError):
     pass

@@ -40,8 +40,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import facts, paper
-from .metrics import COLUMNS
+from .. import facts
+from ..metrics import COLUMNS
+from ..paper.published import PAPER_ISE_E, TARGETS
 from .params import Names, ParameterError
 from .scenario import Scenario
 from .tomlfile import Document, FileError
@@ -55,8 +56,6 @@ REPORT_KEYS = ("compare", "target", "metrics")
 DISTRIBUTIONS = {"uniform": ("uniform", ("low", "high")), "normal": ("normal", ("mean", "std")),
                  "loguniform": (None, ("low", "high")), "integers": ("integers", ("low", "high")),
                  "choice": ("choice", ("values",))}
-# The paper tables a [report] target may name: per metric, the rows and their unit.
-TARGETS = {"ise_e": (paper.PAPER_ISE_E, 1e-5), "ise_u": (paper.PAPER_ISE_U, 1e4)}
 
 
 @dataclass(frozen=True)
@@ -234,7 +233,7 @@ def _report(doc, table: dict, cases: list) -> dict:
     if target is not None and (not isinstance(target, dict) or target.get("metric") not in TARGETS
                                or target.get("paper") not in TARGETS[target["metric"]][0]):
         raise doc.error("report", "target", f"{target!r}: {{metric = one of {', '.join(TARGETS)}, "
-                        f"paper = one of {', '.join(paper.PAPER_ISE_E)}}}")
+                        f"paper = one of {', '.join(PAPER_ISE_E)}}}")
     return table
 
 

@@ -1,0 +1,1 @@
+"""The commands of `dualarm` (`cli`), one module each by its name: `paper`, `run`, `sweep`; and `benchmark`, the engine's cost."""

@@ -1,12 +1,12 @@
 # Shared set-up for the project's scripts: sourced, not run.
-# Creates the Python virtual environment in .venv (once) and installs requirements.txt into it.
+# Creates the Python virtual environment in .venv (once), installs requirements.txt into it and
+# the package `dualarm` (pyproject.toml) on top, editable: `.venv/bin/dualarm`.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${DUALARM_VENV:-$ROOT/.venv}"
 PY="$VENV/bin/python"
 export DUALARM_FMU_DIR="${DUALARM_FMU_DIR:-${CARGO_TARGET_DIR:-$ROOT/target}/fmu}"
-export PYTHONPATH="$ROOT/python${PYTHONPATH:+:$PYTHONPATH}"
 
 step() { printf '\n==> [%s] %s\n' "$(date +%T)" "$*"; }
 
@@ -15,14 +15,17 @@ setup_python() {
         step "creating the Python environment in $VENV"
         python3 -m venv "$VENV"
     fi
-    # Reinstall only when requirements.txt changed since the last install.
+    # Reinstall only when requirements.txt or pyproject.toml changed since the last install (or
+    # the package is missing). The pins are requirements.txt's: the package goes in without its
+    # dependencies, editable, so the checkout's sources are what runs.
     local stamp="$VENV/.requirements.sha256"
     local want
-    want="$(sha256sum "$ROOT/requirements.txt" | cut -d' ' -f1)"
-    if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
-        step "installing Python packages (requirements.txt)"
+    want="$(cat "$ROOT/requirements.txt" "$ROOT/pyproject.toml" | sha256sum | cut -d' ' -f1)"
+    if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ] || [ ! -x "$VENV/bin/dualarm" ]; then
+        step "installing Python packages (requirements.txt) and the package dualarm (pyproject.toml)"
         "$PY" -m pip install --quiet --upgrade pip
         "$PY" -m pip install --quiet -r "$ROOT/requirements.txt"
+        "$PY" -m pip install --quiet --no-deps -e "$ROOT"
         echo "$want" > "$stamp"
     fi
 }

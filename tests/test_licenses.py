@@ -31,10 +31,10 @@ TARGETS = list(facts.TARGETS)
 # (FMI version, modelIdentifier, export crate): the crate whose dependency tree is in that FMU's
 # library.
 FMUS = [
-    ("2.0", "DualArmPlant", "fmu-plant-export"),
-    ("2.0", "DualArmController", "fmu-controller-export"),
-    ("3.0", "DualArmPlant", "fmu-plant-export3"),
-    ("3.0", "DualArmController", "fmu-controller-export3"),
+    ("2.0", "DualArmPlant", "fmu-plant-fmi2"),
+    ("2.0", "DualArmController", "fmu-controller-fmi2"),
+    ("3.0", "DualArmPlant", "fmu-plant-fmi3"),
+    ("3.0", "DualArmController", "fmu-controller-fmi3"),
 ]
 # Where each version's FMUs and SSP are, below the FMU folder.
 FOLDERS = {"2.0": "", "3.0": facts.FMI3_DIR}

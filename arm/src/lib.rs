@@ -25,7 +25,7 @@ use serde::{Deserialize, Serialize};
 
 mod links;
 mod pose;
-#[cfg(feature = "fmi2")]
+#[cfg(feature = "table")]
 pub mod variables;
 
 pub use links::{DualArmLinks, Links};

@@ -1,7 +1,7 @@
 //! The link parameters `m`, `I`, `L`, `k` of both arms as rows of an FMU's variable table.
 
-use fmi2::units::{KG, KG_M2, M};
-use fmi2::{Field, Table};
+use fmu_core::units::{KG, KG_M2, M};
+use fmu_core::{Field, Table};
 
 use crate::DualArmLinks;
 

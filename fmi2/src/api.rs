@@ -12,32 +12,31 @@
 //! arrays: `nvr` elements), and `c` must be NULL or a value returned by [`instantiate`] and not
 //! yet freed: the instance tag catches most violations of that rule, not all.
 //!
-//! The functions whose work is the same in FMI 3.0 (debug logging, exit from initialization,
-//! terminate, reset, the FMU-state functions) take the C function they serve as a [`Call`], so
-//! that the FMI 3.0 layer runs the same code under its own name and state table; the guard and
-//! the pointer checks are public for that layer too.
+//! The functions whose work is the same in FMI 3.0 (freeing, exit from initialization,
+//! terminate, reset, the six FMU-state functions) are the core's (`fmu_core::api`), re-exported
+//! here; they take the C function they serve as a [`Call`], which this layer's macro passes as
+//! its [`crate::state::Function`]. A Model Exchange group would sit beside `co_simulation.rs`.
 #![allow(clippy::missing_safety_doc)]
 
-pub use crate::state::Call;
+pub use fmu_core::api::{guard, pointers, Call};
 
 mod co_simulation;
 mod fmu_state;
-pub mod guard;
 mod life_cycle;
-pub mod pointers;
 mod values;
 
 pub use co_simulation::{
     cancel_step, do_step, get_boolean_status, get_directional_derivative, get_integer_status,
     get_real_output_derivatives, get_real_status, get_status, get_string_status, set_real_input_derivatives,
 };
+pub use fmu_core::api::{exit_initialization_mode, free_instance, reset, terminate, unload};
 pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state, serialized_fmu_state_size,
     set_fmu_state,
 };
 pub use life_cycle::{
-    enter_initialization_mode, exit_initialization_mode, free_instance, get_types_platform, get_version,
-    instantiate, reset, set_debug_logging, setup_experiment, terminate, unload,
+    enter_initialization_mode, get_types_platform, get_version, instantiate, set_debug_logging,
+    setup_experiment,
 };
 pub use values::{
     get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string,

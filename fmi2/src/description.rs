@@ -1,18 +1,13 @@
-//! The modelDescription.xml of a model, generated from its variable table, and its documentation.
+//! The FMI 2.0 modelDescription.xml of a model, generated from its variable table, and its
+//! documentation, from the parts both versions share (`fmu_core::description`).
 
+use fmu_core::description::{
+    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, initial,
+    initial_knowns, log_categories, real_min, unit_definitions, Header, Page,
+};
+use fmu_core::{Kind, Model, Variable};
 use model_description as md;
 use model_description::Causality;
-
-use crate::{Kind, Model, Variable};
-
-mod page;
-mod shared;
-
-pub use page::{doc_rows, documentation_page, DocRow, Page};
-pub use shared::{
-    default_experiment, display_unit, enum_types, enumeration_items, initial, initial_knowns, log_categories,
-    real_min, unit_definitions,
-};
 
 /// The tool named in `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("dual-arm-fmu fmi2 layer ", env!("CARGO_PKG_VERSION"));
@@ -64,15 +59,16 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         }),
     };
 
+    let header = Header::of(&info);
     md::ModelDescription {
         fmi_version: "2.0".into(),
-        model_name: info.model_name.into(),
+        model_name: header.model_name,
         guid: String::new(),
-        description: Some(info.description.into()),
-        author: Some(info.author.into()),
-        version: Some(info.version.into()),
-        copyright: Some(info.copyright.into()),
-        license: Some(info.license.into()),
+        description: header.description,
+        author: header.author,
+        version: header.version,
+        copyright: header.copyright,
+        license: header.license,
         generation_tool: Some(GENERATION_TOOL.into()),
         variable_naming_convention: Some("structured".into()),
         number_of_event_indicators: Some(0),
@@ -177,4 +173,9 @@ pub fn documentation_html<M: Model>() -> String {
         note: "",
     };
     documentation_page(&M::INFO, &page, &doc_rows(M::variables()))
+}
+
+/// The FMI 2.0 GUID of `M`, as the library's per-load identity.
+pub fn guid<M: Model>() -> Result<String, String> {
+    Ok(model_description::<M>().guid)
 }

@@ -11,7 +11,7 @@ pub type Component = *mut c_void;
 /// `fmi2ComponentEnvironment`: the host's pointer, passed back to its logger.
 pub type ComponentEnvironment = *mut c_void;
 /// `fmi2FMUstate`: an opaque saved state.
-pub type FmuState = *mut c_void;
+pub type FmuState = fmu_core::abi::FmuState;
 /// `fmi2ValueReference`.
 pub type ValueReference = c_uint;
 /// `fmi2Real`.
@@ -30,23 +30,8 @@ pub const TRUE: Boolean = 1;
 /// `fmi2False`.
 pub const FALSE: Boolean = 0;
 
-/// `fmi2Status`.
-#[repr(C)]
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Status {
-    /// `fmi2OK`
-    Ok = 0,
-    /// `fmi2Warning`
-    Warning = 1,
-    /// `fmi2Discard`
-    Discard = 2,
-    /// `fmi2Error`
-    Error = 3,
-    /// `fmi2Fatal`
-    Fatal = 4,
-    /// `fmi2Pending`
-    Pending = 5,
-}
+/// `fmi2Status`: the values both versions share.
+pub use fmu_core::Status;
 
 /// `fmi2Type` value `fmi2ModelExchange`.
 pub const MODEL_EXCHANGE: c_int = 0;

@@ -1,58 +1,33 @@
-//! A generic FMI 2.0 Co-Simulation export layer.
+//! The FMI 2.0 Co-Simulation layer over the version-neutral core (`fmu_core`).
 //!
-//! A model implements [`Model`]: a variable table, parameter checks, initialization and one
-//! `do_step`. This crate does the rest once for every model: the 34 C functions
-//! ([`export_fmu!`]), the state machine of FMI 2.0.4 section 4.2.4 ([`state`]), pointer and
-//! value-reference checks, logging through the host's callback, the panic guard, FMU state
-//! save/restore/serialization, and the modelDescription.xml and documentation generated from
-//! the variable table ([`description`]).
-//!
-//! Nothing here is global and mutable: every instance owns its data, so instances are
-//! independent, also across threads. What a library computes once (its variable table and
-//! GUID) is immutable while any instance lives, and freed when the library is unloaded.
+//! A model implements `fmu_core::Model` once; this crate exports it as FMI 2.0: the 34 C
+//! functions ([`export_fmu!`], their arguments checked in [`api`]), the state machine of FMI
+//! 2.0.4 section 4.2.4 ([`state`]), the numbering of value references ([`dialect`]), the sink
+//! of the host's `fmi2CallbackLogger` ([`logger`]), and the modelDescription.xml and
+//! documentation ([`description`]). The instance, its checks, the logger, the FMU-state format
+//! and the guard are the core's, shared with the FMI 3.0 layer.
 
 pub mod api;
-pub mod checks;
 pub mod description;
 pub mod dialect;
 pub mod ffi;
-pub mod instance;
-pub mod instance_core;
-pub mod library;
-pub mod logging;
-pub mod memo;
-pub mod model;
-pub mod outcome;
-pub mod per_load;
-pub mod snapshot;
+pub mod logger;
 pub mod state;
-pub mod table;
 #[cfg(feature = "testing")]
 pub mod testing;
-pub mod units;
-pub mod uri;
-mod validate;
-mod values;
-pub mod variable;
 
-pub use checks::{Checks, ParameterError};
-pub use ffi::Status;
-pub use instance::Instance;
-pub use instance_core::Core;
-pub use library::Fmu;
-pub use logging::Log;
-pub use memo::Memo;
-pub use model::{Model, ModelInfo, StepFailure};
-pub use per_load::PerLoad;
-pub use table::{Field, Row, Table, VariableTable};
-pub use variable::{EnumType, Getter, InitialDependencies, Kind, Rule, Setter, Variable};
+/// The core, for the exporting crates' macro expansion and for the tests of this layer.
+#[doc(hidden)]
+pub use fmu_core;
+pub use fmu_core::{Fmu, Instance, Model, Status};
 
 /// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Invoke it once, in the
 /// `cdylib` crate of the FMU, and nowhere else: two sets of exports cannot share a binary.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        static FMU: $crate::Fmu<$model> = $crate::Fmu::new();
+        static FMU: $crate::fmu_core::Fmu<$model> =
+            $crate::fmu_core::Fmu::identified_by($crate::description::guid::<$model>);
 
         /// The library's destructor, run by the dynamic loader when the library is unloaded
         /// (`dlclose`) and at process exit: frees the GUID and the variable table, which a
@@ -85,7 +60,7 @@ macro_rules! export_fmu {
             // Each C function once, in the order of the standard's header: its name, parameters
             // and return type, then the function of `api` it calls. `safe` marks the two that
             // take no pointer.
-            $crate::__fmi2_exports! {
+            $crate::fmu_core::__c_exports! {
                 safe fmi2GetTypesPlatform() -> *const c_char => api::get_types_platform();
                 safe fmi2GetVersion() -> *const c_char => api::get_version();
                 fmi2SetDebugLogging(c: Component, on: Boolean, n: usize, cats: *const FmiString) -> Status
@@ -183,28 +158,5 @@ macro_rules! export_fmu {
                     => api::get_string_status::<M>(c, kind, v);
             }
         }
-    };
-}
-
-/// Writes the `#[no_mangle]` functions of [`export_fmu!`]'s list, one entry at a time: `safe`
-/// entries as `extern "C" fn`, the others as `unsafe extern "C" fn` calling their `api`
-/// function in an `unsafe` block.
-#[doc(hidden)]
-#[macro_export]
-macro_rules! __fmi2_exports {
-    () => {};
-    (safe $name:ident($($p:ident: $t:ty),*) -> $ret:ty => $call:expr; $($rest:tt)*) => {
-        #[no_mangle]
-        pub extern "C" fn $name($($p: $t),*) -> $ret {
-            $call
-        }
-        $crate::__fmi2_exports! { $($rest)* }
-    };
-    ($name:ident($($p:ident: $t:ty),*) $(-> $ret:ty)? => $call:expr; $($rest:tt)*) => {
-        #[no_mangle]
-        pub unsafe extern "C" fn $name($($p: $t),*) $(-> $ret)? {
-            unsafe { $call }
-        }
-        $crate::__fmi2_exports! { $($rest)* }
     };
 }

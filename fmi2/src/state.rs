@@ -1,64 +1,7 @@
 //! The Co-Simulation state machine of FMI 2.0.4, section 4.2.4, as a table: each function has
 //! the set of states in which it may be called, checked in one place before it does anything.
 
-use serde::{Deserialize, Serialize};
-
-/// The states of an instance (the `StepInProgress` state does not occur: steps are synchronous).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum State {
-    /// After fmi2Instantiate or fmi2Reset.
-    Instantiated,
-    /// Between fmi2EnterInitializationMode and fmi2ExitInitializationMode.
-    InitializationMode,
-    /// After initialization or a successful step.
-    StepComplete,
-    /// A step is running asynchronously (never, here).
-    StepInProgress,
-    /// After a step returned fmi2Discard.
-    StepFailed,
-    /// After fmi2CancelStep (never, here).
-    StepCanceled,
-    /// After fmi2Terminate.
-    Terminated,
-    /// After a call returned fmi2Error from a failed computation.
-    Error,
-    /// After a call returned fmi2Fatal: only fmi2FreeInstance is allowed.
-    Fatal,
-}
-
-impl State {
-    /// Every state, in the order of the standard's table.
-    pub const ALL: [State; 9] = [
-        State::Instantiated,
-        State::InitializationMode,
-        State::StepComplete,
-        State::StepInProgress,
-        State::StepFailed,
-        State::StepCanceled,
-        State::Terminated,
-        State::Error,
-        State::Fatal,
-    ];
-
-    /// The state's name as the standard writes it.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::StepInProgress => "StepInProgress",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
-    }
-
-    const fn bit(self) -> u16 {
-        1 << self as u16
-    }
-}
+pub use fmu_core::call::{Call, State};
 
 /// The instance functions of the API (fmi2GetTypesPlatform, fmi2GetVersion and fmi2Instantiate
 /// take no instance and have no state to check).
@@ -145,22 +88,6 @@ const WRITABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
 const OUTPUT_DERIVATIVES: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// The fmi2Get*Status family.
 const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
-
-/// A C function of an FMI version's API as the guard of [`crate::api`] sees it: its name and the
-/// states of the instance core in which it may be called. The FMI 2.0 functions are [`Function`];
-/// the FMI 3.0 layer has its own table over the same core states.
-pub trait Call: Copy {
-    /// The name of the C function, for messages.
-    fn name(self) -> &'static str;
-    /// Whether the function may be called in `state`.
-    fn allowed_in(self, state: State) -> bool;
-    /// The name of the version's free-instance function, for the message of a fatal error.
-    const FREE_INSTANCE: &'static str;
-    /// The name of `state` in the version's state machine, for messages.
-    fn state_name(self, state: State) -> &'static str {
-        state.name()
-    }
-}
 
 impl Call for Function {
     fn name(self) -> &'static str {

@@ -179,14 +179,14 @@ fn bad_bytes_are_refused() {
         }
         refused(&inst, &mut existing, &b, "", &format!("random bytes #{trial}"));
     }
-    // Version 2 of the format, with the checksum made right.
+    // The version after this layer's, with the checksum made right.
     cases += 1;
     let mut b = good.clone();
-    b[10..14].copy_from_slice(&2u32.to_le_bytes());
+    b[10..14].copy_from_slice(&(fmu_core::snapshot::FORMAT_VERSION + 1).to_le_bytes());
     let n = b.len();
     let crc = crc32fast::hash(&b[..n - 4]);
     b[n - 4..].copy_from_slice(&crc.to_le_bytes());
-    refused(&inst, &mut existing, &b, "version 2", "wrong version");
+    refused(&inst, &mut existing, &b, "version 3", "wrong version");
 
     // Well-formed bytes of an instance in a state no FMU state may hold (Fatal, or a step in
     // progress). White box: the payload starts with the FMI state as a postcard enum index.

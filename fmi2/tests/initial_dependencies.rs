@@ -4,8 +4,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmi2::{InitialDependencies, Kind, Log, Model, Variable};
 use fmu_controller::Controller;
+use fmu_core::{InitialDependencies, Kind, Log, Model, Variable};
 use fmu_plant::Plant;
 use model_description::Causality;
 

@@ -113,7 +113,7 @@ fn outputs_after_a_step_are_those_at_t_plus_h() {
         ..ToyState::zero()
     };
     toy.initialize().unwrap();
-    let log = fmi2::Log::silent();
+    let log = fmu_core::Log::silent();
 
     let inst = Inst::<PointMass>::new();
     inst.init(0.0, None);

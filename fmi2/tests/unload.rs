@@ -14,7 +14,7 @@ use std::ptr::null;
 
 use common::*;
 use fmi2::ffi::CO_SIMULATION;
-use fmi2::{api, Model, Status};
+use fmu_core::{api, Model, Status};
 
 #[test]
 fn unload_frees_the_guid_and_the_variable_table_when_no_instance_is_alive() {

@@ -1,12 +1,14 @@
 //! The FMI 3.0 functions, generic over the model. [`crate::export_fmu!`] exports them under their
 //! C names.
 //!
-//! Each function checks its pointers and array lengths, then runs inside the fmi2 crate's guard
+//! Each function checks its pointers and array lengths, then runs inside the core's guard
 //! with this layer's [`crate::state::Function`] table: the guard looks up the instance, applies
 //! the table, catches any panic (logged, fmi3Fatal: no panic crosses the C boundary) and logs
 //! every failure with the function's name. Where FMI 3.0 does what FMI 2.0 does (debug logging,
 //! exit from initialization, terminate, reset, the six FMU-state functions, freeing), the
-//! macro calls the fmi2 crate's function with the FMI 3.0 name and table.
+//! macro calls the core's function (`fmu_core::api`) with the FMI 3.0 name and table. The groups
+//! follow the standard's: life cycle, values, FMU state, co-simulation, and the refusals of
+//! what these FMUs do not offer; a Model Exchange group would sit beside `co_simulation.rs`.
 //!
 //! # Safety
 //! Every function takes the pointers that FMI 3.0.2 specifies for it. NULL pointers are refused
@@ -17,11 +19,16 @@
 #![allow(clippy::missing_safety_doc)]
 
 mod co_simulation;
+mod fmu_state;
 mod life_cycle;
 mod refused;
 mod values;
 
 pub use co_simulation::do_step;
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state, serialized_fmu_state_size,
+    set_fmu_state,
+};
 pub use life_cycle::{
     enter_initialization_mode, get_version, instantiate_co_simulation, instantiate_other, token,
     CoSimulationArguments,

@@ -1,16 +1,16 @@
 //! The FMI 3.0 modelDescription.xml and documentation of a model, from its variable table.
 //!
-//! The twin of `fmi2::description`, built from the same table with the same shared pieces
-//! (`fmi2::description::{unit_definitions, enum_types, initial, initial_knowns, ...}`), so the
+//! The twin of the FMI 2.0 layer's description, built from the same table with the same shared
+//! pieces (`fmu_core::description::{unit_definitions, enum_types, initial, initial_knowns, ...}`), so the
 //! two FMUs of a model declare the same variables with the same names, descriptions, units,
 //! causality, variability, `initial`, start values and `min`. Written from FMI 3.0.2; where
 //! FMI 3.0 asks for what FMI 2.0 did not have, this follows the standard:
 //!
 //! - `time` is declared as the one `independent` variable (2.4.7.4, `causality`): a `Float64`
-//!   with value reference 0 ([`crate::vr::TIME`]), `variability="continuous"`, no `start` and
+//!   with value reference 0 ([`crate::dialect::TIME`]), `variability="continuous"`, no `start` and
 //!   no `initial` (2.4.7.5, `initial` and `start`), and no `unit`, which then is implicitly `s`.
 //! - Value references are unique across all variables whatever their type (2.4.7.4,
-//!   `valueReference`): the table's variable at position `i` has `i + 1` ([`crate::vr`]).
+//!   `valueReference`): the table's variable at position `i` has `i + 1` ([`crate::dialect`]).
 //! - The root carries `instantiationToken` in place of `guid` (2.4.1), a name-based UUID of the
 //!   XML written with an empty token, as the FMI 2.0 GUID is, and no `numberOfEventIndicators`.
 //! - `variableNamingConvention="flat"` (2.4.7.5.1): the names keep their FMI 2.0 spelling
@@ -31,13 +31,13 @@
 use model_description::v3;
 use model_description::Causality;
 
-use fmi2::description::{
+use fmu_core::description::{
     default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, initial,
-    initial_knowns, log_categories, real_min, unit_definitions, DocRow, Page,
+    initial_knowns, log_categories, real_min, unit_definitions, DocRow, Header, Page,
 };
-use fmi2::{Kind, Model, Variable};
+use fmu_core::{Kind, Model, Variable};
 
-use crate::vr;
+use crate::dialect as vr;
 
 /// The tool named in `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("dual-arm-fmu fmi3 layer ", env!("CARGO_PKG_VERSION"));
@@ -83,15 +83,16 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
         c.description = c.description.take().map(|d| d.replace("fmi2", "fmi3"));
     }
 
+    let header = Header::of(&info);
     v3::ModelDescription {
         fmi_version: "3.0".into(),
-        model_name: info.model_name.into(),
+        model_name: header.model_name,
         instantiation_token: String::new(),
-        description: Some(info.description.into()),
-        author: Some(info.author.into()),
-        version: Some(info.version.into()),
-        copyright: Some(info.copyright.into()),
-        license: Some(info.license.into()),
+        description: header.description,
+        author: header.author,
+        version: header.version,
+        copyright: header.copyright,
+        license: header.license,
         generation_tool: Some(GENERATION_TOOL.into()),
         // FMI 2.0 writes no generationDateAndTime either: the same build gives the same bytes.
         generation_date_and_time: None,

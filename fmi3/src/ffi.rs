@@ -35,9 +35,9 @@ pub const TRUE: Boolean = 1;
 /// `fmi3False`.
 pub const FALSE: Boolean = 0;
 
-/// `fmi3Status`: the same values as `fmi2Status` without `fmi2Pending`, so the layer keeps
-/// the fmi2 crate's status type and never returns its `Pending`.
-pub use fmi2::Status;
+/// `fmi3Status`: the values both versions share; this layer never returns `Pending`, which
+/// FMI 3.0 does not have.
+pub use fmu_core::Status;
 
 /// `fmi3LogMessageCallback`.
 pub type LogMessageCallback = Option<unsafe extern "C" fn(InstanceEnvironment, Status, FmiString, FmiString)>;

@@ -1,12 +1,13 @@
-//! A generic FMI 3.0 Co-Simulation export layer, beside the FMI 2.0 one and on the same model.
+//! The FMI 3.0 Co-Simulation layer over the version-neutral core (`fmu_core`).
 //!
-//! A model implements [`fmi2::Model`] once; the fmi2 crate exports it as FMI 2.0, this crate as
-//! FMI 3.0, from the same variable table, the same parameter checks, the same instance core and
-//! the same FMU-state format. What is FMI 3.0's own is here: the 75 C functions of
-//! `fmi3Functions.h` ([`export_fmu!`]), the Co-Simulation state machine ([`state`]), the value
-//! references with `time` first ([`vr`]), and the modelDescription.xml of FMI 3.0
-//! ([`description`]). The facts of the standard this layer relies on are cited with their
-//! section of FMI 3.0.2 where they are used.
+//! A model implements `fmu_core::Model` once; the fmi2 crate exports it as FMI 2.0, this crate
+//! as FMI 3.0, from the same variable table, the same parameter checks, the same instance core
+//! and the same FMU-state format, all the core's. What is FMI 3.0's own is here: the 75 C
+//! functions of `fmi3Functions.h` ([`export_fmu!`], their arguments checked in [`api`]), the
+//! Co-Simulation state machine ([`state`]), the value references with `time` first
+//! ([`dialect`]), the sink of the host's `fmi3LogMessageCallback` ([`logger`]), and the
+//! modelDescription.xml of FMI 3.0 ([`description`]). The facts of the standard this layer
+//! relies on are cited with their section of FMI 3.0.2 where they are used.
 //!
 //! Nothing here is global and mutable: every instance owns its data, so instances are
 //! independent, also across threads.
@@ -30,7 +31,7 @@
 //!   fmi2SetupExperiment is gone); fmi3Get* in Instantiated returns the start values; a step
 //!   past `stopTime` is an error.
 //! - 2.4.7.4: exactly one `independent` variable, `time`, a Float64 without start that fmi3Set*
-//!   refuses; value references are unique over all types ([`vr`]).
+//!   refuses; value references are unique over all types ([`dialect`]).
 //! - 2.2.6.2: Enumerations are read and written with fmi3GetInt64 / fmi3SetInt64; `nValues`
 //!   counts the values of all referenced variables (here one per scalar).
 //! - 2.2.3 and 4.2.1: fmi3Discard means the FMU is in the same state as before the call, so
@@ -42,15 +43,16 @@
 
 pub mod api;
 pub mod description;
+pub mod dialect;
 pub mod ffi;
+pub mod logger;
 pub mod state;
 #[cfg(feature = "testing")]
 pub mod testing;
-pub mod vr;
 
-/// The crate of the shared model side, for the exporting crates' macro expansion.
+/// The core, for the exporting crates' macro expansion.
 #[doc(hidden)]
-pub use fmi2;
+pub use fmu_core;
 
 /// Exports the 75 FMI 3.0 functions for a model type: the 41 of Co-Simulation with its FMU
 /// state, and the 34 of capabilities these FMUs do not have, each refusing with its reason.
@@ -58,7 +60,7 @@ pub use fmi2;
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
-        static FMU: $crate::fmi2::Fmu<$model> = $crate::fmi2::Fmu::identified_by($crate::api::token::<$model>);
+        static FMU: $crate::fmu_core::Fmu<$model> = $crate::fmu_core::Fmu::identified_by($crate::api::token::<$model>);
 
         /// The library's destructor, as in the FMI 2.0 layer: frees the token and the variable
         /// table at `dlclose` unless an instance still uses them.
@@ -69,7 +71,7 @@ macro_rules! export_fmu {
             extern "C" fn unload() {
                 // SAFETY: at dlclose nothing of the library can be called any more; at exit,
                 // `Fmu::unload` keeps what a live instance or a running instantiate uses.
-                unsafe { $crate::fmi2::api::unload::<$model>(&FMU) }
+                unsafe { $crate::fmu_core::api::unload::<$model>(&FMU) }
             }
             unload
         };
@@ -85,7 +87,7 @@ macro_rules! export_fmu {
                 InstanceEnvironment, IntermediateUpdateCallback, IntervalQualifier,
                 LogMessageCallback, PreemptionCallback, Status, ValueReference,
             };
-            use $crate::fmi2::api as shared;
+            use $crate::fmu_core::api as shared;
             use $crate::state::Function as F;
             type M = $model;
             type I = *mut c_void;
@@ -93,10 +95,10 @@ macro_rules! export_fmu {
 
             // Each C function once, in the order of fmi3Functions.h: its name, parameters and
             // return type, then the function it calls.
-            $crate::fmi2::__fmi2_exports! {
+            $crate::fmu_core::__c_exports! {
                 safe fmi3GetVersion() -> *const c_char => api::get_version();
                 fmi3SetDebugLogging(c: I, on: Boolean, n: usize, cats: *const FmiString) -> Status
-                    => shared::set_debug_logging::<M>(F::SetDebugLogging, c, on as _, n, cats);
+                    => shared::set_debug_logging::<M>(F::SetDebugLogging, c, on != 0, n, cats);
                 fmi3InstantiateModelExchange(
                     name: FmiString,
                     _token: FmiString,
@@ -229,17 +231,17 @@ macro_rules! export_fmu {
                 ) -> Status
                     => refused::<M>(c, F::GetVariableDependencies);
                 fmi3GetFMUState(c: I, s: *mut FmuState) -> Status
-                    => shared::get_fmu_state::<M>(F::GetFmuState, c, s);
+                    => api::get_fmu_state::<M>(F::GetFmuState, c, s);
                 fmi3SetFMUState(c: I, s: FmuState) -> Status
-                    => shared::set_fmu_state::<M>(F::SetFmuState, c, s);
+                    => api::set_fmu_state::<M>(F::SetFmuState, c, s);
                 fmi3FreeFMUState(c: I, s: *mut FmuState) -> Status
-                    => shared::free_fmu_state::<M>(F::FreeFmuState, c, s);
+                    => api::free_fmu_state::<M>(F::FreeFmuState, c, s);
                 fmi3SerializedFMUStateSize(c: I, s: FmuState, size: *mut usize) -> Status
-                    => shared::serialized_fmu_state_size::<M>(F::SerializedFmuStateSize, c, s, size);
+                    => api::serialized_fmu_state_size::<M>(F::SerializedFmuStateSize, c, s, size);
                 fmi3SerializeFMUState(c: I, s: FmuState, bytes: *mut u8, size: usize) -> Status
-                    => shared::serialize_fmu_state::<M>(F::SerializeFmuState, c, s, bytes.cast(), size);
+                    => api::serialize_fmu_state::<M>(F::SerializeFmuState, c, s, bytes.cast(), size);
                 fmi3DeserializeFMUState(c: I, bytes: *const u8, size: usize, s: *mut FmuState) -> Status
-                    => shared::deserialize_fmu_state::<M>(F::DeserializeFmuState, c, bytes.cast(), size, s);
+                    => api::deserialize_fmu_state::<M>(F::DeserializeFmuState, c, bytes.cast(), size, s);
                 fmi3GetDirectionalDerivative(
                     c: I,
                     _unknowns: Vr,

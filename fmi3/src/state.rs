@@ -2,7 +2,7 @@
 //! function has the set of states in which it may be called, checked in one place before it does
 //! anything.
 //!
-//! An instance's core keeps its life-cycle stage as the fmi2 crate's [`fmi2::state::State`],
+//! An instance's core keeps its life-cycle stage as the core's [`fmu_core::call::State`],
 //! which both layers share (an FMU state saved by one is that of the same model); this module
 //! reads it as FMI 3.0's states:
 //!
@@ -19,7 +19,7 @@
 //! (`hasEventMode = false`) and Intermediate Update Mode (`providesIntermediateUpdate =
 //! false`). Their functions are refused in every state with the capability they need.
 
-use fmi2::state::{Call, State as Core};
+use fmu_core::call::{Call, State as Core};
 
 /// The FMI 3.0 states an instance of this layer can be in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

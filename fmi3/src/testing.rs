@@ -1,8 +1,8 @@
 //! Test support for FMI 3.0 FMUs of this layer, behind the feature `testing`.
 //!
-//! What the layer's integration tests and the fuzz harnesses share, on top of `fmi2::testing`
-//! (whose white-box reads and variable look-ups work on these instances too, the instance type
-//! being the same): a recording `fmi3LogMessageCallback` ([`HostLog`]), the FMI 3.0 library of
+//! What the layer's integration tests and the fuzz harnesses share, on top of `fmu_core::testing`
+//! (whose records, white-box reads and variable look-ups work on these instances too, the
+//! instance type being the same): a recording `fmi3LogMessageCallback` ([`HostLog`]), the FMI 3.0 library of
 //! a model in a test process ([`fmu`], [`token`], [`instantiate_raw`]), and an owning instance
 //! handle over the functions of [`crate::api`] ([`Inst`]).
 //!
@@ -15,7 +15,7 @@ mod handle;
 mod host_log;
 mod library;
 
-pub use fmi2::testing::Record;
+pub use fmu_core::testing::Record;
 pub use handle::{Inst, StepOut, INSTANCE_NAME};
 pub use host_log::{logger, HostLog};
 pub use library::{fmu, instantiate_raw, token, vr, Instantiation};

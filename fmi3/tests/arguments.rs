@@ -11,10 +11,10 @@ use std::cell::Cell;
 use std::ptr::{null, null_mut};
 
 use common::*;
-use fmi2::api as shared;
-use fmi2::Status;
 use fmi3::api;
 use fmi3::state::Function as F;
+use fmu_core::api as shared;
+use fmu_core::Status;
 
 /// Counts the refused cases of one test.
 #[derive(Default)]
@@ -133,7 +133,7 @@ fn pointers_and_counts<S: Subject>() {
             api::get_binary::<S>(c, [out].as_ptr(), 1, null_mut(), [null(); 1].as_mut_ptr(), 1)
         });
         k.refused(&inst, "fmi3SetDebugLogging", "categories", || {
-            shared::set_debug_logging::<S>(F::SetDebugLogging, c, 1, 2, null())
+            shared::set_debug_logging::<S>(F::SetDebugLogging, c, true, 2, null())
         });
     }
     k.report::<S>("pointers and counts");
@@ -142,7 +142,7 @@ fn pointers_and_counts<S: Subject>() {
 fn value_references_and_types<S: Subject>() {
     let k = Cases::default();
     let inst = running::<S>();
-    let unknown = fmi3::vr::of_index(S::variables().len());
+    let unknown = fmi3::dialect::of_index(S::variables().len());
     let input = vr::<S>(S::real_input().0);
     let out = vr::<S>(S::real_output());
     let boolean = vr::<S>(S::boolean());
@@ -216,13 +216,13 @@ fn value_references_and_types<S: Subject>() {
         api::get_string::<S>(inst.c(), [out].as_ptr(), 1, [null()].as_mut_ptr(), 1)
     });
     // The independent variable: read as Float64, never written (3.0.2, 2.4.7.4).
-    let (s, t) = inst.get_f64(&[fmi3::vr::TIME]);
+    let (s, t) = inst.get_f64(&[fmi3::dialect::TIME]);
     assert_eq!((s, t[0].to_bits()), (Status::Ok, inst.time().to_bits()));
     k.refused(&inst, "fmi3SetFloat64", "time", || {
-        inst.set_f64(&[fmi3::vr::TIME], &[1.0])
+        inst.set_f64(&[fmi3::dialect::TIME], &[1.0])
     });
     k.refused(&inst, "fmi3GetInt32", "time", || {
-        inst.get_i32(&[fmi3::vr::TIME]).0
+        inst.get_i32(&[fmi3::dialect::TIME]).0
     });
     // An Enumeration is read and written with fmi3GetInt64 / fmi3SetInt64 only.
     if let Some((name, _)) = S::enumeration() {

@@ -9,8 +9,8 @@
 mod common;
 
 use common::*;
-use fmi2::Status;
 use fmi3::state::{Function as F, Rule};
+use fmu_core::Status;
 
 /// The standard's table for a Co-Simulation FMU without event mode: one row per function that
 /// takes an instance, one column per state in the order of [`Column::ALL`] (Instantiated,

@@ -12,9 +12,9 @@ mod common;
 use std::ptr::null_mut;
 
 use common::*;
-use fmi2::{Kind, Model, Status};
 use fmi3::state::State;
 use fmu_controller::Controller;
+use fmu_core::{Kind, Model, Status};
 use fmu_plant::Plant;
 
 /// The table positions of every Float64 variable of `M`.
@@ -29,7 +29,7 @@ fn reals<M: Model>() -> Vec<usize> {
 
 /// Every Float64 value of an FMI 3.0 instance, as bits.
 fn values3<M: Model>(inst: &Inst<M>) -> Vec<u64> {
-    let vrs: Vec<u32> = reals::<M>().into_iter().map(fmi3::vr::of_index).collect();
+    let vrs: Vec<u32> = reals::<M>().into_iter().map(fmi3::dialect::of_index).collect();
     let (s, v) = inst.get_f64(&vrs);
     assert_eq!(s, Status::Ok, "{:?}", inst.records());
     v.into_iter().map(f64::to_bits).collect()
@@ -163,9 +163,9 @@ fn state_of_the_fmi2_fmu_is_refused<S: Subject>() {
 #[test]
 fn variable_steps_and_a_tunable_gain_as_in_fmi2() {
     let steps = [1e-3, 5e-4, 2.5e-3, 1e-4, 1e-3, 3e-3];
-    let gamma = fmi2::testing::vr::<Controller>("Gamma[1]");
-    let theta = fmi2::testing::vr::<Controller>("theta[1]");
-    let u = fmi2::testing::vr::<Controller>("u[1]");
+    let gamma = fmu_core::testing::vr::<Controller>("Gamma[1]");
+    let theta = fmu_core::testing::vr::<Controller>("theta[1]");
+    let u = fmu_core::testing::vr::<Controller>("u[1]");
     let go = |gain: Option<f64>| {
         let c3 = Inst::<Controller>::new();
         let c2 = fmi2::testing::Inst::<Controller>::new();
@@ -176,13 +176,13 @@ fn variable_steps_and_a_tunable_gain_as_in_fmi2() {
         for (k, &h) in steps.iter().enumerate() {
             // A tracking error, so that the gain matters.
             assert_eq!(
-                c3.set_f64(&[fmi3::vr::of_index(theta as usize)], &[0.01]),
+                c3.set_f64(&[fmi3::dialect::of_index(theta as usize)], &[0.01]),
                 Status::Ok
             );
             assert_eq!(c2.set_real(&[theta], &[0.01]), Status::Ok);
             if let (Some(g), 3) = (gain, k) {
                 assert_eq!(
-                    c3.set_f64(&[fmi3::vr::of_index(gamma as usize)], &[g]),
+                    c3.set_f64(&[fmi3::dialect::of_index(gamma as usize)], &[g]),
                     Status::Ok
                 );
                 assert_eq!(c2.set_real(&[gamma], &[g]), Status::Ok);
@@ -195,7 +195,7 @@ fn variable_steps_and_a_tunable_gain_as_in_fmi2() {
                 values3(&c3) == values2(&c2),
                 "FMI 3.0 and 2.0 differ after step {k}"
             );
-            outputs.push(c3.get_f64(&[fmi3::vr::of_index(u as usize)]).1[0].to_bits());
+            outputs.push(c3.get_f64(&[fmi3::dialect::of_index(u as usize)]).1[0].to_bits());
         }
         outputs
     };

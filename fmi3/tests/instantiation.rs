@@ -11,8 +11,8 @@ use std::ffi::CString;
 use std::ptr::null;
 
 use common::*;
-use fmi2::Status;
 use fmi3::api;
+use fmu_core::Status;
 
 for_each_subject!(instantiation_arguments);
 

@@ -8,7 +8,7 @@
 mod common;
 
 use common::*;
-use fmi2::Status;
+use fmu_core::Status;
 use fmu_plant::Plant;
 
 const STEPS: usize = 300;

@@ -1,12 +1,12 @@
-//! One 1e-4 s controller step through the FMI layer (`fmi2::Instance::do_step`, the code behind
+//! One 1e-4 s controller step through the FMI layer (`fmu_core::Instance::do_step`, the code behind
 //! fmi2DoStep) for each law, in the approach (from t = 1 s) and in the transport (from t = 3 s),
 //! with the paper's gains (Gamma = 70 for SMC_sign), fed measured angles and rates that follow
 //! the reference a little behind, as the closed loop's do.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi2::testing::{initialized, vr};
-use fmi2::{Core, Instance};
 use fmu_controller::{Controller, Law};
+use fmu_core::testing::{initialized, vr};
+use fmu_core::{Core, Instance};
 use std::hint::black_box;
 
 /// The value references of the four-element arrays `names`, in order.

@@ -1,6 +1,6 @@
 //! The control laws: PID (Eq. 37), chattering-free SMC (Eqs. 22, 35, 36) and SMC with sign(sigma) (Eqs. 38, 39).
 
-use fmi2::EnumType;
+use fmu_core::EnumType;
 use nalgebra::Vector2;
 use planar_arm::{Arm, Pose};
 

@@ -7,7 +7,7 @@
 //! torques for t + h. The law is chosen by the Enumeration parameter `law`: PID (Eq. 37), the
 //! chattering-free SMC (Eqs. 22, 35, 36) or the SMC with sign(sigma) (Eqs. 38, 39).
 
-use fmi2::{Checks, Log, Memo, Model, ModelInfo, ParameterError, StepFailure, VariableTable};
+use fmu_core::{Checks, Log, Memo, Model, ModelInfo, ParameterError, StepFailure, VariableTable};
 use nalgebra::Vector2;
 use planar_arm::variables::WithLinks;
 use planar_arm::{Arm, DualArmLinks, Links};

@@ -7,11 +7,11 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::*;
-use fmi2::state::State;
-use fmi2::testing::{
+use fmu_core::call::State;
+use fmu_core::testing::{
     configured, get, get_boolean, get_elements, initialized, set, set_elements, step, try_set, vr, DEFAULTS,
 };
-use fmi2::{Instance, Kind, Status};
+use fmu_core::{Instance, Kind, Status};
 use planar_arm::Pose;
 use trajectory::{blend, joint_reference, Plan};
 

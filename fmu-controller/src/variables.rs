@@ -2,8 +2,8 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use fmi2::units::{M, N2_M2_S, N_M, N_M_PER_RAD, PER_S, RAD, RAD2_S, RAD_PER_S, RAD_PER_S2, S};
-use fmi2::{field, Field, Table, Variable, VariableTable};
+use fmu_core::units::{M, N2_M2_S, N_M, N_M_PER_RAD, PER_S, RAD, RAD2_S, RAD_PER_S, RAD_PER_S2, S};
+use fmu_core::{field, Field, Table, Variable, VariableTable};
 use planar_arm::variables::link_parameters;
 
 use crate::laws::{Law, CONTROL_LAW};

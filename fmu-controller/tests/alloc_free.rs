@@ -61,8 +61,8 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
-static PLANT: Fmu<Plant> = Fmu::new();
-static CONTROLLER: Fmu<Controller> = Fmu::new();
+static PLANT: Fmu<Plant> = Fmu::identified_by(fmi2::description::guid::<Plant>);
+static CONTROLLER: Fmu<Controller> = Fmu::identified_by(fmi2::description::guid::<Controller>);
 
 fn vr<M: Model>(name: &str) -> u32 {
     M::variables()

@@ -1,9 +1,9 @@
-//! One 1e-4 s plant step through the FMI layer (`fmi2::Instance::do_step`, the code behind
+//! One 1e-4 s plant step through the FMI layer (`fmu_core::Instance::do_step`, the code behind
 //! fmi2DoStep), before and after the grasp, with the paper's defaults (noise on).
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi2::testing::initialized;
-use fmi2::Instance;
+use fmu_core::testing::initialized;
+use fmu_core::Instance;
 use fmu_plant::Plant;
 use std::hint::black_box;
 

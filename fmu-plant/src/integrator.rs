@@ -1,6 +1,6 @@
 //! The plant's integrator: fixed-step RK4 in segments between time events, landing exactly on each communication point.
 
-use fmi2::{Log, StepFailure};
+use fmu_core::{Log, StepFailure};
 use nalgebra::Vector2;
 use planar_arm::Pose;
 

@@ -14,7 +14,7 @@
 //! in [`variables`]; the structs below hold their values.
 
 use facts::same_instant_tolerance as same_time_tolerance;
-use fmi2::{Log, Memo, Model, ModelInfo, StepFailure, VariableTable};
+use fmu_core::{Log, Memo, Model, ModelInfo, StepFailure, VariableTable};
 use nalgebra::Vector2;
 use planar_arm::variables::WithLinks;
 use planar_arm::{Arm, DualArmLinks, Links, Pose};

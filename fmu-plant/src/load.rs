@@ -1,6 +1,6 @@
 //! The load: its mass over time, and the grasp that picks it up and puts it down.
 
-use fmi2::Log;
+use fmu_core::Log;
 use nalgebra::Vector2;
 
 use crate::{same_time_tolerance, Plant};

@@ -4,9 +4,9 @@
 
 use super::*;
 use crate::dynamics::Segment;
-use fmi2::state::State;
-use fmi2::testing::{configured, get, get_elements, initialized, set, step, DEFAULTS};
-use fmi2::{Instance, Kind, Log, Status};
+use fmu_core::call::State;
+use fmu_core::testing::{configured, get, get_elements, initialized, set, step, DEFAULTS};
+use fmu_core::{Instance, Kind, Log, Status};
 use nalgebra::SMatrix;
 use planar_arm::Elbow;
 use std::f64::consts::{FRAC_PI_2, PI};

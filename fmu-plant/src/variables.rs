@@ -1,9 +1,9 @@
 //! The plant's variable table: every input, output and parameter, with its unit, start and range.
 
-use fmi2::units::{KG, M, M_PER_S2, N, N_M, N_M_S, RAD, RAD_PER_S, S};
+use fmu_core::units::{KG, M, M_PER_S2, N, N_M, N_M_S, RAD, RAD_PER_S, S};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use fmi2::{field, Table, Variable, VariableTable};
+use fmu_core::{field, Table, Variable, VariableTable};
 use planar_arm::variables::link_parameters;
 
 use crate::Plant;

@@ -11,7 +11,7 @@ use fmi2::ffi::FmuState;
 use fmi2::state::{Function, State};
 use fmi2::testing::instantiate_raw;
 use fmi2::testing::white_box::{encoded, instance, state_of};
-use fmi2::{Kind, Model, Status};
+use fmu_core::{Kind, Model, Status};
 use fmu_host::logger::Environment;
 
 use crate::host::{callbacks, check_messages};
@@ -189,12 +189,12 @@ pub(crate) fn steppable<M: Model>(model: &M) -> bool {
     })
 }
 
-/// The layer's framing (fmi2::snapshot) around `payload`, with the right checksum.
+/// The layer's framing (fmu_core::snapshot) around `payload`, with the right checksum.
 fn frame(guid: &CString, payload: &[u8]) -> Vec<u8> {
     let guid = guid.as_bytes();
     let mut out = Vec::with_capacity(payload.len() + guid.len() + 30);
-    out.extend_from_slice(b"FMI2STATE\0");
-    out.extend_from_slice(&fmi2::snapshot::FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(fmu_core::snapshot::MAGIC);
+    out.extend_from_slice(&fmu_core::snapshot::FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
     out.extend_from_slice(guid);
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());

@@ -7,10 +7,10 @@
 use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
 
-use fmi2::api as shared;
-use fmi2::state::State;
-use fmi2::testing::white_box::encoded;
-use fmi2::{Model, Status};
+use fmu_core::api as shared;
+use fmu_core::call::State;
+use fmu_core::testing::white_box::encoded;
+use fmu_core::{Model, Status};
 use fmi3::api;
 use fmi3::ffi::FmuState;
 use fmi3::state::Function as F;
@@ -214,7 +214,7 @@ impl<M: Model> Fmi3Sequence<M> {
                     // Into an empty place: the one chosen is emptied first, through an instance
                     // that can free it (a NULL or fatally failed one refuses the call anyway).
                     let live =
-                        fmi2::api::guard::instance::<M>(c).is_some_and(|i| i.core().state() != State::Fatal);
+                        fmu_core::api::guard::instance::<M>(c).is_some_and(|i| i.core().state() != State::Fatal);
                     if live && !self.states[k].is_null() {
                         assert_eq!(
                             shared::free_fmu_state::<M>(F::FreeFmuState, c, &mut self.states[k]),
@@ -239,7 +239,7 @@ impl<M: Model> Fmi3Sequence<M> {
                     let t = if input.one_in(8) || c.is_null() {
                         input.pick(&START_TIMES)
                     } else {
-                        fmi2::testing::white_box::time_of::<M>(c)
+                        fmu_core::testing::white_box::time_of::<M>(c)
                     };
                     let h = input.pick(&STEPS);
                     let (mut e, mut term, mut early, mut reached) = (7u8, 7u8, 7u8, f64::NAN);
@@ -252,7 +252,7 @@ impl<M: Model> Fmi3Sequence<M> {
                         api::do_step::<M>(c, t, h, input.pick(&BOOLEANS), &mut e, &mut term, &mut early, out);
                     if status == Status::Ok {
                         assert_eq!((e, term, early), (0, 0, 0), "fmi3DoStep: a flag set");
-                        let now = fmi2::testing::white_box::time_of::<M>(c);
+                        let now = fmu_core::testing::white_box::time_of::<M>(c);
                         assert_eq!(
                             reached.to_bits(),
                             now.to_bits(),

@@ -15,10 +15,10 @@
 use std::ffi::{c_void, CString};
 use std::ptr::{null, null_mut};
 
-use fmi2::api as shared;
-use fmi2::state::State as Core;
-use fmi2::testing::white_box::{encoded, peek, state_of};
-use fmi2::{Model, Status};
+use fmu_core::api as shared;
+use fmu_core::call::State as Core;
+use fmu_core::testing::white_box::{encoded, peek, state_of};
+use fmu_core::{Model, Status};
 use fmi3::api;
 use fmi3::ffi::FmuState;
 use fmi3::state::{Function as F, Rule, State};

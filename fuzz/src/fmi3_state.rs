@@ -9,9 +9,9 @@
 
 use std::ptr::null_mut;
 
-use fmi2::state::State as Core;
-use fmi2::testing::white_box::{encoded, instance, peek};
-use fmi2::{Model, Status};
+use fmu_core::call::State as Core;
+use fmu_core::testing::white_box::{encoded, instance, peek};
+use fmu_core::{Model, Status};
 use fmi3::testing::Inst;
 
 use crate::deserialize::{build, crafted, steppable};

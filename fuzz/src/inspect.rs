@@ -5,7 +5,7 @@
 
 use fmi2::ffi::Component;
 use fmi2::testing::white_box::instance;
-use fmi2::{Core, Model};
+use fmu_core::{Core, Model};
 
 /// A fresh core (as fmi2Instantiate and fmi2Reset make it) for the instance `c`, serialized.
 ///
@@ -14,5 +14,5 @@ use fmi2::{Core, Model};
 pub(crate) unsafe fn fresh<M: Model>(c: Component) -> Vec<u8> {
     // SAFETY: the caller's contract.
     let guid = unsafe { instance::<M>(c) }.guid();
-    fmi2::snapshot::encode(guid, &Core::<M>::fresh()).expect("a core always encodes")
+    fmu_core::snapshot::encode(guid, &Core::<M>::fresh()).expect("a core always encodes")
 }

@@ -27,7 +27,7 @@
 //! default both versions with the library of the machine's own platform only) into a target
 //! directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or `--out
 //! DIR`, never the normal FMU folder). Every library is checked for
-//! `fmi2::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
+//! `fmu_core::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
 //! FMU (say, after a build with `--all-features` and `--no-build`), nor the other way round.
 //! `--print-targets` prints the Rust targets of the chosen platforms, one per line (the scripts
 //! install them with rustup).
@@ -45,8 +45,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use compile::{Build, Link};
-use fmi2::Model;
 use fmu_controller::Controller;
+use fmu_core::Model;
 use fmu_plant::Plant;
 use select::{Selection, Version};
 
@@ -105,23 +105,18 @@ impl Target {
 pub fn targets() -> Vec<Target> {
     use Version::{Fmi2, Fmi3};
     vec![
-        Target::new::<Plant>(Fmi2, "fmu-plant-export", "fmu-plant/export", "dual_arm_plant"),
+        Target::new::<Plant>(Fmi2, "fmu-plant-fmi2", "fmu-plant/fmi2", "dual_arm_plant"),
         Target::new::<Controller>(
             Fmi2,
-            "fmu-controller-export",
-            "fmu-controller/export",
+            "fmu-controller-fmi2",
+            "fmu-controller/fmi2",
             "dual_arm_controller",
         ),
-        Target::new::<Plant>(
-            Fmi3,
-            "fmu-plant-export3",
-            "fmu-plant/export3",
-            "dual_arm_plant_fmi3",
-        ),
+        Target::new::<Plant>(Fmi3, "fmu-plant-fmi3", "fmu-plant/fmi3", "dual_arm_plant_fmi3"),
         Target::new::<Controller>(
             Fmi3,
-            "fmu-controller-export3",
-            "fmu-controller/export3",
+            "fmu-controller-fmi3",
+            "fmu-controller/fmi3",
             "dual_arm_controller_fmi3",
         ),
     ]
@@ -280,7 +275,7 @@ fn write_fmu(root: &Path, build: &Build, t: &Target, folder: &Path) -> Result<()
 /// Fails when a library is an idle build and a normal one is packaged, or the other way round.
 fn check_idle(library: &[u8], idle: bool, identifier: &str, folder: &str) -> Result<(), String> {
     // The FMI 3.0 layer steps through fmi2's instance code, which holds the marker.
-    let marker = fmi2::instance::IDLE_MARKER.as_bytes();
+    let marker = fmu_core::instance::IDLE_MARKER.as_bytes();
     let built_idle = library.windows(marker.len()).any(|w| w == marker);
     if built_idle == idle {
         return Ok(());

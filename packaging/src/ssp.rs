@@ -4,7 +4,7 @@
 //! output the controller has an input for, and every controller output the plant has an input
 //! for, by name.
 
-use fmi2::{Model, Variable};
+use fmu_core::{Model, Variable};
 use model_description::Causality;
 
 /// Component names in the system.

@@ -4,13 +4,13 @@
 
 use libc::c_int;
 
-use super::guard::{guard, ok, unsupported};
-use super::pointers::out;
 use crate::ffi::{Boolean, Component, FmiString, Status, LAST_SUCCESSFUL_TIME, TERMINATED};
-use crate::logging::Category;
-use crate::outcome::Failure;
 use crate::state::Function;
-use crate::Model;
+use fmu_core::api::guard::{guard, ok, unsupported};
+use fmu_core::api::pointers::out;
+use fmu_core::logging::Category;
+use fmu_core::outcome::Failure;
+use fmu_core::Model;
 
 /// `fmi2GetDirectionalDerivative`: not offered (providesDirectionalDerivative="false").
 pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> Status {
@@ -45,8 +45,8 @@ pub unsafe fn get_real_output_derivatives<M: Model>(c: Component) -> Status {
 pub unsafe fn do_step<M: Model>(c: Component, t: f64, h: f64, _no_set_fmu_state_prior: Boolean) -> Status {
     unsafe {
         guard::<M, _>(c, Function::DoStep, |inst| {
-            if inst.log.is_enabled(Category::Calls) {
-                inst.log.message(
+            if inst.log().is_enabled(Category::Calls) {
+                inst.log().message(
                     Status::Ok,
                     Category::Calls,
                     &format!("fmi2DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h})"),

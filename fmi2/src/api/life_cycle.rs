@@ -1,22 +1,19 @@
-//! The life-cycle functions, from fmi2GetTypesPlatform and fmi2Instantiate to fmi2Reset.
-//!
-//! Also fmi2FreeInstance, the library's destructor, debug logging, and the calls that move an
-//! instance through setup, initialization and termination.
+//! The life-cycle functions of FMI 2.0's own: fmi2GetTypesPlatform, fmi2GetVersion,
+//! fmi2Instantiate, fmi2SetDebugLogging's C arguments, fmi2SetupExperiment and
+//! fmi2EnterInitializationMode. Freeing, exit from initialization, terminate and reset are the
+//! core's (`fmu_core::api`).
 
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
+use fmu_core::api::guard::{guard, ok};
+use fmu_core::api::{check_identity, Call};
+use fmu_core::logging::Category;
+use fmu_core::{Fmu, Instance, Model};
 use libc::{c_int, size_t};
 
-use super::guard::{guard, instance, ok};
-use super::pointers::slice;
 use crate::ffi::{Boolean, CallbackFunctions, Component, FmiString, Status, CO_SIMULATION, MODEL_EXCHANGE};
-use crate::instance::Instance;
-use crate::library::Fmu;
-use crate::logging::{Category, Log};
-use crate::outcome::Failure;
-use crate::state::{Call, Function};
-use crate::Model;
+use crate::state::Function;
 
 /// `fmi2GetTypesPlatform`.
 pub fn get_types_platform() -> *const c_char {
@@ -53,7 +50,7 @@ pub unsafe fn instantiate<M: Model>(
             // SAFETY: a NUL-terminated string per the standard.
             unsafe { CStr::from_ptr(instance_name) }.to_owned()
         };
-        let log = Log::new(
+        let log = crate::logger::log(
             callbacks.logger,
             callbacks.component_environment,
             name,
@@ -81,31 +78,17 @@ pub unsafe fn instantiate<M: Model>(
                 M::INFO.model_identifier
             ));
         }
-        // Held by the instance until it is freed: the library's destructor leaves the GUID and
-        // the variable table alone while it is held.
-        let Some(fmu_use) = fmu.enter() else {
-            return fail("the FMU's shared library is being unloaded".into());
+        // SAFETY: NULL or a NUL-terminated string per the standard.
+        let (fmu_use, expected) = match unsafe { check_identity(fmu, "GUID", guid) } {
+            Ok(identity) => identity,
+            Err(e) => return fail(e),
         };
-        let expected = match fmu.guid() {
-            Ok(g) => g,
-            Err(e) => return fail(format!("cannot build the model description: {e}")),
-        };
-        if guid.is_null() {
-            return fail(format!("wrong GUID: NULL given, expected {expected}"));
-        }
-        // SAFETY: a NUL-terminated string per the standard.
-        let given = unsafe { CStr::from_ptr(guid) }.to_string_lossy();
-        if given != expected {
-            return fail(format!(
-                "wrong GUID: the FMU was built with {expected}, the caller gave {given} (modelDescription.xml and binary do not match)"
-            ));
-        }
         let resources = if resource_location.is_null() {
             None
         } else {
             // SAFETY: a NUL-terminated string per the standard.
             let text = unsafe { CStr::from_ptr(resource_location) }.to_string_lossy();
-            match crate::uri::file_uri_to_path(&text) {
+            match fmu_core::uri::file_uri_to_path(&text) {
                 Ok(p) => Some(p),
                 Err(e) => {
                     log.event(&format!("fmi2Instantiate: resourceLocation ignored: {e}"));
@@ -126,28 +109,6 @@ pub unsafe fn instantiate<M: Model>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// The library's destructor (see [`crate::export_fmu!`]): frees the GUID and the variable table
-/// unless an instance still uses them ([`Fmu::unload`]).
-///
-/// # Safety
-/// Only for the destructor of the library that exports `fmu`, which runs once nothing of the
-/// library can be called any more, or at process exit.
-pub unsafe fn unload<M: Model>(fmu: &'static Fmu<M>) {
-    // A destructor must not unwind into the dynamic loader.
-    // SAFETY: the caller's contract is `Fmu::unload`'s.
-    let _ = catch_unwind(|| unsafe { fmu.unload() });
-}
-
-/// `fmi2FreeInstance`: allowed in every state.
-pub unsafe fn free_instance<M: Model>(c: Component) {
-    // SAFETY: module contract.
-    if let Some(inst) = unsafe { instance::<M>(c) } {
-        inst.invalidate();
-        // SAFETY: created by Box::into_raw in `instantiate`, and the tag was valid.
-        drop(unsafe { Box::from_raw(c as *mut Instance<M>) });
-    }
-}
-
 /// `fmi2SetDebugLogging`.
 pub unsafe fn set_debug_logging<M: Model>(
     f: impl Call,
@@ -156,23 +117,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: size_t,
     categories: *const FmiString,
 ) -> Status {
-    unsafe {
-        guard::<M, _>(c, f, |inst| {
-            let ptrs = slice(categories, n, "categories")?;
-            let mut names = Vec::with_capacity(ptrs.len());
-            for &p in ptrs {
-                if p.is_null() {
-                    return Err(Failure::refused("a category name is NULL"));
-                }
-                // SAFETY: a NUL-terminated string per the standard.
-                let name = CStr::from_ptr(p)
-                    .to_str()
-                    .map_err(|_| Failure::refused("a category name is not valid UTF-8"))?;
-                names.push(name);
-            }
-            ok(inst.set_debug_logging(logging_on != 0, &names))
-        })
-    }
+    unsafe { fmu_core::api::set_debug_logging::<M>(f, c, logging_on != 0, n, categories) }
 }
 
 /// `fmi2SetupExperiment`.
@@ -202,19 +147,4 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: Component) -> Status {
             ok(inst.enter_initialization_mode())
         })
     }
-}
-
-/// `fmi2ExitInitializationMode`.
-pub unsafe fn exit_initialization_mode<M: Model>(f: impl Call, c: Component) -> Status {
-    unsafe { guard::<M, _>(c, f, |inst| ok(inst.exit_initialization_mode())) }
-}
-
-/// `fmi2Terminate`.
-pub unsafe fn terminate<M: Model>(f: impl Call, c: Component) -> Status {
-    unsafe { guard::<M, _>(c, f, |inst| ok(inst.terminate())) }
-}
-
-/// `fmi2Reset`.
-pub unsafe fn reset<M: Model>(f: impl Call, c: Component) -> Status {
-    unsafe { guard::<M, _>(c, f, |inst| ok(inst.reset())) }
 }

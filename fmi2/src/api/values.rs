@@ -4,12 +4,15 @@ use std::ffi::CStr;
 
 use libc::{c_int, size_t};
 
-use super::guard::{guard, ok};
-use super::pointers::{slice, slice_mut};
+use fmu_core::api::guard::{guard, ok};
+use fmu_core::api::pointers::{slice, slice_mut};
+use fmu_core::dialect::Base;
+
+use crate::dialect::FMI2;
 use crate::ffi::{Boolean, Component, FmiString, Status, ValueReference};
-use crate::outcome::{Failure, Outcome};
 use crate::state::Function;
-use crate::Model;
+use fmu_core::outcome::{Failure, Outcome};
+use fmu_core::Model;
 
 /// `fmi2GetReal`.
 pub unsafe fn get_real<M: Model>(
@@ -20,7 +23,7 @@ pub unsafe fn get_real<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, Function::GetReal, |inst| {
-            ok(inst.get_real(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+            ok(inst.get_real_in(&FMI2, slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
 }
@@ -34,7 +37,12 @@ pub unsafe fn get_integer<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, Function::GetInteger, |inst| {
-            ok(inst.get_integer(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+            ok(inst.get_integer_in(
+                &FMI2,
+                Base::Integer,
+                slice(vr, nvr, "vr")?,
+                slice_mut(value, nvr, "value")?,
+            ))
         })
     }
 }
@@ -48,7 +56,7 @@ pub unsafe fn get_boolean<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, Function::GetBoolean, |inst| {
-            ok(inst.get_boolean_c(slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
+            ok(inst.get_boolean_in(&FMI2, slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?))
         })
     }
 }
@@ -88,7 +96,7 @@ pub unsafe fn set_real<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, Function::SetReal, |inst| {
-            ok(inst.set_real(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+            ok(inst.set_real_in(&FMI2, slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
         })
     }
 }
@@ -102,7 +110,13 @@ pub unsafe fn set_integer<M: Model>(
 ) -> Status {
     unsafe {
         guard::<M, _>(c, Function::SetInteger, |inst| {
-            ok(inst.set_integer(slice(vr, nvr, "vr")?, slice(value, nvr, "value")?))
+            ok(inst.set_integer_in(
+                &FMI2,
+                Base::Integer,
+                slice(vr, nvr, "vr")?,
+                slice(value, nvr, "value")?,
+                Some,
+            ))
         })
     }
 }
@@ -117,7 +131,7 @@ pub unsafe fn set_boolean<M: Model>(
     unsafe {
         guard::<M, _>(c, Function::SetBoolean, |inst| {
             let values = slice(value, nvr, "value")?;
-            ok(inst.set_boolean_c(slice(vr, nvr, "vr")?, values))
+            ok(inst.set_boolean_in(&FMI2, slice(vr, nvr, "vr")?, values))
         })
     }
 }

@@ -4,8 +4,9 @@ use std::ffi::{c_int, CString};
 use std::marker::PhantomData;
 use std::ptr::null;
 
-use super::white_box;
-use super::{guid, instantiate_raw, HostLog, Record};
+use fmu_core::testing::{white_box, Record};
+
+use super::{guid, instantiate_raw, HostLog};
 use crate::api;
 use crate::ffi::{Boolean, Component, FmiString, CO_SIMULATION, FALSE, TRUE};
 use crate::state::State;
@@ -66,20 +67,16 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn records(&self) -> Vec<Record> {
-        self.host.records()
+        self.host.records.records()
     }
 
     pub fn take(&self) -> Vec<Record> {
-        self.host.take()
+        self.host.records.take()
     }
 
     /// Messages with status fmi2Error.
     pub fn errors(&self) -> Vec<String> {
-        self.records()
-            .into_iter()
-            .filter(|r| r.status == Status::Error)
-            .map(|r| r.message)
-            .collect()
+        self.host.records.errors()
     }
 
     // --- white box -------------------------------------------------------------------------

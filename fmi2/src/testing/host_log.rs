@@ -1,25 +1,17 @@
 //! The recording host logger: a C callback that keeps every message of an instance in a list.
 
+use fmu_core::testing::{Record, Records};
 use std::ffi::{c_char, c_int, c_void, CStr};
-use std::sync::Mutex;
 
 use crate::ffi::{CallbackFunctions, CallbackLogger, FmiString};
 use crate::Status;
-
-/// One message, as the logger received it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Record {
-    pub instance: String,
-    pub status: Status,
-    pub category: String,
-    pub message: String,
-}
 
 /// The messages of one instance. Its address is the componentEnvironment, so every instance
 /// logs into its own list and tests can run in parallel.
 pub struct HostLog {
     magic: u64,
-    records: Mutex<Vec<Record>>,
+    /// What it received.
+    pub records: Records,
 }
 
 const HOST_MAGIC: u64 = 0x686f_7374_6c6f_6721;
@@ -29,17 +21,17 @@ impl HostLog {
     pub fn new() -> Box<Self> {
         Box::new(HostLog {
             magic: HOST_MAGIC,
-            records: Mutex::new(Vec::new()),
+            records: Records::default(),
         })
     }
 
     pub fn records(&self) -> Vec<Record> {
-        self.records.lock().unwrap().clone()
+        self.records.records()
     }
 
     /// The records so far, leaving the list empty.
     pub fn take(&self) -> Vec<Record> {
-        std::mem::take(&mut *self.records.lock().unwrap())
+        self.records.take()
     }
 
     /// The componentEnvironment that [`logger`] expects.
@@ -115,7 +107,7 @@ unsafe extern "C" fn record(
         category: text(category),
         message: text(message),
     };
-    host.records.lock().unwrap().push(r);
+    host.records.push(r);
 }
 
 type Recorder = unsafe extern "C" fn(*mut c_void, FmiString, c_int, FmiString, FmiString, FmiString);

@@ -19,7 +19,7 @@ pub fn fmu<M: Model>() -> &'static Fmu<M> {
     if let Some(fmu) = libraries.iter().find_map(|l| l.downcast_ref::<Fmu<M>>()) {
         return fmu;
     }
-    let fmu: &'static Fmu<M> = Box::leak(Box::new(Fmu::new()));
+    let fmu: &'static Fmu<M> = Box::leak(Box::new(Fmu::identified_by(crate::description::guid::<M>)));
     libraries.push(fmu);
     fmu
 }

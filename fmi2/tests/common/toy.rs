@@ -2,8 +2,8 @@
 //!
 //! Its state, units and variable table; `toys.rs` makes model types of it.
 
-use fmi2::units::{Unit, KG, M, M_PER_S2, N};
-use fmi2::{Checks, EnumType, Field, Log, ParameterError, StepFailure, Table, Variable};
+use fmu_core::units::{Unit, KG, M, M_PER_S2, N};
+use fmu_core::{Checks, EnumType, Field, Log, ParameterError, StepFailure, Table, Variable};
 use serde::{Deserialize, Serialize};
 
 use super::Subject;

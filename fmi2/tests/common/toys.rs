@@ -4,7 +4,7 @@ use std::ffi::CString;
 
 use fmi2::state::State;
 use fmi2::testing::{guid, Inst};
-use fmi2::{Log, Model, ModelInfo, ParameterError, Status, StepFailure, VariableTable};
+use fmu_core::{Log, Model, ModelInfo, ParameterError, Status, StepFailure, VariableTable};
 use serde::{Deserialize, Serialize};
 
 use super::*;

@@ -2,11 +2,11 @@
 
 use std::ffi::c_void;
 
-use fmi2::api::guard::guard;
-use fmi2::api::pointers::out;
-use fmi2::instance::Failure;
-use fmi2::state::State as Core;
-use fmi2::{Model, Status};
+use fmu_core::api::guard::guard;
+use fmu_core::api::pointers::out;
+use fmu_core::call::State as Core;
+use fmu_core::instance::Failure;
+use fmu_core::{Model, Status};
 
 use crate::ffi::{Boolean, FALSE};
 use crate::state::Function;

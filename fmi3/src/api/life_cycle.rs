@@ -3,10 +3,11 @@
 use std::ffi::{c_char, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi2::api::guard::{guard, ok};
-use fmi2::api::pointers::slice;
-use fmi2::logging::{Category, Log};
-use fmi2::{Fmu, Instance, Model, Status};
+use fmu_core::api::check_identity;
+use fmu_core::api::guard::{guard, ok};
+use fmu_core::api::pointers::slice;
+use fmu_core::logging::Category;
+use fmu_core::{Fmu, Instance, Model, Status};
 
 use crate::ffi::{Boolean, FmiString, InstanceEnvironment, LogMessageCallback, ValueReference};
 use crate::state::Function;
@@ -63,7 +64,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: NUL-terminated strings per the standard, or NULL.
         let name = unsafe { owned(a.instance_name) };
-        let log = Log::fmi3(a.log_message, a.environment, name, a.logging_on != 0);
+        let log = crate::logger::log(a.log_message, a.environment, name, a.logging_on != 0);
         let fail = |message: String| {
             log.message(
                 Status::Error,
@@ -95,27 +96,11 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 M::INFO.model_identifier
             ));
         }
-        // Held by the instance until it is freed: the library's destructor leaves the token and
-        // the variable table alone while it is held.
-        let Some(fmu_use) = fmu.enter() else {
-            return fail("the FMU's shared library is being unloaded".into());
+        // SAFETY: NULL or a NUL-terminated string per the standard.
+        let (fmu_use, expected) = match unsafe { check_identity(fmu, "instantiationToken", a.token) } {
+            Ok(identity) => identity,
+            Err(e) => return fail(e),
         };
-        let expected = match fmu.guid() {
-            Ok(g) => g,
-            Err(e) => return fail(format!("cannot build the model description: {e}")),
-        };
-        if a.token.is_null() {
-            return fail(format!(
-                "wrong instantiationToken: NULL given, expected {expected}"
-            ));
-        }
-        // SAFETY: a NUL-terminated string per the standard.
-        let given = unsafe { CStr::from_ptr(a.token) }.to_string_lossy();
-        if given != expected {
-            return fail(format!(
-                "wrong instantiationToken: the FMU was built with {expected}, the caller gave {given} (modelDescription.xml and binary do not match)"
-            ));
-        }
         // 3.0.2, 2.3.1: resourcePath is a native path with a trailing separator, or NULL. The
         // models read no resources, so it is only reported.
         // SAFETY: as above.
@@ -148,7 +133,7 @@ pub unsafe fn instantiate_other<M: Model>(
     let _ = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: as for fmi3InstantiateCoSimulation.
         let name = unsafe { owned(instance_name) };
-        let log = Log::fmi3(log_message, environment, name, logging_on != 0);
+        let log = crate::logger::log(log_message, environment, name, logging_on != 0);
         log.message(
             Status::Error,
             Category::Error,

@@ -5,9 +5,9 @@
 
 use std::ffi::c_void;
 
-use fmi2::api::guard::guard;
-use fmi2::instance::Failure;
-use fmi2::{Model, Status};
+use fmu_core::api::guard::guard;
+use fmu_core::instance::Failure;
+use fmu_core::{Model, Status};
 
 use crate::state::{Function, Rule};
 

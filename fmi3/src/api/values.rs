@@ -1,5 +1,5 @@
 //! fmi3Get{VariableType} and fmi3Set{VariableType}: C arrays and their lengths checked, then the
-//! fmi2 crate's value code with FMI 3.0's numbering ([`crate::vr::FMI3`]).
+//! core's value code with FMI 3.0's numbering ([`crate::dialect::FMI3`]).
 //!
 //! Every variable of these FMUs is a scalar, so `nValues` must equal `nValueReferences`
 //! (3.0.2, 2.2.6.2: `nValues` is the total size of the referenced variables). The types the
@@ -8,15 +8,15 @@
 
 use std::ffi::c_void;
 
-use fmi2::api::guard::{guard, ok};
-use fmi2::api::pointers::{slice, slice_mut};
-use fmi2::dialect::Base;
-use fmi2::instance::{Failure, Outcome};
-use fmi2::{Kind, Model, Status};
+use fmu_core::api::guard::{guard, ok};
+use fmu_core::api::pointers::{slice, slice_mut};
+use fmu_core::dialect::Base;
+use fmu_core::instance::{Failure, Outcome};
+use fmu_core::{Kind, Model, Status};
 
+use crate::dialect::{self as vr, FMI3};
 use crate::ffi::{Binary, Boolean, FmiString, ValueReference};
 use crate::state::Function;
-use crate::vr::{self, FMI3};
 
 type Vr = *const ValueReference;
 

@@ -5,10 +5,10 @@ use std::ffi::{c_void, CString};
 use std::marker::PhantomData;
 use std::ptr::{null, null_mut};
 
-use fmi2::api as shared;
-use fmi2::state::State as Core;
-use fmi2::testing::white_box;
-use fmi2::{Model, Status};
+use fmu_core::api as shared;
+use fmu_core::call::State as Core;
+use fmu_core::testing::white_box;
+use fmu_core::{Model, Status};
 
 use super::{instantiate_raw, logger, token, HostLog, Instantiation, Record};
 use crate::api;
@@ -28,7 +28,7 @@ pub struct StepOut {
 }
 
 /// One instance and its host log. Every call goes through `crate::api` (the functions behind
-/// the C symbols) or `fmi2::api` with this layer's table, as [`crate::export_fmu!`] calls them;
+/// the C symbols) or `fmu_core::api` with this layer's table, as [`crate::export_fmu!`] calls them;
 /// the white-box reads look at the instance itself.
 pub struct Inst<M: Model> {
     c: *mut c_void,
@@ -72,20 +72,16 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn records(&self) -> Vec<Record> {
-        self.host.records()
+        self.host.records.records()
     }
 
     pub fn take(&self) -> Vec<Record> {
-        self.host.take()
+        self.host.records.take()
     }
 
     /// Messages with status fmi3Error.
     pub fn errors(&self) -> Vec<String> {
-        self.records()
-            .into_iter()
-            .filter(|r| r.status == Status::Error)
-            .map(|r| r.message)
-            .collect()
+        self.host.records.errors()
     }
 
     // --- white box -------------------------------------------------------------------------
@@ -184,15 +180,7 @@ impl<M: Model> Inst<M> {
         let owned: Vec<CString> = categories.iter().map(|c| CString::new(*c).unwrap()).collect();
         let ptrs: Vec<*const std::ffi::c_char> = owned.iter().map(|c| c.as_ptr()).collect();
         let p = if ptrs.is_empty() { null() } else { ptrs.as_ptr() };
-        unsafe {
-            shared::set_debug_logging::<M>(
-                F::SetDebugLogging,
-                self.c,
-                fmi2::ffi::Boolean::from(on),
-                ptrs.len(),
-                p,
-            )
-        }
+        unsafe { shared::set_debug_logging::<M>(F::SetDebugLogging, self.c, on, ptrs.len(), p) }
     }
 
     // --- values ----------------------------------------------------------------------------

@@ -1,10 +1,8 @@
 //! The recording host logger of FMI 3.0: a `fmi3LogMessageCallback` that keeps every message of
 //! an instance in a list.
 
+use fmu_core::testing::{Record, Records};
 use std::ffi::{c_char, c_void, CStr};
-use std::sync::Mutex;
-
-use fmi2::testing::Record;
 
 use crate::ffi::{LogMessageCallback, Status};
 
@@ -13,9 +11,10 @@ use crate::ffi::{LogMessageCallback, Status};
 pub struct HostLog {
     magic: u64,
     /// The instance name, which FMI 3.0's callback does not pass: the records carry it all
-    /// the same, to compare with those of `fmi2::testing`.
+    /// the same, to compare with those of the FMI 2.0 layer.
     name: String,
-    records: Mutex<Vec<Record>>,
+    /// What it received.
+    pub records: Records,
 }
 
 const HOST_MAGIC: u64 = 0x686f_7374_6c6f_6733;
@@ -26,17 +25,17 @@ impl HostLog {
         Box::new(HostLog {
             magic: HOST_MAGIC,
             name: instance_name.to_string(),
-            records: Mutex::new(Vec::new()),
+            records: Records::default(),
         })
     }
 
     pub fn records(&self) -> Vec<Record> {
-        self.records.lock().unwrap().clone()
+        self.records.records()
     }
 
     /// The records so far, leaving the list empty.
     pub fn take(&self) -> Vec<Record> {
-        std::mem::take(&mut *self.records.lock().unwrap())
+        self.records.take()
     }
 
     /// The instanceEnvironment that [`logger`] expects.
@@ -75,7 +74,7 @@ unsafe extern "C" fn record(
         category: text(category, "category"),
         message: message.replace("##", "#"),
     };
-    host.records.lock().unwrap().push(r);
+    host.records.push(r);
 }
 
 /// The recording callback; its instanceEnvironment must be a [`HostLog`] ([`HostLog::env`])

@@ -7,7 +7,7 @@ use std::ffi::{c_void, CString};
 use std::ptr::null;
 use std::sync::{Mutex, PoisonError};
 
-use fmi2::{Fmu, Model};
+use fmu_core::{Fmu, Model};
 
 use crate::api::{self, CoSimulationArguments};
 use crate::ffi::{FmiString, InstanceEnvironment, LogMessageCallback, ValueReference};
@@ -35,9 +35,9 @@ pub fn token<M: Model>() -> CString {
 /// The FMI 3.0 value reference of `M`'s variable `name` (`time` included).
 pub fn vr<M: Model>(name: &str) -> ValueReference {
     if name == "time" {
-        return crate::vr::TIME;
+        return crate::dialect::TIME;
     }
-    crate::vr::of_index(fmi2::testing::vr::<M>(name) as usize)
+    crate::dialect::of_index(fmu_core::testing::vr::<M>(name) as usize)
 }
 
 /// The arguments of fmi3InstantiateCoSimulation that tests vary.

@@ -2,12 +2,12 @@
 
 use std::ptr::{null, null_mut};
 
-use fmi2::api as shared;
-use fmi2::Status;
 use fmi3::api;
 use fmi3::ffi::{FmuState, FALSE};
 use fmi3::state::{Function as F, State};
 use fmi3::testing::{vr, Inst};
+use fmu_core::api as shared;
+use fmu_core::Status;
 
 use super::Subject;
 
@@ -74,7 +74,7 @@ pub fn call_valid<S: Subject>(inst: &Inst<S>, f: F, ctx: &mut CallContext) -> Ca
     }
     unsafe {
         match f {
-            F::SetDebugLogging => plain(shared::set_debug_logging::<S>(f, c, 1, 0, null())),
+            F::SetDebugLogging => plain(shared::set_debug_logging::<S>(f, c, true, 0, null())),
             F::FreeInstance => unreachable!("not called through call_valid"),
             F::EnterInitializationMode => plain(api::enter_initialization_mode::<S>(
                 c, FALSE, 0.0, 0.0, FALSE, 0.0,

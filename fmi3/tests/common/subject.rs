@@ -1,10 +1,10 @@
 //! [`Subject`]: what the shared suites need to know of a model, the states ([`Column`]) of the
 //! call-sequence matrix, and [`drive`], which takes a fresh instance into one of them.
 
-use fmi2::{Model, Status};
 use fmi3::state::State;
 use fmi3::testing::{vr, Inst};
 use fmu_controller::Controller;
+use fmu_core::{Model, Status};
 use fmu_plant::Plant;
 
 use super::toy::{Toy3, PANIC_FORCE};

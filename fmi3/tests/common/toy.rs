@@ -4,8 +4,8 @@
 //! x' = gain F in two Euler half steps per communication step; a step stops where x² is no
 //! longer finite.
 
-use fmi2::units::{M, N};
-use fmi2::{Field, Log, Model, ModelInfo, ParameterError, StepFailure, Table, VariableTable};
+use fmu_core::units::{M, N};
+use fmu_core::{Field, Log, Model, ModelInfo, ParameterError, StepFailure, Table, VariableTable};
 use serde::{Deserialize, Serialize};
 
 /// The force at which the toy panics inside its step.
@@ -81,7 +81,7 @@ impl Model for Toy3 {
     }
 }
 
-fn variables() -> Vec<fmi2::Variable<Toy3>> {
+fn variables() -> Vec<fmu_core::Variable<Toy3>> {
     let mut t = Table::<Toy3>::new();
     t.real_inputs(
         "F",

@@ -8,7 +8,7 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::{Component, ValueReference};
 use fmi2::state::{Function, State};
-use fmi2::{Kind, Model, Status};
+use fmu_core::{Kind, Model, Status};
 
 use super::{Checked, Effect, On};
 use crate::call_sequence::CallSequence;

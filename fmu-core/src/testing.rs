@@ -1,0 +1,24 @@
+//! Test support for models and for both versions' layers, behind the feature `testing`.
+//!
+//! What the layers' integration tests, the models' unit tests and the fuzz harnesses share:
+//! what a recording host logger keeps ([`Records`], [`Record`]), white-box reads of the instance
+//! behind a C handle ([`white_box`]), variables looked up by name in the table ([`vr`], [`var`],
+//! [`Setting`]), and the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]).
+//! Each version's own test host (its logger callback, its library and instance handle) is in
+//! its crate's `testing`.
+//!
+//! No export crate enables the feature, so nothing of this is in an FMU.
+
+// Test support: a failed unwrap or assertion is a failed test, and should be loud.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+pub mod drivers;
+mod lookup;
+mod records;
+pub mod white_box;
+
+pub use drivers::{
+    configured, get, get_boolean, get_elements, initialized, set, set_elements, step, try_set, DEFAULTS,
+};
+pub use lookup::{boolean, integer, real, unknown_vr, var, vr, Setting, Value, Var};
+pub use records::{Record, Records};

@@ -52,3 +52,16 @@ pub fn drive<M: Subject>(inst: &Inst<M>, target: State) -> f64 {
     assert_eq!(inst.time().to_bits(), time.to_bits());
     time
 }
+
+/// An instance in StepComplete after a few steps.
+pub fn running<S: Subject>() -> Inst<S> {
+    let inst = Inst::<S>::new();
+    drive(&inst, State::StepComplete);
+    inst
+}
+
+pub fn in_initialization_mode<S: Subject>() -> Inst<S> {
+    let inst = Inst::<S>::new();
+    drive(&inst, State::InitializationMode);
+    inst
+}

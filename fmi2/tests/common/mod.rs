@@ -6,6 +6,7 @@
 //! symbols of `export_fmu!`) and records every message per instance.
 #![allow(dead_code, unused_macros, unused_imports)]
 
+mod cases;
 mod drive;
 mod matrix;
 mod real_fmus;
@@ -14,6 +15,7 @@ mod subject;
 mod toy;
 mod toys;
 
+pub use cases::*;
 pub use drive::*;
 pub use matrix::*;
 pub use real_fmus::*;

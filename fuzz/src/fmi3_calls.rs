@@ -80,7 +80,7 @@ impl<M: Model> Fmi3Sequence<M> {
                     let ptrs: Vec<_> = cats.iter().map(|s| s.as_ptr()).collect();
                     let p = if null_values { null() } else { ptrs.as_ptr() };
                     (
-                        shared::set_debug_logging::<M>(f, c, i32::from(input.bool()), ptrs.len(), p),
+                        shared::set_debug_logging::<M>(f, c, input.bool(), ptrs.len(), p),
                         Effect::None,
                     )
                 }

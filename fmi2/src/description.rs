@@ -1,6 +1,6 @@
 //! The modelDescription.xml of a model, generated from its variable table, and its documentation.
 
-use model_description as md;
+use model_description::fmi2 as md;
 use model_description::Causality;
 
 use crate::{Kind, Model, Variable};

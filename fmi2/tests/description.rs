@@ -8,7 +8,8 @@
 mod common;
 
 use common::*;
-use model_description::{Causality, Initial, ModelDescription, Variability, VariableKind};
+use model_description::fmi2::{ModelDescription, VariableKind};
+use model_description::{Causality, Initial, Variability};
 
 fn md() -> ModelDescription {
     fmi2::description::model_description::<PointMass>()

@@ -28,7 +28,7 @@
 //!   serialization, variable steps; no intermediate update, event mode, early return or
 //!   derivatives; no `<ModelExchange>` or `<ScheduledExecution>` element.
 
-use model_description::v3;
+use model_description::fmi3 as v3;
 use model_description::Causality;
 
 use fmi2::description::{

@@ -11,8 +11,8 @@ use std::process::Command;
 use fmi2::Model;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
-use model_description as md2;
-use model_description::v3::{self, Variable};
+use model_description::fmi2 as md2;
+use model_description::fmi3::{self as v3, Variable};
 use model_description::{Causality, Initial, Variability};
 
 /// Both descriptions of `M`, read back from the XML text that the FMUs carry.

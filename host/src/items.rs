@@ -1,7 +1,7 @@
 //! Enumeration items by name: a master names an item ("SMC") and takes its value from the FMU's
 //! TypeDefinitions, so that the numbers a model chose for its items are written down only there.
 
-use model_description::{EnumerationType, VariableKind};
+use model_description::fmi2::{EnumerationType, VariableKind};
 
 use crate::{Error, Library, Result};
 

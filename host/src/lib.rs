@@ -47,7 +47,8 @@ mod variable;
 mod version;
 mod xml;
 
-pub use model_description::{Causality, ModelDescription, Variability};
+pub use model_description::fmi2::ModelDescription;
+pub use model_description::{Causality, Variability};
 
 pub use cosim::{Fmu, Slave};
 pub use error::{Error, Result, Status};

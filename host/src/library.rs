@@ -5,7 +5,7 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use model_description::{ModelDescription, ScalarVariable};
+use model_description::fmi2::{ModelDescription, ScalarVariable};
 
 use crate::archive::{self, TempDir};
 use crate::dynlib::{self, cstr};

@@ -1,7 +1,8 @@
 //! One variable of an FMU's interface as the host sees it: name, value reference, base type,
 //! causality, variability and start value.
 
-use model_description::{Causality, ScalarVariable, Variability, VariableKind};
+use model_description::fmi2::{ScalarVariable, VariableKind};
+use model_description::{Causality, Variability};
 
 /// The base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

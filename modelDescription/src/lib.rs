@@ -1,4 +1,5 @@
-//! The FMI 2.0 `modelDescription.xml` as typed Rust data, and the FMI 3.0 one in [`v3`].
+//! `modelDescription.xml` as typed Rust data: FMI 2.0 in [`fmi2`], FMI 3.0 in [`fmi3`], side by side
+//! with the same file names for the same elements, and what both versions share at the root.
 //!
 //! An FMU's model description is its contract with the importing tool: the
 //! variables, their value references, units and start values, and the
@@ -6,9 +7,9 @@
 //! lets the FMU code and the packaging step share one definition instead of a
 //! hand-maintained XML file that can drift from the binary.
 //!
-//! [`ModelDescription::to_xml`] writes the XML deterministically (same data,
-//! same bytes) with the child elements in the order the FMI 2.0 XSD demands,
-//! and [`ModelDescription::from_xml`] reads it back. Serialization goes through
+//! [`fmi2::ModelDescription::to_xml`] writes the XML deterministically (same data,
+//! same bytes) with the child elements in the order the XSD demands,
+//! and [`fmi2::ModelDescription::from_xml`] reads it back. Serialization goes through
 //! serde and quick-xml; the serde field names follow quick-xml's conventions
 //! (`@name` for attributes, `$value` for the choice element of a
 //! `ScalarVariable`).
@@ -18,12 +19,12 @@
 //! outside `[1e-5, 1e16)`, and `INF`/`-INF`/`NaN` as in XML Schema, so that
 //! reading back yields the same bits.
 //!
-//! [`ModelDescription::computed_guid`] derives the `guid` from the description
+//! [`fmi2::ModelDescription::computed_guid`] derives the `guid` from the description
 //! itself, so any change of interface gives a new GUID and an unchanged
-//! interface keeps its GUID across builds.
+//! interface keeps its GUID across builds (FMI 3.0: the `instantiationToken`).
 //!
 //! ```
-//! use model_description::*;
+//! use model_description::fmi2::*;
 //!
 //! let md = ModelDescription {
 //!     model_name: "Gain".to_owned(),
@@ -56,35 +57,26 @@
 //! # Ok::<(), model_description::Error>(())
 //! ```
 
-// One file per part of the schema; the modules stay private and every type is
-// re-exported here, so its path is `model_description::Type` wherever it lives.
-mod co_simulation;
+// One file per part of the schema. What FMI 2.0 and FMI 3.0 share (the units, the log
+// categories, the default experiment, the enumeration items, the causality, variability and
+// initial attributes, the writing and reading, the fingerprint) is here and re-exported by both
+// version modules, so that `fmi2::Unit` and `fmi3::Unit` name the same type.
+pub mod fmi2;
+pub mod fmi3;
+
 mod default_experiment;
 mod enums;
 mod guid;
-mod kind;
+mod items;
 mod log_categories;
-mod model_structure;
-mod root;
-mod type_definitions;
 mod units;
-pub mod v3;
 mod values;
-mod variable;
 mod xml;
 
-pub use co_simulation::CoSimulation;
 pub use default_experiment::DefaultExperiment;
 pub use enums::{Causality, Initial, Variability};
 pub use guid::GUID_NAMESPACE;
-pub use kind::{
-    BooleanAttributes, EnumerationAttributes, IntegerAttributes, RealAttributes, StringAttributes,
-    VariableKind,
-};
+pub use items::Item;
 pub use log_categories::{Category, LogCategories};
-pub use model_structure::{ModelStructure, Unknown, Unknowns};
-pub use root::ModelDescription;
-pub use type_definitions::{EnumerationType, Item, SimpleType, TypeDefinitions};
 pub use units::{BaseUnit, DisplayUnit, Unit, UnitDefinitions};
-pub use variable::{ModelVariables, ScalarVariable};
 pub use xml::Error;

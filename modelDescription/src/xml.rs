@@ -3,8 +3,6 @@
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use crate::ModelDescription;
-
 /// Failure to write or read a model description.
 ///
 /// The underlying quick-xml error is kept as text so that this crate's public
@@ -45,24 +43,6 @@ pub(crate) fn write<T: Serialize>(value: &T) -> Result<String, Error> {
 /// Reads an XML document into `T`, ignoring the elements and attributes `T` does not model.
 pub(crate) fn read<T: DeserializeOwned>(xml: &str) -> Result<T, Error> {
     quick_xml::de::from_str(xml).map_err(|e| Error::Deserialize(e.to_string()))
-}
-
-impl ModelDescription {
-    /// Writes the description as a complete `modelDescription.xml`: an XML
-    /// declaration, then the root element indented by two spaces, ending with
-    /// a newline. The output depends only on `self`.
-    pub fn to_xml(&self) -> Result<String, Error> {
-        write(self)
-    }
-
-    /// Reads a `modelDescription.xml`.
-    ///
-    /// Elements and attributes that this crate does not model (for example
-    /// `ModelExchange`, `VendorAnnotations`, `generationDateAndTime`,
-    /// `dependenciesKind`) are ignored, so files from other tools can be read.
-    pub fn from_xml(xml: &str) -> Result<Self, Error> {
-        read(xml)
-    }
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! an output depends on in initialization mode, is the same decision in both. The fmi3 crate
 //! builds its description from these, so the two versions cannot drift apart.
 
-use model_description as md;
+use model_description::fmi2 as md;
 use model_description::{Causality, Initial};
 
 use crate::logging::CATEGORIES;

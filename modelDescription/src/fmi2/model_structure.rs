@@ -27,7 +27,7 @@ pub struct Unknowns {
 /// `<Unknown>`: one unknown and the knowns it depends on.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unknown {
-    /// 1-based index into [`ModelVariables::variables`](crate::ModelVariables::variables).
+    /// 1-based index into [`ModelVariables::variables`](super::ModelVariables::variables).
     #[serde(rename = "@index")]
     pub index: u32,
     /// 1-based indices of the variables this unknown depends on.

@@ -2,10 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{
-    CoSimulation, DefaultExperiment, LogCategories, ModelStructure, ModelVariables, TypeDefinitions,
-    UnitDefinitions,
-};
+use super::{CoSimulation, ModelStructure, ModelVariables, TypeDefinitions};
+use crate::guid::fingerprint;
+use crate::{xml, DefaultExperiment, Error, LogCategories, UnitDefinitions};
 
 /// The root element `<fmiModelDescription>`.
 ///
@@ -92,6 +91,44 @@ impl Default for ModelDescription {
             model_variables: ModelVariables::default(),
             model_structure: ModelStructure::default(),
         }
+    }
+}
+
+impl ModelDescription {
+    /// Writes the description as a complete `modelDescription.xml`: an XML
+    /// declaration, then the root element indented by two spaces, ending with
+    /// a newline. The output depends only on `self`.
+    pub fn to_xml(&self) -> Result<String, Error> {
+        xml::write(self)
+    }
+
+    /// Reads a `modelDescription.xml`.
+    ///
+    /// Elements and attributes that this crate does not model (for example
+    /// `ModelExchange`, `VendorAnnotations`, `generationDateAndTime`,
+    /// `dependenciesKind`) are ignored, so files from other tools can be read.
+    pub fn from_xml(xml: &str) -> Result<Self, Error> {
+        xml::read(xml)
+    }
+}
+
+impl ModelDescription {
+    /// The GUID this description should carry: a name-based UUID (v5, in
+    /// [`crate::GUID_NAMESPACE`]) of the XML written with an empty `guid`, in
+    /// braces and lowercase, e.g. `{3f2b…-…}`.
+    ///
+    /// Because it hashes the whole written description, any change of
+    /// interface (a variable, a start value, a unit, a capability flag)
+    /// changes it, the same description always gives the same GUID, and the
+    /// current `guid` value has no influence.
+    pub fn computed_guid(&self) -> String {
+        fingerprint(self, |blank| blank.guid.clear())
+    }
+
+    /// Returns the description with `guid` set to [`Self::computed_guid`].
+    pub fn with_computed_guid(mut self) -> Self {
+        self.guid = self.computed_guid();
+        self
     }
 }
 

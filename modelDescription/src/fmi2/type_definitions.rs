@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::Item;
+
 /// `<TypeDefinitions>`: named types referenced by `declaredType`.
 ///
 /// On reading, simple types other than enumerations (`<SimpleType><Real
@@ -70,15 +72,4 @@ pub struct EnumerationType {
     pub quantity: Option<String>,
     #[serde(rename = "Item", default)]
     pub items: Vec<Item>,
-}
-
-/// `<Item>`: one named value of an enumeration.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Item {
-    #[serde(rename = "@name")]
-    pub name: String,
-    #[serde(rename = "@value")]
-    pub value: i32,
-    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
-    pub description: Option<String>,
 }

@@ -1,4 +1,4 @@
-//! The FMI 3.0 `modelDescription.xml` as typed Rust data, beside the FMI 2.0 one.
+//! The FMI 3.0 `modelDescription.xml` as typed Rust data, beside the FMI 2.0 one in [`crate::fmi2`].
 //!
 //! The parts FMI 3.0 changed have their own types here: the root (`instantiationToken` for
 //! `guid`, no `numberOfEventIndicators`), `<CoSimulation>` (new flags, `FMUState` spelled with
@@ -19,7 +19,7 @@ mod type_definitions;
 mod variable;
 
 pub use crate::{
-    BaseUnit, Category, Causality, DefaultExperiment, DisplayUnit, Initial, Item, LogCategories, Unit,
+    BaseUnit, Category, Causality, DefaultExperiment, DisplayUnit, Error, Initial, Item, LogCategories, Unit,
     UnitDefinitions, Variability,
 };
 pub use co_simulation::CoSimulation;

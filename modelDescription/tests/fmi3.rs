@@ -1,6 +1,6 @@
 //! Writing and reading whole FMI 3.0 model descriptions.
 
-use model_description::v3::*;
+use model_description::fmi3::*;
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;
 

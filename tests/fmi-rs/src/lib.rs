@@ -11,23 +11,22 @@
 //! layer) or at one of the masters, not at the co-simulation scheme.
 
 mod closed_loop;
-mod enumeration;
 mod error;
+mod fmi2;
+pub mod fmi3;
 mod fmu;
 mod law;
 mod signals;
-mod v2;
-pub mod v3;
 mod version;
 
 pub use closed_loop::{run_closed_loop, Record};
-pub use enumeration::{enumeration_items, Item};
 pub use error::Error;
+pub use fmi2::V2;
+pub use fmi2::{enumeration_items, Item};
+pub use fmi3::V3;
 pub use fmu::{fmu_path, import};
 pub use law::{Law, LAW};
 pub use signals::{default_signals, Recording, Side, Signal};
-pub use v2::V2;
-pub use v3::V3;
 pub use version::{Calls, Instance, Kind, Version};
 
 pub const PLANT: &str = "DualArmPlant";

@@ -1,12 +1,12 @@
 //! The two gaps of the `fmi` crate's FMI 3.0 reader that the FMI 3.0 import works around
-//! (src/v3/import.rs), on a small modelDescription of the shape the FMUs write: each test
+//! (src/fmi3/import.rs), on a small modelDescription of the shape the FMUs write: each test
 //! fails once the crate closes its gap, so that the workaround is then removed.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fmi::fmi3::schema::{Fmi3ModelDescription, Variable};
 use fmi::schema::traits::FmiModelDescription;
-use fmi_rs_master::v3::{enumeration_variables, without_unread_attributes, UNREAD_FLOAT64_ATTRIBUTES};
+use fmi_rs_master::fmi3::{enumeration_variables, without_unread_attributes, UNREAD_FLOAT64_ATTRIBUTES};
 
 const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{x}">

@@ -1,5 +1,7 @@
 //! FMI 2.0 through the `fmi` crate: variables by name from its parsed modelDescription, the
-//! enumeration items it leaves out read by [`crate::enumeration`], and the instance calls.
+//! enumeration items it leaves out read by [`enumeration`], and the instance calls.
+
+mod enumeration;
 
 use std::path::Path;
 
@@ -8,10 +10,10 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::schema::{Causality, ScalarVariableElement};
 use fmi::traits::FmiImport;
 
-use crate::enumeration::enumeration_items;
 use crate::error::Check;
 use crate::version::{Calls, Instance, Kind, Version};
 use crate::{Error, Law};
+pub use enumeration::{enumeration_items, Item};
 
 /// FMI 2.0 Co-Simulation.
 pub struct V2;

@@ -12,14 +12,14 @@ use fmi2::ffi::{CallbackFunctions, CallbackLogger};
 use fmi2::Status;
 use fmu_host::logger::Environment;
 
-/// The logger as the layer declares it. `fmu_host::logger::c_logger` has the same C signature
+/// The logger as the layer declares it. `fmu_host::fmi2::logger::c_logger` has the same C signature
 /// but for the status, which it takes as `int`: `fmi2::Status` is a `#[repr(C)]` enum of C int
 /// size, so both describe the same C function.
 pub fn logger() -> CallbackLogger {
     // SAFETY: see above.
     Some(unsafe {
         std::mem::transmute::<
-            fmu_host::logger::CallbackLogger,
+            fmu_host::fmi2::logger::CallbackLogger,
             unsafe extern "C" fn(
                 *mut std::ffi::c_void,
                 *const c_char,
@@ -28,7 +28,7 @@ pub fn logger() -> CallbackLogger {
                 *const c_char,
                 ...
             ),
-        >(fmu_host::logger::c_logger())
+        >(fmu_host::fmi2::logger::c_logger())
     })
 }
 

@@ -14,8 +14,9 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, Throughput};
-use fmu_host::ffi::Boolean;
-use fmu_host::{array_names as names, Error, Instance, Library, Status};
+use fmu_host::fmi2::ffi::Boolean;
+use fmu_host::fmi2::{Instance, Library};
+use fmu_host::{array_names as names, Error, Status};
 
 const H: f64 = 1e-4;
 const STOP: f64 = 5.0;

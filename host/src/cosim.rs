@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::logger::Environment;
-use crate::{fmi3, Error, FmuState, Instance, Library, Result, Type, Variable, Version};
+use crate::{fmi2, fmi3, Error, FmuState, Result, Type, Variable, Version};
 
 /// A loaded FMU of either version.
 pub trait Fmu: Clone + Send + Sync + Sized + 'static {
@@ -148,24 +148,24 @@ macro_rules! same_lookups {
     };
 }
 
-impl Fmu for Library {
-    type Instance = Instance;
+impl Fmu for fmi2::Library {
+    type Instance = fmi2::Instance;
     const VERSION: Version = Version::Fmi2;
     fn load(path: &Path) -> Result<Self> {
-        Library::load(path)
+        fmi2::Library::load(path)
     }
     fn load_resident(path: &Path) -> Result<Self> {
-        Library::load_resident(path)
+        fmi2::Library::load_resident(path)
     }
     fn model_name(&self) -> &str {
-        &self.model_description().model_name
+        fmi2::Library::model_name(self)
     }
-    same_lookups!(Library);
+    same_lookups!(fmi2::Library);
     fn variable_item(&self, variable: &str, item: &str) -> Result<i64> {
-        Library::variable_item(self, variable, item).map(i64::from)
+        fmi2::Library::variable_item(self, variable, item).map(i64::from)
     }
-    fn instantiate(&self, name: &str) -> Result<Instance> {
-        Library::instantiate(self, name)
+    fn instantiate(&self, name: &str) -> Result<fmi2::Instance> {
+        fmi2::Library::instantiate(self, name)
     }
 }
 
@@ -190,22 +190,22 @@ impl Fmu for fmi3::Library {
     }
 }
 
-impl Slave for Instance {
+impl Slave for fmi2::Instance {
     fn enter_initialization(&mut self, start: f64, stop: Option<f64>) -> Result<()> {
         self.setup_experiment(None, start, stop)?;
-        Instance::enter_initialization_mode(self)
+        fmi2::Instance::enter_initialization_mode(self)
     }
     fn get_real_into(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
-        Instance::get_real_into(self, vrs, out)
+        fmi2::Instance::get_real_into(self, vrs, out)
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        Instance::set_real(self, vrs, values)
+        fmi2::Instance::set_real(self, vrs, values)
     }
     fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>> {
-        Instance::get_integer(self, vrs)
+        fmi2::Instance::get_integer(self, vrs)
     }
     fn get_enumeration(&mut self, vrs: &[u32]) -> Result<Vec<i64>> {
-        Ok(Instance::get_integer(self, vrs)?
+        Ok(fmi2::Instance::get_integer(self, vrs)?
             .into_iter()
             .map(i64::from)
             .collect())
@@ -218,9 +218,9 @@ impl Slave for Instance {
         self.set_integer(vrs, &values)
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
-        Instance::do_step(self, t, h)
+        fmi2::Instance::do_step(self, t, h)
     }
-    same_calls!(Instance);
+    same_calls!(fmi2::Instance);
 }
 
 impl Slave for fmi3::Instance {

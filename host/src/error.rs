@@ -1,6 +1,6 @@
 //! What a host call returns: the FMI status, the host's error type and its `Result`.
 
-use crate::ffi::RawStatus;
+use crate::fmi2::ffi::RawStatus;
 
 /// `fmi2Status`, plus any other number an FMU might return.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

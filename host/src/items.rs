@@ -1,45 +1,8 @@
 //! Enumeration items by name: a master names an item ("SMC") and takes its value from the FMU's
-//! TypeDefinitions, so that the numbers a model chose for its items are written down only there.
+//! TypeDefinitions, so that the numbers a model chose for its items are written down only there:
+//! the lookups and errors both versions' libraries share.
 
-use model_description::fmi2::{EnumerationType, VariableKind};
-
-use crate::{Error, Library, Result};
-
-impl Library {
-    /// The enumeration type `type_name` of TypeDefinitions.
-    pub fn enumeration_type(&self, type_name: &str) -> Result<&EnumerationType> {
-        self.model_description()
-            .type_definitions
-            .iter()
-            .flat_map(|t| &t.simple_types)
-            .find(|t| t.name == type_name)
-            .map(|t| &t.enumeration)
-            .ok_or_else(|| no_type(type_name))
-    }
-
-    /// The value of the item `item` of the enumeration type `type_name`.
-    pub fn type_item(&self, type_name: &str, item: &str) -> Result<i32> {
-        let items = &self.enumeration_type(type_name)?.items;
-        item_value(type_name, items.iter().map(|i| (i.name.as_str(), i.value)), item)
-    }
-
-    /// The declared type of the Enumeration variable `variable`.
-    pub fn declared_type(&self, variable: &str) -> Result<&str> {
-        let v = self
-            .scalar_variable(variable)
-            .ok_or_else(|| Error::no_variable(variable))?;
-        match &v.kind {
-            VariableKind::Enumeration(e) => Ok(&e.declared_type),
-            _ => Err(not_an_enumeration(variable)),
-        }
-    }
-
-    /// The value that sets the Enumeration variable `variable` to the item `item` of its
-    /// declared type (with [`crate::Instance::set_integer`]).
-    pub fn variable_item(&self, variable: &str, item: &str) -> Result<i32> {
-        self.type_item(self.declared_type(variable)?, item)
-    }
-}
+use crate::{Error, Result};
 
 /// The value of the item `item` among `items` (name, value) of the type `type_name`; the error
 /// lists the items there are.

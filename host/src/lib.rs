@@ -2,21 +2,22 @@
 //!
 //! It loads an FMU's shared library the way a master does (the library of `binaries/<platform>/`
 //! for the platform it is built for, by `dlopen` on Linux and `LoadLibraryEx` with the DLL's
-//! folder searched on Windows, then every one of the 34 `fmi2*` symbols, failing with the missing
-//! names if one is absent), reads the GUID, the value references and the enumeration items from
-//! modelDescription.xml, and passes a C logger that formats messages with `vsnprintf` like fmpy
-//! does. The wrappers are safe: slices instead of
+//! folder searched on Windows, then every function of the version, failing with the missing
+//! names if one is absent), reads the GUID or instantiation token, the value references and the
+//! enumeration items from modelDescription.xml with its own reader (not the exporters' schema
+//! types), and passes a logger (FMI 2.0's in C, formatting with `vsnprintf` like fmpy does). The wrappers are safe: slices instead of
 //! pointer and length, FMU states as handles owned by their instance, and every instance freed
 //! when dropped. An enumeration is set by its item's name, the value read from TypeDefinitions.
 //!
-//!
-//! The FMI 3.0 FMUs load with [`fmi3::Library`] (see [`fmi3`]); [`fmi_version`] tells which
-//! an FMU is, and the traits [`Fmu`] and [`Slave`] run either with one code (the closed loop,
-//! the programs).
+//! The two versions are sibling modules with the same file names, [`fmi2`] and [`fmi3`]
+//! (`library.rs`, `instance.rs`, `ffi.rs`, `description.rs`, `logger.rs`), on what they share
+//! at the root (opening an FMU, the variables by name, the logger's records, FMU-state handles,
+//! the errors); [`fmi_version`] tells which an FMU is, and the traits [`Fmu`] and [`Slave`] run
+//! either with one code (the closed loop, the programs).
 //!
 //! ```no_run
 //! # fn main() -> Result<(), fmu_host::Error> {
-//! let lib = fmu_host::Library::load("DualArmPlant.fmu")?;
+//! let lib = fmu_host::fmi2::Library::load("DualArmPlant.fmu")?;
 //! let u1 = lib.vr("u[1]").ok_or_else(|| fmu_host::Error::Usage("no u[1]".into()))?;
 //! let mut inst = lib.instantiate("plant")?;
 //! inst.initialize(0.0, None)?;
@@ -27,7 +28,7 @@
 
 pub mod cli;
 pub mod closed_loop;
-pub mod ffi;
+pub mod fmi2;
 pub mod fmi3;
 pub mod logger;
 
@@ -35,7 +36,6 @@ mod archive;
 mod cosim;
 mod dynlib;
 mod error;
-mod instance;
 mod instance_methods;
 mod interface;
 mod items;
@@ -47,14 +47,12 @@ mod variable;
 mod version;
 mod xml;
 
-pub use model_description::fmi2::ModelDescription;
 pub use model_description::{Causality, Variability};
 
 pub use cosim::{Fmu, Slave};
 pub use error::{Error, Result, Status};
-pub use instance::{Instance, Options};
-pub use library::{binary_path, Library, PLATFORM};
-pub use locate::{fmu_dir, packaged, packaged3};
+pub use library::Options;
+pub use locate::{fmu_dir, packaged};
 pub use states::FmuState;
 pub use variable::{array_names, Type, Value, Variable};
 pub use version::{fmi_version, Version};

@@ -4,19 +4,18 @@
 use std::path::{Path, PathBuf};
 
 use crate::archive::{self, TempDir};
-use crate::{Error, Result};
+use crate::{Error, Result, Version};
 
 pub use facts::fmu_dir;
 
-/// The packaged FMI 2.0 `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that
-/// says how to build it.
-pub fn packaged(identifier: &str) -> Result<PathBuf> {
-    packaged_in(&fmu_dir(), identifier)
-}
-
-/// The packaged FMI 3.0 `<identifier>.fmu` in [`facts::fmi3_fmu_dir`].
-pub fn packaged3(identifier: &str) -> Result<PathBuf> {
-    packaged_in(&facts::fmi3_fmu_dir(), identifier)
+/// The packaged `<identifier>.fmu` of the FMI version `version` (in its folder of
+/// [`fmu_dir`]); a missing file is an error that says how to build it.
+pub fn packaged(version: Version, identifier: &str) -> Result<PathBuf> {
+    let dir = match version {
+        Version::Fmi2 => fmu_dir(),
+        Version::Fmi3 => facts::fmi3_fmu_dir(),
+    };
+    packaged_in(&dir, identifier)
 }
 
 fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {

@@ -1,7 +1,7 @@
-//! The logger callback: the variadic `fmi2CallbackLogger` is C (`logger.c`, formatting with
-//! `vsnprintf` as fmpy and fmi-rs do); it forwards the text to [`Environment`], the
-//! componentEnvironment of one instance, which keeps the recent messages and checks that the FMU
-//! passes back what it was given.
+//! What the loggers of both FMI versions hand their messages to: [`Environment`], the
+//! componentEnvironment (FMI 3.0: instanceEnvironment) of one instance, which keeps the recent
+//! messages and checks that the FMU passes back what it was given. The callbacks themselves are
+//! each version's `logger` (FMI 2.0's variadic one is C, `fmi2/logger.c`).
 
 use std::collections::VecDeque;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -9,30 +9,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use crate::Status;
 
-/// `fmi2CallbackLogger`.
-pub type CallbackLogger =
-    unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, ...);
-
-extern "C" {
-    fn fmu_host_logger(
-        environment: *mut c_void,
-        instance_name: *const c_char,
-        status: c_int,
-        category: *const c_char,
-        message: *const c_char,
-        ...
-    );
-}
-
-/// The C logger, for `fmi2CallbackFunctions.logger`; its componentEnvironment must be an
-/// [`Environment::as_ptr`].
-pub fn c_logger() -> CallbackLogger {
-    fmu_host_logger
-}
-
-/// Must match `FMU_HOST_MAGIC` in logger.c.
+/// Must match `FMU_HOST_MAGIC` in fmi2/logger.c.
 const MAGIC: u64 = 0x464d_5568_6f73_746c;
-/// Must match `FMU_HOST_BUFFER` in logger.c: longer messages arrive cut.
+/// Must match `FMU_HOST_BUFFER` in fmi2/logger.c: longer messages arrive cut.
 pub const BUFFER: usize = 2048;
 /// Messages kept per instance (for error reports); older ones are dropped.
 const KEPT: usize = 64;
@@ -240,7 +219,7 @@ unsafe extern "C" fn sink(
 ) {
     // A panic must not unwind into C (and from there into the FMU).
     let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        // SAFETY: logger.c checked the magic number, so `env` is an `Environment`.
+        // SAFETY: fmi2/logger.c checked the magic number, so `env` is an `Environment`.
         let env = unsafe { &*env };
         env.receive(instance_name, status, category, text, length);
     }));
@@ -249,6 +228,8 @@ unsafe extern "C" fn sink(
 #[cfg(test)]
 mod tests {
     use super::*;
+    // The messages come through FMI 2.0's C logger, the one that formats.
+    use crate::fmi2::logger::c_logger;
 
     fn log(env: &Environment, format: &CStr, argument: &CStr) {
         // SAFETY: valid strings, a "%s"-style format with one string argument.

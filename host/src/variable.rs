@@ -1,8 +1,7 @@
 //! One variable of an FMU's interface as the host sees it: name, value reference, base type,
 //! causality, variability and start value.
 
-use model_description::fmi2::{ScalarVariable, VariableKind};
-use model_description::{Causality, Variability};
+use crate::{Causality, Variability};
 
 /// The base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,27 +49,6 @@ pub struct Variable {
     pub variability: Variability,
     /// Its start value, if it has one.
     pub start: Option<Value>,
-}
-
-impl Variable {
-    pub(crate) fn from_scalar(v: &ScalarVariable) -> Variable {
-        use VariableKind as K;
-        let (ty, start) = match &v.kind {
-            K::Real(a) => (Type::Real, a.start.map(Value::Real)),
-            K::Integer(a) => (Type::Integer, a.start.map(Value::Integer)),
-            K::Boolean(a) => (Type::Boolean, a.start.map(Value::Boolean)),
-            K::String(a) => (Type::String, a.start.clone().map(Value::String)),
-            K::Enumeration(a) => (Type::Enumeration, a.start.map(Value::Integer)),
-        };
-        Variable {
-            name: v.name.clone(),
-            vr: v.value_reference,
-            ty,
-            causality: v.causality.unwrap_or(Causality::Local),
-            variability: v.variability.unwrap_or(Variability::Continuous),
-            start,
-        }
-    }
 }
 
 /// The names `prefix[1]` to `prefix[n]`: the elements of an array, as FMI's structured naming

@@ -8,7 +8,7 @@ use crate::{archive, xml, Error, Result};
 /// The FMI version of an FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Version {
-    /// FMI 2.0: load it with [`crate::Library`].
+    /// FMI 2.0: load it with [`crate::fmi2::Library`].
     Fmi2,
     /// FMI 3.0: load it with [`crate::fmi3::Library`].
     Fmi3,
@@ -21,6 +21,22 @@ impl Version {
             Some("2") => Some(Version::Fmi2),
             Some("3") => Some(Version::Fmi3),
             _ => None,
+        }
+    }
+
+    /// "FMI 2.0" or "FMI 3.0".
+    pub fn name(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "FMI 2.0",
+            Version::Fmi3 => "FMI 3.0",
+        }
+    }
+
+    /// The library type an FMU of this version loads with, as a path a user writes.
+    pub fn library(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "fmu_host::fmi2::Library",
+            Version::Fmi3 => "fmu_host::fmi3::Library",
         }
     }
 }

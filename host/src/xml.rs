@@ -1,9 +1,12 @@
 //! Reading an FMU's modelDescription.xml element by element, whatever its FMI version: each
-//! element's name, attributes and ancestors, so that a reader picks out what it needs by position.
+//! element's name, attributes and ancestors, so that a reader picks out what it needs by position;
+//! and the attributes both versions spell alike (numbers, causality, variability, start values).
 
 use std::collections::HashMap;
 
 use quick_xml::events::{BytesStart, Event};
+
+use crate::{Causality, Type, Value, Variability};
 
 /// One element: its name and its attributes, unescaped.
 pub(crate) struct Element {
@@ -75,6 +78,60 @@ pub(crate) fn fmi_version(xml: &str) -> Result<String, String> {
         Ok(())
     })?;
     version.ok_or_else(|| "modelDescription.xml has no root element".into())
+}
+
+/// The attribute `name` of `e` as a number of type `T`.
+pub(crate) fn number<T: std::str::FromStr>(e: &Element, name: &str) -> Result<T, String>
+where
+    T::Err: std::fmt::Display,
+{
+    let text = e.required(name)?;
+    text.trim()
+        .parse()
+        .map_err(|err| format!("<{} {name}={text:?}>: {err}", e.name))
+}
+
+/// The `causality` of the variable `variable` (`local` when absent; FMI 3.0's
+/// `structuralParameter` is a parameter).
+pub(crate) fn causality(e: &Element, variable: &str) -> Result<Causality, String> {
+    Ok(match e.get("causality").unwrap_or("local") {
+        "parameter" | "structuralParameter" => Causality::Parameter,
+        "calculatedParameter" => Causality::CalculatedParameter,
+        "input" => Causality::Input,
+        "output" => Causality::Output,
+        "local" => Causality::Local,
+        "independent" => Causality::Independent,
+        other => return Err(format!("{variable}: unknown causality {other:?}")),
+    })
+}
+
+/// The `variability` of the variable `variable`, `absent` when the attribute is.
+pub(crate) fn variability(e: &Element, variable: &str, absent: Variability) -> Result<Variability, String> {
+    Ok(match e.get("variability") {
+        None => absent,
+        Some("constant") => Variability::Constant,
+        Some("fixed") => Variability::Fixed,
+        Some("tunable") => Variability::Tunable,
+        Some("discrete") => Variability::Discrete,
+        Some("continuous") => Variability::Continuous,
+        Some(other) => return Err(format!("{variable}: unknown variability {other:?}")),
+    })
+}
+
+/// The `start` of `e`, the element of the variable `variable` of base type `ty`, if it has one
+/// (none for [`Type::Other`]).
+pub(crate) fn start(e: &Element, variable: &str, ty: Type) -> Result<Option<Value>, String> {
+    Ok(match (e.get("start"), ty) {
+        (None, _) | (Some(_), Type::Other) => None,
+        (Some(_), Type::Real) => Some(Value::Real(number(e, "start")?)),
+        (Some(_), Type::Integer | Type::Enumeration) => Some(Value::Integer(number(e, "start")?)),
+        (Some(text), Type::Boolean) => Some(Value::Boolean(match text.trim() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            other => return Err(format!("{variable}: start {other:?} is not a Boolean")),
+        })),
+        (Some(text), Type::String) => Some(Value::String(text.into())),
+    })
 }
 
 #[cfg(test)]

@@ -6,7 +6,8 @@
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::{array_names, Library};
+use fmu_host::array_names;
+use fmu_host::fmi2::Library;
 
 const THREADS: usize = 8;
 const STEPS: usize = 50_000;

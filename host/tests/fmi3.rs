@@ -2,22 +2,22 @@
 //! report: a library without the fmi3 functions, the wrong version, a wrong instantiationToken),
 //! refused calls carrying the FMU's message and leaving the instance as it was, what fmi3DoStep
 //! reports, FMU states that continue bit for bit, the paper's loop equal to the FMI 2.0 FMUs'
-//! bit for bit, and threads. The FMUs come from `fmu_host::packaged3` (and `packaged` for FMI
-//! 2.0); a missing FMU fails the test with the command that builds it.
+//! bit for bit, and threads. The FMUs come from `fmu_host::packaged` (of either version);
+//! a missing FMU fails the test with the command that builds it.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::PathBuf;
 
 use fmu_host::fmi3::{self, binary_path, Instance, Library};
-use fmu_host::{array_names, closed_loop, Causality, Error, Fmu, Status, Type, Variability};
+use fmu_host::{array_names, closed_loop, Causality, Error, Fmu, Status, Type, Variability, Version};
 
 fn load(identifier: &str) -> Library {
     Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn load2(identifier: &str) -> fmu_host::Library {
-    fmu_host::Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
+fn load2(identifier: &str) -> fmu_host::fmi2::Library {
+    fmu_host::fmi2::Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// A scratch directory laid out as an extracted FMI 3.0 FMU, removed at the end of the test.
@@ -62,7 +62,7 @@ fn the_fmus_load_with_time_first_and_the_fmi2_names_one_above() {
         let (lib, lib2) = (load(id), load2(id));
         assert!(lib.version().starts_with("3."), "{}", lib.version());
         assert!(!lib.instantiation_token().is_empty());
-        assert_eq!(lib.model_name(), lib2.model_description().model_name);
+        assert_eq!(lib.model_name(), lib2.model_name());
         let time = &lib.variables()[0];
         assert_eq!((time.name.as_str(), time.vr), ("time", 0));
         assert_eq!((time.ty, time.causality), (Type::Real, Causality::Independent));
@@ -116,21 +116,21 @@ fn an_fmu_and_its_directory_load_alike_and_the_directory_goes_with_the_last_user
 
 #[test]
 fn each_version_refuses_the_other_naming_the_right_loader() {
-    let e = fmu_host::Library::load(fmu_host::packaged3("DualArmPlant").unwrap())
+    let e = fmu_host::fmi2::Library::load(fmu_host::packaged(Version::Fmi3, "DualArmPlant").unwrap())
         .err()
         .unwrap();
     assert!(e.to_string().contains("fmu_host::fmi3::Library"), "{e}");
-    let e = Library::load(fmu_host::packaged("DualArmPlant").unwrap())
+    let e = Library::load(fmu_host::packaged(Version::Fmi2, "DualArmPlant").unwrap())
         .err()
         .unwrap();
-    assert!(e.to_string().contains("fmu_host::Library"), "{e}");
+    assert!(e.to_string().contains("fmu_host::fmi2::Library"), "{e}");
     let v = |p: PathBuf| fmu_host::fmi_version(p).unwrap();
     assert_eq!(
-        v(fmu_host::packaged3("DualArmPlant").unwrap()),
+        v(fmu_host::packaged(Version::Fmi3, "DualArmPlant").unwrap()),
         fmu_host::Version::Fmi3
     );
     assert_eq!(
-        v(fmu_host::packaged("DualArmPlant").unwrap()),
+        v(fmu_host::packaged(Version::Fmi2, "DualArmPlant").unwrap()),
         fmu_host::Version::Fmi2
     );
 }

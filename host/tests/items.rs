@@ -3,7 +3,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::{Error, Library, Value};
+use fmu_host::fmi2::Library;
+use fmu_host::{Error, Value};
 
 fn controller() -> Library {
     Library::load_packaged("DualArmController").unwrap_or_else(|e| panic!("{e}"))

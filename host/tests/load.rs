@@ -5,7 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use fmu_host::{binary_path, Error, Library, Status};
+use fmu_host::fmi2::{binary_path, Library};
+use fmu_host::{Error, Status};
 
 fn plant() -> Library {
     Library::load_packaged("DualArmPlant").unwrap_or_else(|e| panic!("{e}"))
@@ -18,7 +19,7 @@ impl Scratch {
     fn new(name: &str) -> Scratch {
         let dir = std::env::temp_dir().join(format!("fmu-host-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(dir.join("binaries").join(fmu_host::PLATFORM)).unwrap();
+        std::fs::create_dir_all(dir.join("binaries").join(fmu_host::fmi2::PLATFORM)).unwrap();
         Scratch(dir)
     }
 }

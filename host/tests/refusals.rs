@@ -6,7 +6,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::{Error, Instance, Library, Status};
+use fmu_host::fmi2::{Instance, Library};
+use fmu_host::{Error, Status};
 
 fn load(identifier: &str) -> Library {
     Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))

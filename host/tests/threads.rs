@@ -6,7 +6,8 @@
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use fmu_host::{array_names, Causality, Instance, Library, Type};
+use fmu_host::fmi2::{Instance, Library};
+use fmu_host::{array_names, Causality, Type};
 
 const THREADS: usize = 8;
 const STEPS: usize = 2000;

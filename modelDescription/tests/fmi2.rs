@@ -1,6 +1,9 @@
 //! Writing and reading whole FMI 2.0 model descriptions; the sample and the reference-style
 //! description are files in tests/data/fmi2/.
 
+// The sample file is the crate's own test data: one that does not read is a broken test.
+#![allow(clippy::expect_used)]
+
 use model_description::fmi2::*;
 
 type TestResult = Result<(), Box<dyn std::error::Error>>;

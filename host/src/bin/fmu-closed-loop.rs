@@ -8,13 +8,13 @@ use std::error::Error;
 use std::io::Write;
 use std::path::Path;
 
-use fmu_host::{closed_loop, fmi3, fmi_version, Fmu, Library, Version};
+use fmu_host::{closed_loop, fmi2, fmi3, fmi_version, Fmu, Version};
 
 /// The loop on the plant of type `P` and the controller at `ctrl`, of the version it is.
 fn with_plant<P: Fmu>(plant: &str, ctrl: &str, law: &str, steps: usize) -> Result<Vec<u8>, Box<dyn Error>> {
     let plant = P::load(Path::new(plant))?;
     match fmi_version(ctrl)? {
-        Version::Fmi2 => run(&plant, &Library::load(ctrl)?, law, steps),
+        Version::Fmi2 => run(&plant, &fmi2::Library::load(ctrl)?, law, steps),
         Version::Fmi3 => run(&plant, &fmi3::Library::load(ctrl)?, law, steps),
     }
 }
@@ -49,7 +49,7 @@ fn main() -> Result<(), Box<dyn Error>> {
         return Err(usage.into());
     };
     let bytes = match fmi_version(&plant)? {
-        Version::Fmi2 => with_plant::<Library>(&plant, &ctrl, &law, steps)?,
+        Version::Fmi2 => with_plant::<fmi2::Library>(&plant, &ctrl, &law, steps)?,
         Version::Fmi3 => with_plant::<fmi3::Library>(&plant, &ctrl, &law, steps)?,
     };
     std::fs::File::create(&out)?.write_all(&bytes)?;

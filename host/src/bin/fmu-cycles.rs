@@ -16,7 +16,7 @@ use std::error::Error;
 
 use std::path::Path;
 
-use fmu_host::{cli, fmi3, fmi_version, Causality, Fmu, Library, Slave, Type, Value, Version};
+use fmu_host::{cli, fmi2, fmi3, fmi_version, Causality, Fmu, Slave, Type, Value, Version};
 
 struct Args {
     fmu: String,
@@ -149,7 +149,7 @@ fn cycle<L: Fmu>(lib: &L, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dy
 fn main() -> Result<(), Box<dyn Error>> {
     let args = args()?;
     match fmi_version(&args.fmu)? {
-        Version::Fmi2 => cycles::<Library>(&args),
+        Version::Fmi2 => cycles::<fmi2::Library>(&args),
         Version::Fmi3 => cycles::<fmi3::Library>(&args),
     }
 }

@@ -7,7 +7,7 @@ use std::error::Error;
 
 use std::path::Path;
 
-use fmu_host::{cli, fmi3, fmi_version, Fmu, Library, Slave, Type, Version};
+use fmu_host::{cli, fmi2, fmi3, fmi_version, Fmu, Slave, Type, Version};
 
 fn args() -> Result<(String, usize, usize), String> {
     let usage = "usage: fmu-instances FMU [--count N] [--steps N]";
@@ -51,7 +51,7 @@ fn advance(inst: &mut impl Slave, outs: &[u32], steps: usize) -> Result<Vec<u64>
 fn main() -> Result<(), Box<dyn Error>> {
     let (fmu, count, steps) = args()?;
     match fmi_version(&fmu)? {
-        Version::Fmi2 => instances::<Library>(&fmu, count, steps),
+        Version::Fmi2 => instances::<fmi2::Library>(&fmu, count, steps),
         Version::Fmi3 => instances::<fmi3::Library>(&fmu, count, steps),
     }
 }

@@ -9,7 +9,7 @@
 
 use std::collections::HashMap;
 
-use crate::{xml, Causality, Type, Value, Variability, Variable};
+use crate::{xml, Causality, Type, Variability, Variable};
 
 /// The enumeration type of TypeDefinitions: its items' names and values, in their order.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,7 +72,7 @@ impl Description {
                     });
                 }
                 ([ROOT, "TypeDefinitions", "EnumerationType"], "Item") => {
-                    let item = (e.required("name")?.to_string(), number(e, "value")?);
+                    let item = (e.required("name")?.to_string(), xml::number(e, "value")?);
                     if let Some(t) = d.enumeration_types.last_mut() {
                         t.items.push(item);
                     }
@@ -92,17 +92,6 @@ impl Description {
     }
 }
 
-/// The attribute `name` of `e` as a number of type `T`.
-fn number<T: std::str::FromStr>(e: &xml::Element, name: &str) -> Result<T, String>
-where
-    T::Err: std::fmt::Display,
-{
-    let text = e.required(name)?;
-    text.trim()
-        .parse()
-        .map_err(|err| format!("<{} {name}={text:?}>: {err}", e.name))
-}
-
 fn variable(e: &xml::Element) -> Result<Variable, String> {
     let name = e.required("name")?.to_string();
     let ty = match e.name.as_str() {
@@ -113,41 +102,19 @@ fn variable(e: &xml::Element) -> Result<Variable, String> {
         "Enumeration" => Type::Enumeration,
         _ => Type::Other,
     };
-    let causality = match e.get("causality").unwrap_or("local") {
-        "parameter" | "structuralParameter" => Causality::Parameter,
-        "calculatedParameter" => Causality::CalculatedParameter,
-        "input" => Causality::Input,
-        "output" => Causality::Output,
-        "local" => Causality::Local,
-        "independent" => Causality::Independent,
-        other => return Err(format!("{name}: unknown causality {other:?}")),
+    let causality = xml::causality(e, &name)?;
+    let absent = if matches!(causality, Causality::Parameter | Causality::CalculatedParameter) {
+        Variability::Fixed
+    } else if ty == Type::Real {
+        Variability::Continuous
+    } else {
+        Variability::Discrete
     };
-    let parameter = matches!(causality, Causality::Parameter | Causality::CalculatedParameter);
-    let variability = match e.get("variability") {
-        None if parameter => Variability::Fixed,
-        None if ty == Type::Real => Variability::Continuous,
-        None => Variability::Discrete,
-        Some("constant") => Variability::Constant,
-        Some("fixed") => Variability::Fixed,
-        Some("tunable") => Variability::Tunable,
-        Some("discrete") => Variability::Discrete,
-        Some("continuous") => Variability::Continuous,
-        Some(other) => return Err(format!("{name}: unknown variability {other:?}")),
-    };
-    let start = match (e.get("start"), ty) {
-        (None, _) | (Some(_), Type::Other) => None,
-        (Some(_), Type::Real) => Some(Value::Real(number(e, "start")?)),
-        (Some(_), Type::Integer | Type::Enumeration) => Some(Value::Integer(number(e, "start")?)),
-        (Some(text), Type::Boolean) => Some(Value::Boolean(match text.trim() {
-            "true" | "1" => true,
-            "false" | "0" => false,
-            other => return Err(format!("{name}: start {other:?} is not a Boolean")),
-        })),
-        (Some(text), Type::String) => Some(Value::String(text.into())),
-    };
+    let variability = xml::variability(e, &name, absent)?;
+    let start = xml::start(e, &name, ty)?;
     Ok(Variable {
         name,
-        vr: number(e, "valueReference")?,
+        vr: xml::number(e, "valueReference")?,
         ty,
         causality,
         variability,
@@ -158,6 +125,7 @@ fn variable(e: &xml::Element) -> Result<Variable, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Value;
 
     const XML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{abc}">

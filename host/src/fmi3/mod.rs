@@ -1,5 +1,5 @@
 //! The FMI 3.0 side of the host: loads an FMI 3.0 Co-Simulation FMU as a master does and wraps
-//! its C API safely, beside the FMI 2.0 API of the crate's root, which stays as it is.
+//! its C API safely, beside the FMI 2.0 side in [`crate::fmi2`], with the same file names.
 //!
 //! What differs from FMI 2.0 (FMI 3.0.2): the library is in `binaries/<arch>-<sys>/` (2.5.1.4,
 //! [`PLATFORM`]); the modelDescription names an `instantiationToken` instead of a GUID; the
@@ -10,7 +10,7 @@
 //! reports what the step reached in four output arguments ([`StepOutcome`]) instead of the
 //! `fmi2Get*Status` functions. What is the same for both versions (unpacking, the variables by
 //! name, the logger's records, FMU-state handles, the error type) is shared with the FMI 2.0
-//! code.
+//! code at the crate's root.
 //!
 //! ```no_run
 //! # fn main() -> Result<(), fmu_host::Error> {

@@ -3,7 +3,7 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-use crate::logger::CallbackLogger;
+use crate::fmi2::logger::CallbackLogger;
 
 /// `fmi2Component`.
 pub type Component = *mut c_void;

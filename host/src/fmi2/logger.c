@@ -1,11 +1,11 @@
 /* The host's fmi2CallbackLogger. Like fmpy and fmi-rs, it runs the FMU's message through
  * vsnprintf (so a message passed in the format position with a '%' in it shows up here), then
- * hands the formatted text to the Rust side (logger.rs) together with the componentEnvironment. */
+ * hands the formatted text to the Rust side (src/logger.rs) together with the componentEnvironment. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-/* The start of every componentEnvironment this host passes; mirrored by logger.rs. */
+/* The start of every componentEnvironment this host passes; mirrored by src/logger.rs. */
 typedef struct fmu_host_environment fmu_host_environment;
 struct fmu_host_environment {
     unsigned long long magic;

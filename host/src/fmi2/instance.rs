@@ -4,24 +4,11 @@
 use std::ffi::c_char;
 use std::sync::Arc;
 
-use crate::ffi::{self, Boolean, Component, Functions, RawStatus};
-use crate::library::Shared;
-use crate::logger::{Callback, Environment};
+use crate::fmi2::ffi::{self, Boolean, Component, Functions, RawStatus};
+use crate::fmi2::library::Shared;
+use crate::logger::Environment;
 use crate::states::States;
 use crate::{Error, Result, Status};
-
-/// Options of [`crate::Library::instantiate_with`].
-#[derive(Clone, Default)]
-pub struct Options {
-    /// `loggingOn`.
-    pub logging_on: bool,
-    /// `visible`.
-    pub visible: bool,
-    /// Print every message to stderr.
-    pub echo: bool,
-    /// Called with every message.
-    pub callback: Option<Callback>,
-}
 
 /// One FMU instance. Dropping it frees its FMU states and the instance.
 pub struct Instance {
@@ -37,7 +24,7 @@ pub struct Instance {
 unsafe impl Send for Instance {}
 
 impl Instance {
-    /// The instance pointer, for tests that call [`crate::Library::functions`] directly.
+    /// The instance pointer, for tests that call [`crate::fmi2::Library::functions`] directly.
     pub fn component(&self) -> Component {
         self.c
     }

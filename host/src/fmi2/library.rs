@@ -1,0 +1,187 @@
+//! A loaded FMI 2.0 FMU: its modelDescription.xml read by the host's own reader, the library
+//! of `binaries/<platform>/` opened with every `fmi2*` function resolved, its variables and
+//! enumeration items by name, and `fmi2Instantiate`.
+
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use crate::dynlib::cstr;
+use crate::fmi2::description::{Description, EnumerationType};
+use crate::fmi2::ffi::{self, Boolean, CallbackFunctions, Functions};
+use crate::fmi2::{logger, Instance};
+use crate::library::{library_methods, Import};
+use crate::logger::Environment;
+use crate::{archive, items, Error, Options, Result, Status, Type, Variable, Version};
+
+/// FMI 2.0 to the opening code both versions share.
+pub(crate) struct Fmi2;
+
+impl Import for Fmi2 {
+    type Functions = Functions;
+    type Description = Description;
+    const VERSION: Version = Version::Fmi2;
+    const TOKEN: &'static str = "GUID";
+
+    fn read(xml: &str) -> std::result::Result<Description, String> {
+        Description::from_xml(xml)
+    }
+
+    fn identifier(description: &Description) -> Option<&str> {
+        description.co_simulation.as_deref()
+    }
+
+    fn token(description: &Description) -> &str {
+        &description.guid
+    }
+
+    fn variables(description: &Description) -> Vec<Variable> {
+        description.variables.clone()
+    }
+
+    fn binary_path(root: &Path, identifier: &str) -> PathBuf {
+        binary_path(root, identifier)
+    }
+
+    unsafe fn resolve(library: &libloading::Library) -> std::result::Result<Functions, String> {
+        // SAFETY: the caller vouches for the symbols' types.
+        unsafe { Functions::resolve(library) }
+    }
+
+    fn check_version(functions: &Functions) -> std::result::Result<(), String> {
+        // SAFETY: fmi2GetVersion takes no argument and returns a static string.
+        let version = unsafe { cstr((functions.get_version)()) };
+        if version == "2.0" {
+            Ok(())
+        } else {
+            Err(format!("fmi2GetVersion returns {version:?}, not \"2.0\""))
+        }
+    }
+
+    fn resources(resources: &Path) -> String {
+        // FMI 2.0.4, 2.1.5: fmuResourceLocation is a URI.
+        archive::file_uri(resources)
+    }
+}
+
+/// What an instance and its library share.
+pub(crate) type Shared = crate::library::Shared<Fmi2>;
+
+/// A loaded FMI 2.0 FMU: its shared library, resolved functions and model description. Cheap
+/// to clone; instances keep the library loaded.
+#[derive(Clone)]
+pub struct Library {
+    shared: Arc<Shared>,
+}
+
+/// The platform folder of `binaries/` whose library this build of the host loads.
+pub const PLATFORM: &str = facts::THIS_PLATFORM;
+
+library_methods!(Version::Fmi2, "fmi2GetVersion");
+
+impl Library {
+    /// The GUID from modelDescription.xml.
+    pub fn guid(&self) -> &str {
+        &self.shared.description.guid
+    }
+
+    /// The enumeration type `type_name` of TypeDefinitions.
+    pub fn enumeration_type(&self, type_name: &str) -> Result<&EnumerationType> {
+        self.shared
+            .description
+            .enumeration_types
+            .iter()
+            .find(|t| t.name == type_name)
+            .ok_or_else(|| items::no_type(type_name))
+    }
+
+    /// The value of the item `item` of the enumeration type `type_name`.
+    pub fn type_item(&self, type_name: &str, item: &str) -> Result<i32> {
+        let items = &self.enumeration_type(type_name)?.items;
+        items::item_value(type_name, items.iter().map(|i| (i.name.as_str(), i.value)), item)
+    }
+
+    /// The declared type of the Enumeration variable `variable`.
+    pub fn declared_type(&self, variable: &str) -> Result<&str> {
+        let v = self
+            .variable(variable)
+            .ok_or_else(|| Error::no_variable(variable))?;
+        match (v.ty, self.shared.description.declared_types.get(variable)) {
+            (Type::Enumeration, Some(t)) => Ok(t),
+            _ => Err(items::not_an_enumeration(variable)),
+        }
+    }
+
+    /// The value that sets the Enumeration variable `variable` to the item `item` of its
+    /// declared type (with [`Instance::set_integer`]).
+    pub fn variable_item(&self, variable: &str, item: &str) -> Result<i32> {
+        self.type_item(self.declared_type(variable)?, item)
+    }
+
+    /// `fmi2GetTypesPlatform`.
+    pub fn types_platform(&self) -> String {
+        // SAFETY: no argument; returns a static string.
+        unsafe { cstr((self.shared.functions.get_types_platform)()) }
+    }
+
+    /// `fmi2Instantiate` as a Co-Simulation slave, debug logging off.
+    pub fn instantiate(&self, name: &str) -> Result<Instance> {
+        self.instantiate_with(name, Options::default())
+    }
+
+    /// `fmi2Instantiate` with `options`.
+    pub fn instantiate_with(&self, name: &str, options: Options) -> Result<Instance> {
+        let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
+        let env = Environment::new(name, options.echo, options.callback);
+        let callbacks = CallbackFunctions {
+            logger: Some(logger::c_logger()),
+            allocate_memory: Some(calloc),
+            free_memory: Some(free),
+            step_finished: None,
+            component_environment: env.as_ptr(),
+        };
+        let f = &self.shared.functions;
+        // SAFETY: valid strings and callbacks; the environment outlives the instance (both are
+        // owned by the returned Instance, which frees the instance first).
+        let c = unsafe {
+            (f.instantiate)(
+                c_name.as_ptr(),
+                ffi::CO_SIMULATION,
+                self.shared.token.as_ptr(),
+                self.shared.resources.as_ptr(),
+                &callbacks,
+                Boolean::from(options.visible),
+                Boolean::from(options.logging_on),
+            )
+        };
+        if c.is_null() {
+            return Err(Error::Call {
+                function: "fmi2Instantiate",
+                status: Status::Error,
+                messages: env.texts_since(0),
+            });
+        }
+        Ok(Instance::new(self.shared.clone(), c, env))
+    }
+}
+
+/// The library of the FMU extracted to `root` that this build of the host loads:
+/// `binaries/<PLATFORM>/<identifier>.<extension>`.
+pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
+    let extension = facts::platform(PLATFORM).map_or("so", |p| p.extension);
+    root.join("binaries")
+        .join(PLATFORM)
+        .join(format!("{identifier}.{extension}"))
+}
+
+/// Host memory functions for `fmi2CallbackFunctions` (masters pass them even when the FMU says
+/// it does not use them).
+unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut std::ffi::c_void {
+    // SAFETY: plain libc allocation.
+    unsafe { libc::calloc(n, size) }
+}
+
+unsafe extern "C" fn free(p: *mut std::ffi::c_void) {
+    // SAFETY: `p` came from `calloc` above, or is NULL.
+    unsafe { libc::free(p) }
+}

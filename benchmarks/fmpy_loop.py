@@ -22,8 +22,8 @@ Runs one process on one core. Measures, in one run:
 - how the cost grows with the simulated time (1, 2, 5, 10 s) and with the number of closed
   loops stepped side by side in one process (1, 2, 4, 8).
 
-FMUs: `--fmu-dir` (default: env DUALARM_FMU_DIR, else target/fmu), `--idle-dir` (default: env
-DUALARM_IDLE_FMU_DIR, else `fmu-idle` next to the FMU folder). Build them with
+FMUs: `--fmu-dir` (default: `fmi2/` of the FMU root, env DUALARM_FMU_DIR, else target/fmu),
+`--idle-dir` (default: `fmi2/` of env DUALARM_IDLE_FMU_DIR, else of `fmu-idle` next to the FMU root). Build them with
 `cargo run --release -p packaging` and `cargo run --release -p packaging -- --idle`.
 """
 
@@ -182,7 +182,7 @@ def us_per_step(seconds: float, stop_time: float) -> float:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--fmu-dir", default=str(facts.fmu_dir()), help="our FMUs (default: %(default)s)")
+    ap.add_argument("--fmu-dir", default=str(facts.fmu_dir(2)), help="our FMUs (default: %(default)s)")
     ap.add_argument("--idle-dir", default=None, help="the idle FMUs (default: fmu-idle next to --fmu-dir)")
     ap.add_argument("--baseline-dir", default=os.environ.get("DUALARM_BASELINE_FMU_DIR"),
                     help="another build of the FMUs to compare with (env DUALARM_BASELINE_FMU_DIR)")
@@ -196,7 +196,7 @@ def main(argv=None) -> int:
                     help="master calls to measure (default: %(default)s)")
     ap.add_argument("--skip-scaling", action="store_true", help="only the ours/idle comparison")
     args = ap.parse_args(argv)
-    idle_dir = args.idle_dir or str(facts.fmu_idle_dir())
+    idle_dir = args.idle_dir or str(facts.fmu_idle_dir(2))
 
     print(f"machine: {machine()}; load average {os.getloadavg()[0]:.2f} at the start")
     scratch = tempfile.mkdtemp(prefix="dualarm-bench-")

@@ -49,8 +49,8 @@ fn main() {
     }
     let targets = targets(&facts);
     let target_items: String = targets.iter().map(|(_, t)| format!("    {t},\n")).collect();
-    let fmi2_platforms = platforms(&facts, "platforms", &targets);
-    let fmi3_platforms = platforms(&facts, "fmi3_platforms", &targets);
+    let fmi2 = version(&facts, 2, &targets);
+    let fmi3 = version(&facts, 3, &targets);
     let code = format!(
         "/// `[project] author` of facts.toml.\n\
          pub const AUTHOR: &str = {:?};\n\
@@ -62,8 +62,6 @@ fn main() {
          pub const FMU_DIR: &str = {:?};\n\
          /// `[paths] fmu_dir_env` of facts.toml.\n\
          pub const FMU_DIR_ENV: &str = {:?};\n\
-         /// `[paths] fmi3_dir` of facts.toml.\n\
-         pub const FMI3_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir` of facts.toml.\n\
          pub const FMU_IDLE_DIR: &str = {:?};\n\
          /// `[paths] fmu_idle_dir_env` of facts.toml.\n\
@@ -76,15 +74,14 @@ fn main() {
          pub const PAPER_GAINS: &[(&str, &str, f64)] = &[\n{}];\n\
          /// `[[targets]]` of facts.toml.\n\
          pub const TARGETS: &[Target] = &[\n{target_items}];\n\
-         /// `[[platforms]]` of facts.toml: those of the FMI 2.0 FMUs.\n\
-         pub const PLATFORMS: &[Platform] = &[\n{fmi2_platforms}];\n\
-         /// `[[fmi3_platforms]]` of facts.toml: those of the FMI 3.0 FMUs.\n\
-         pub const FMI3_PLATFORMS: &[Platform] = &[\n{fmi3_platforms}];\n",
+         /// `[fmi.2]` of facts.toml: FMI 2.0's folder and platforms.\n\
+         pub const FMI2: Fmi = {fmi2};\n\
+         /// `[fmi.3]` of facts.toml: FMI 3.0's folder and platforms.\n\
+         pub const FMI3: Fmi = {fmi3};\n",
         string("project", "author"),
         string("project", "copyright"),
         string("paths", "fmu_dir"),
         string("paths", "fmu_dir_env"),
-        string("paths", "fmi3_dir"),
         string("paths", "fmu_idle_dir"),
         string("paths", "fmu_idle_dir_env"),
         float("paper", "stop_time"),
@@ -127,46 +124,65 @@ fn targets(facts: &toml::Table) -> Vec<(String, String)> {
     targets
 }
 
-/// The platform list `key` (`platforms`, `fmi3_platforms`) as the items of a `&[Platform]`, each
-/// target taken from `targets` by its triple.
-fn platforms(facts: &toml::Table, key: &str, targets: &[(String, String)]) -> String {
-    let list = facts
-        .get(key)
+/// The table `[fmi.<major>]` as an `Fmi` expression, each platform's targets taken from
+/// `targets` by their triple.
+fn version(facts: &toml::Table, major: u8, targets: &[(String, String)]) -> String {
+    let key = format!("fmi.{major}");
+    let table = facts
+        .get("fmi")
+        .and_then(|f| f.get(major.to_string()))
+        .unwrap_or_else(|| fail(&format!("facts.toml: [{key}] is missing")));
+    let dir = table
+        .get("dir")
+        .and_then(|d| d.as_str())
+        .unwrap_or_else(|| fail(&format!("facts.toml: [{key}] needs a string dir")));
+    let list = table
+        .get("platforms")
         .and_then(|p| p.as_array())
-        .unwrap_or_else(|| fail(&format!("facts.toml: [[{key}]] is missing")));
+        .unwrap_or_else(|| fail(&format!("facts.toml: [{key}] needs a list of platforms")));
     let mut code = String::new();
     for (i, platform) in list.iter().enumerate() {
         let text = |name: &str| {
-            platform
-                .get(name)
-                .and_then(|v| v.as_str())
-                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {} needs a string {name}", i + 1)))
+            platform.get(name).and_then(|v| v.as_str()).unwrap_or_else(|| {
+                fail(&format!(
+                    "facts.toml: [{key}] platform {} needs a string {name}",
+                    i + 1
+                ))
+            })
         };
         let triples = platform
             .get("targets")
             .and_then(|t| t.as_array())
             .filter(|t| !t.is_empty())
-            .unwrap_or_else(|| fail(&format!("facts.toml: {key} {} needs a list of targets", i + 1)));
+            .unwrap_or_else(|| {
+                fail(&format!(
+                    "facts.toml: [{key}] platform {} needs a list of targets",
+                    i + 1
+                ))
+            });
         let mut items = String::new();
         for triple in triples {
-            let triple = triple
-                .as_str()
-                .unwrap_or_else(|| fail(&format!("facts.toml: {key} {}: targets are triples", i + 1)));
+            let triple = triple.as_str().unwrap_or_else(|| {
+                fail(&format!(
+                    "facts.toml: [{key}] platform {}: targets are triples",
+                    i + 1
+                ))
+            });
             let (_, target) = targets.iter().find(|(t, _)| t == triple).unwrap_or_else(|| {
                 fail(&format!(
-                    "facts.toml: {key} {}: {triple} is not in [[targets]]",
+                    "facts.toml: [{key}] platform {}: {triple} is not in [[targets]]",
                     i + 1
                 ))
             });
             items.push_str(&format!("{target}, "));
         }
         code.push_str(&format!(
-            "    Platform {{ folder: {:?}, extension: {:?}, targets: &[{items}] }},\n",
+            "        Platform {{ folder: {:?}, extension: {:?}, targets: &[{items}] }},\n",
             text("folder"),
             text("extension"),
         ));
     }
-    code
+    format!("Fmi {{ major: {major}, dir: {dir:?}, platforms: &[\n{code}    ] }}")
 }
 
 fn fail(message: &str) -> ! {

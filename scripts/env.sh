@@ -5,6 +5,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${DUALARM_VENV:-$ROOT/.venv}"
 PY="$VENV/bin/python"
+# The FMU root: each FMI version's FMUs are in its folder below it (fmi2/, fmi3/; facts.toml).
 export DUALARM_FMU_DIR="${DUALARM_FMU_DIR:-${CARGO_TARGET_DIR:-$ROOT/target}/fmu}"
 export PYTHONPATH="$ROOT/python${PYTHONPATH:+:$PYTHONPATH}"
 

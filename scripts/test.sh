@@ -23,9 +23,10 @@ command -v valgrind >/dev/null || { apt-get update -qq && apt-get install -y -qq
 memcheck() {
     valgrind --quiet --leak-check=full --errors-for-leak-kinds=definite,indirect --error-exitcode=1 "$@"
 }
-# Both FMI versions' FMUs (the FMI 3.0 ones in facts.toml's [paths] fmi3_dir of the FMUs' folder).
-FMI3_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmi3_fmu_dir())')"
-for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmController.fmu \
+# Both FMI versions' FMUs, each in its folder of the FMU root (facts.toml's [fmi.2] and [fmi.3] dir).
+FMI2_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmu_dir(2))')"
+FMI3_FMU_DIR="$("$PY" -c 'from dualarm import facts; print(facts.fmu_dir(3))')"
+for fmu in "$FMI2_FMU_DIR"/DualArmPlant.fmu "$FMI2_FMU_DIR"/DualArmController.fmu \
     "$FMI3_FMU_DIR"/DualArmPlant.fmu "$FMI3_FMU_DIR"/DualArmController.fmu; do
     step "valgrind memcheck: 1000 instance life cycles of ${fmu#"$DUALARM_FMU_DIR"/}"
     memcheck "$HOST_BIN/fmu-cycles" "$fmu"
@@ -51,7 +52,7 @@ ensure_qemu
 PATH="$VENV/bin:$PATH" "$ZIGBUILD" build --quiet --target aarch64-unknown-linux-gnu -p fmu-host --bins
 
 step "fmpy validate (both FMI versions)"
-for fmu in "$DUALARM_FMU_DIR"/*.fmu "$FMI3_FMU_DIR"/*.fmu; do
+for fmu in "$FMI2_FMU_DIR"/*.fmu "$FMI3_FMU_DIR"/*.fmu; do
     echo "$fmu"
     "$VENV/bin/fmpy" validate "$fmu"
 done

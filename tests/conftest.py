@@ -4,7 +4,7 @@ refused-call tests.
 
 `fmu` runs a test on each FMU in turn (the conformance tests); a test module about one FMU
 overrides it with that FMU's package, and `make` and `reference` follow. `fmu3`, `make3` and
-`reference3` are the same for the FMI 3.0 FMUs (`facts.fmi3_fmu_dir()`), `packages3` both of them."""
+`reference3` are the same for the FMI 3.0 FMUs (`facts.fmu_dir(3)`), `packages3` both of them."""
 
 from __future__ import annotations
 
@@ -120,7 +120,7 @@ def reference(make, fmu):
 @pytest.fixture(scope="session")
 def packages3(tmp_path_factory) -> dict[str, Fmu]:
     """Both FMI 3.0 FMUs, by spec name."""
-    return {name: Fmu(spec, tmp_path_factory, facts.fmi3_fmu_dir()) for name, spec in SPECS.items()}
+    return {name: Fmu(spec, tmp_path_factory, facts.fmu_dir(3)) for name, spec in SPECS.items()}
 
 
 @pytest.fixture(scope="session", params=list(SPECS))

@@ -32,7 +32,7 @@ FMUS = ("DualArmPlant", "DualArmController")
 def fmi3_fmu(name: str) -> Path:
     """The packaged FMI 3.0 FMU `name`; the test fails (never skips) where it is missing."""
     try:
-        return Path(fmu_path(name, folder=facts.fmi3_fmu_dir()))
+        return Path(fmu_path(name, folder=facts.fmu_dir(3)))
     except FileNotFoundError as e:
         pytest.fail(str(e), pytrace=False)
 

@@ -36,7 +36,7 @@ CARGO_TIMEOUT = 1800  # s; a cold build of the crate and its dependencies fits w
 
 def _fmu_dir(fmi: int):
     """The folder of the packaged pair of FMI version `fmi` (2 or 3)."""
-    return facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
+    return facts.fmu_dir(fmi)
 
 
 def _cargo(*args: str) -> subprocess.CompletedProcess:

@@ -36,8 +36,8 @@ FMUS = [
     ("3.0", "DualArmPlant", "fmu-plant-export3"),
     ("3.0", "DualArmController", "fmu-controller-export3"),
 ]
-# Where each version's FMUs and SSP are, below the FMU folder.
-FOLDERS = {"2.0": "", "3.0": facts.FMI3_DIR}
+# The FMI major version of each version's FMUs and SSP (their folder: facts.fmu_dir).
+FOLDERS = {"2.0": 2, "3.0": 3}
 
 
 def _toml(name: str) -> dict:
@@ -85,7 +85,7 @@ def linked(metadata) -> dict[str, list[dict]]:
 
 def packaged(version: str, name: str, suffix: str = ".fmu"):
     """The path of `name` + `suffix` among the packaged files of FMI `version`."""
-    return locate(f"{FOLDERS[version]}/{name}" if FOLDERS[version] else name, suffix)
+    return locate(name, suffix, facts.fmu_dir(FOLDERS[version]))
 
 
 def fmu_bytes(where: str, version: str, model_identifier: str) -> bytes:

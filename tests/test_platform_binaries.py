@@ -65,11 +65,11 @@ FMI3_FUNCTIONS = {
     "fmi3GetOutputDerivatives", "fmi3DoStep", "fmi3ActivateModelPartition",
 }
 
-# Per FMI version: its platforms in facts.toml, where its FMUs are (below the FMU folder), the
+# Per FMI version: its platforms in facts.toml, the folder of its FMUs, the
 # functions its libraries export.
 VERSIONS = {
-    "2.0": (facts.PLATFORMS, "", FMI2_FUNCTIONS),
-    "3.0": (facts.FMI3_PLATFORMS, facts.FMI3_DIR, FMI3_FUNCTIONS),
+    "2.0": (facts.platforms(2), facts.fmu_dir(2), FMI2_FUNCTIONS),
+    "3.0": (facts.platforms(3), facts.fmu_dir(3), FMI3_FUNCTIONS),
 }
 
 # What a Windows 10 installation has: the kernel and its API sets, the Universal C Runtime
@@ -89,7 +89,7 @@ MACOS_ARCHITECTURES = {
 def read(version: str, model_identifier: str) -> dict[str, bytes]:
     """The archive's entries under binaries/, by name."""
     folder = VERSIONS[version][1]
-    with zipfile.ZipFile(locate(f"{folder}/{model_identifier}" if folder else model_identifier)) as zf:
+    with zipfile.ZipFile(locate(model_identifier, folder=folder)) as zf:
         return {n: zf.read(n) for n in zf.namelist() if n.startswith("binaries/") and not n.endswith("/")}
 
 

@@ -32,8 +32,8 @@ from dualarm.master import load_pair
 STOP, H = 5.0, 1e-4
 
 
-# Each FMI version's DualArm.ssp, below the FMU folder.
-SSPS = {"2.0": "DualArm", "3.0": f"{facts.FMI3_DIR}/DualArm"}
+# The FMI major version of each version's DualArm.ssp, which is in that version's FMU folder.
+SSPS = {"2.0": 2, "3.0": 3}
 
 
 @pytest.fixture(scope="module")
@@ -50,7 +50,7 @@ def both(ssp_path, tmp_path_factory):
 
 @pytest.mark.parametrize("version", SSPS)
 def test_ssd_is_valid_and_wires_the_loop(version):
-    ssd = read_ssd(str(locate(SSPS[version], ".ssp")), validate=True)  # raises on an XSD violation
+    ssd = read_ssd(str(locate("DualArm", ".ssp", facts.fmu_dir(SSPS[version]))), validate=True)  # raises on an XSD violation
     names = {c.name: c.source for c in ssd.system.elements}
     assert names == {"plant": "resources/DualArmPlant.fmu", "controller": "resources/DualArmController.fmu"}
     wires = {(c.startElement, c.startConnector, c.endElement, c.endConnector) for c in ssd.system.connections}
@@ -62,7 +62,7 @@ def test_ssd_is_valid_and_wires_the_loop(version):
 
 @pytest.mark.parametrize("version", SSPS)
 def test_connectors_are_variables_of_the_fmus_it_carries(version, tmp_path):
-    path = locate(SSPS[version], ".ssp")
+    path = locate("DualArm", ".ssp", facts.fmu_dir(SSPS[version]))
     ssd = read_ssd(str(path), validate=True)
     with zipfile.ZipFile(path) as archive:
         archive.extractall(tmp_path)

@@ -6,7 +6,30 @@ use std::path::PathBuf;
 
 include!(concat!(env!("OUT_DIR"), "/facts.rs"));
 
-/// A platform the FMUs carry a library for (`[[platforms]]`, `[[fmi3_platforms]]` of facts.toml).
+/// One FMI version the FMUs are exported as (`[fmi.2]`, `[fmi.3]` of facts.toml): where its FMUs
+/// are written and the platforms they carry a library for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Fmi {
+    /// The major version, 2 or 3.
+    pub major: u8,
+    /// The folder of the FMU root (and of the idle root) that holds this version's FMUs.
+    pub dir: &'static str,
+    /// The platforms each of its FMUs carries a library for.
+    pub platforms: &'static [Platform],
+}
+
+impl Fmi {
+    /// The platform whose `binaries/` folder is `folder` (FMI 2.0: a platform name, FMI 3.0: a
+    /// platform tuple).
+    pub fn platform(&self, folder: &str) -> Option<&'static Platform> {
+        self.platforms.iter().find(|p| p.folder == folder)
+    }
+}
+
+/// The versions of facts.toml, FMI 2.0 first.
+pub const VERSIONS: [Fmi; 2] = [FMI2, FMI3];
+
+/// A platform the FMUs of one version carry a library for (`platforms` of `[fmi.N]`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Platform {
     /// The folder under `binaries/`, as the FMU's FMI version names it.
@@ -60,16 +83,6 @@ pub fn target(triple: &str) -> Option<&'static Target> {
     TARGETS.iter().find(|t| t.triple == triple)
 }
 
-/// The FMI 2.0 platform whose `binaries/` folder is `folder`.
-pub fn platform(folder: &str) -> Option<&'static Platform> {
-    PLATFORMS.iter().find(|p| p.folder == folder)
-}
-
-/// The FMI 3.0 platform whose `binaries/` folder (platform tuple) is `folder`.
-pub fn fmi3_platform(folder: &str) -> Option<&'static Platform> {
-    FMI3_PLATFORMS.iter().find(|p| p.folder == folder)
-}
-
 /// The largest difference at which two times near `t` are the same instant, s.
 pub fn same_instant_tolerance(t: f64) -> f64 {
     SAME_INSTANT * t.abs().max(1.0)
@@ -80,26 +93,32 @@ pub fn reached(a: f64, b: f64) -> bool {
     a >= b - same_instant_tolerance(b)
 }
 
-/// The folder of the packaged FMUs: `$DUALARM_FMU_DIR`, else `fmu/` in cargo's target directory
-/// (`$CARGO_TARGET_DIR`, else this workspace's `target/`).
-pub fn fmu_dir() -> PathBuf {
+/// The FMU root, below which each version's FMUs are: `$DUALARM_FMU_DIR`, else `fmu/` in
+/// cargo's target directory (`$CARGO_TARGET_DIR`, else this workspace's `target/`).
+pub fn fmu_root() -> PathBuf {
     if let Some(dir) = std::env::var_os(FMU_DIR_ENV) {
         return PathBuf::from(dir);
     }
     target_dir().join(FMU_DIR)
 }
 
-/// The folder of the packaged FMI 3.0 FMUs and their SSP: `fmi3/` in [`fmu_dir`].
-pub fn fmi3_fmu_dir() -> PathBuf {
-    fmu_dir().join(FMI3_DIR)
+/// The folder of the packaged FMUs of the version `fmi` and their SSP: its `dir` in
+/// [`fmu_root`] (`target/fmu/fmi2/`, `target/fmu/fmi3/`).
+pub fn fmu_dir(fmi: &Fmi) -> PathBuf {
+    fmu_root().join(fmi.dir)
 }
 
-/// The folder of the idle FMUs of the benchmarks: `$DUALARM_IDLE_FMU_DIR`, else `fmu-idle/` in
+/// The root of the idle FMUs of the benchmarks: `$DUALARM_IDLE_FMU_DIR`, else `fmu-idle/` in
 /// cargo's target directory.
-pub fn fmu_idle_dir() -> PathBuf {
+pub fn fmu_idle_root() -> PathBuf {
     std::env::var_os(FMU_IDLE_DIR_ENV)
         .map(PathBuf::from)
         .unwrap_or_else(|| target_dir().join(FMU_IDLE_DIR))
+}
+
+/// The folder of the idle FMUs of the version `fmi`: its `dir` in [`fmu_idle_root`].
+pub fn fmu_idle_dir(fmi: &Fmi) -> PathBuf {
+    fmu_idle_root().join(fmi.dir)
 }
 
 /// Cargo's target directory: `$CARGO_TARGET_DIR`, else this workspace's `target/`.
@@ -128,20 +147,25 @@ mod tests {
 
     #[test]
     fn every_platform_names_targets_of_the_target_table() {
-        for platform in PLATFORMS.iter().chain(FMI3_PLATFORMS) {
+        for platform in VERSIONS.iter().flat_map(|v| v.platforms) {
             for t in platform.targets {
                 assert_eq!(target(t.triple), Some(t), "{}", platform.folder);
             }
         }
         // A Linux library is linked against a glibc of facts.toml, also the aarch64 one.
-        assert!(fmi3_platform("aarch64-linux").is_some_and(|p| p.targets[0].glibc.is_some()));
-        assert!(fmi3_platform(THIS_FMI3_PLATFORM).is_some());
+        assert!(FMI3
+            .platform("aarch64-linux")
+            .is_some_and(|p| p.targets[0].glibc.is_some()));
+        assert!(FMI3.platform(THIS_FMI3_PLATFORM).is_some());
+        assert!(FMI2.platform(THIS_PLATFORM).is_some());
+        assert_eq!(VERSIONS.map(|v| v.major), [2, 3]);
     }
 
     #[test]
     fn the_fmus_are_in_the_target_directory_unless_told_otherwise() {
         if std::env::var_os(FMU_DIR_ENV).is_none() {
-            assert_eq!(fmu_dir(), target_dir().join(FMU_DIR));
+            assert_eq!(fmu_dir(&FMI2), target_dir().join(FMU_DIR).join("fmi2"));
+            assert_eq!(fmu_dir(&FMI3), target_dir().join(FMU_DIR).join("fmi3"));
         }
     }
 }

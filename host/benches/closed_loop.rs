@@ -4,10 +4,11 @@
 //! then controller, every signal of the scenario read and recorded at each step).
 //!
 //! Reports the time of a 5 s run, ns per step and the real-time factor (5 s over the wall time
-//! of a 5 s run). Besides our FMUs (env DUALARM_FMU_DIR, else `<target>/fmu`) it runs, when
-//! they are there, the idle FMUs (DUALARM_IDLE_FMU_DIR, else `<target>/fmu-idle`: every FMI call
-//! as usual but fmi2DoStep computes nothing, so they time the master and the FMI layer alone)
-//! and a baseline build to compare with (DUALARM_BASELINE_FMU_DIR), interleaved in one run; the
+//! of a 5 s run). Besides our FMI 2.0 FMUs (`fmi2/` of the FMU root, env DUALARM_FMU_DIR, else
+//! `<target>/fmu`) it runs, when they are there, the idle FMUs (`fmi2/` of DUALARM_IDLE_FMU_DIR,
+//! else of `<target>/fmu-idle`: every FMI call as usual but fmi2DoStep computes nothing, so they
+//! time the master and the FMI layer alone) and a baseline build to compare with
+//! (DUALARM_BASELINE_FMU_DIR, the folder holding its FMI 2.0 FMUs), interleaved in one run; the
 //! baseline must give the same recording as ours to rounding.
 
 use std::path::{Path, PathBuf};
@@ -152,8 +153,8 @@ impl ClosedLoop {
 /// The FMU folders to run: ours always, idle and baseline when present.
 fn variants() -> Vec<(&'static str, PathBuf)> {
     let env = |var: &str| std::env::var_os(var).map(PathBuf::from);
-    let ours = facts::fmu_dir();
-    let idle = facts::fmu_idle_dir();
+    let ours = facts::fmu_dir(&facts::FMI2);
+    let idle = facts::fmu_idle_dir(&facts::FMI2);
     let mut v = vec![("ours", ours)];
     if idle.join("DualArmPlant.fmu").is_file() {
         v.push(("idle", idle));

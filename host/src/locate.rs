@@ -6,16 +6,16 @@ use std::path::{Path, PathBuf};
 use crate::archive::{self, TempDir};
 use crate::{Error, Result, Version};
 
-pub use facts::fmu_dir;
+/// The folder of the packaged FMUs of the FMI version `version`: its folder (facts.toml) below
+/// the FMU root, `$DUALARM_FMU_DIR`, else `target/fmu` (`target/fmu/fmi2`, `target/fmu/fmi3`).
+pub fn fmu_dir(version: Version) -> PathBuf {
+    facts::fmu_dir(version.facts())
+}
 
-/// The packaged `<identifier>.fmu` of the FMI version `version` (in its folder of
-/// [`fmu_dir`]); a missing file is an error that says how to build it.
+/// The packaged `<identifier>.fmu` of the FMI version `version`, in [`fmu_dir`]; a missing
+/// file is an error that says how to build it.
 pub fn packaged(version: Version, identifier: &str) -> Result<PathBuf> {
-    let dir = match version {
-        Version::Fmi2 => fmu_dir(),
-        Version::Fmi3 => facts::fmi3_fmu_dir(),
-    };
-    packaged_in(&dir, identifier)
+    packaged_in(&fmu_dir(version), identifier)
 }
 
 fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {
@@ -25,7 +25,7 @@ fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {
     } else {
         Err(Error::Load(format!(
             "{} does not exist: build the FMUs first with `cargo run --release -p packaging` \
-             (DUALARM_FMU_DIR selects another directory)",
+             (DUALARM_FMU_DIR selects another FMU root)",
             path.display()
         )))
     }

@@ -32,6 +32,14 @@ impl Version {
         }
     }
 
+    /// The version's table in facts.toml: its FMUs' folder and platforms.
+    pub fn facts(self) -> &'static facts::Fmi {
+        match self {
+            Version::Fmi2 => &facts::FMI2,
+            Version::Fmi3 => &facts::FMI3,
+        }
+    }
+
     /// The library type an FMU of this version loads with, as a path a user writes.
     pub fn library(self) -> &'static str {
         match self {

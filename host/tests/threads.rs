@@ -1,6 +1,6 @@
 //! The packaged FMUs through their real C ABI: 8 threads, each with its own instance of the
 //! same library, run the same 2000-step scenario and give bit for bit the results of a serial
-//! run. The FMUs come from `fmu_host::fmu_dir()` (`DUALARM_FMU_DIR`); a missing FMU fails the
+//! run. The FMUs come from `fmu_host::fmu_dir(Version::Fmi2)` (below `DUALARM_FMU_DIR`); a missing FMU fails the
 //! test with the command that builds it.
 
 // Test code: a failed unwrap or expect is a failed test.

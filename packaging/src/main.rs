@@ -1,13 +1,15 @@
 //! `cargo run --release -p packaging`: builds the FMUs' shared libraries in release mode and
 //! writes each FMU as FMI 2.0 and as FMI 3.0 Co-Simulation, from the same model code:
 //!
-//! - `target/fmu/<modelIdentifier>.fmu` (FMI 2.0), with a library for every platform of
-//!   facts.toml's `[[platforms]]` (x86-64 Linux, x86-64 Windows, and macOS as one universal
-//!   x86_64 + arm64 library), and `target/fmu/DualArm.ssp` with the two wired together;
-//! - `target/fmu/fmi3/<modelIdentifier>.fmu` (FMI 3.0, the folder facts.toml's `[paths]
-//!   fmi3_dir`), with a library for every platform of `[[fmi3_platforms]]` (x86-64 and aarch64
-//!   Linux, x86-64 Windows, x86-64 and arm64 macOS, one library per folder), and
-//!   `target/fmu/fmi3/DualArm.ssp`.
+//! - `target/fmu/fmi2/<modelIdentifier>.fmu` (FMI 2.0), with a library for every platform of
+//!   facts.toml's `[fmi.2]` (x86-64 Linux, x86-64 Windows, and macOS as one universal
+//!   x86_64 + arm64 library), and `target/fmu/fmi2/DualArm.ssp` with the two wired together;
+//! - `target/fmu/fmi3/<modelIdentifier>.fmu` (FMI 3.0), with a library for every platform of
+//!   `[fmi.3]` (x86-64 and aarch64 Linux, x86-64 Windows, x86-64 and arm64 macOS, one library
+//!   per folder), and `target/fmu/fmi3/DualArm.ssp`.
+//!
+//! Each version's folder is its `dir` in facts.toml, below the FMU root (`target/fmu`, or
+//! `$DUALARM_FMU_DIR`).
 //!
 //! Each has its modelDescription.xml (generated from the model's variable table by the fmi2 or
 //! fmi3 crate), one library per platform in `binaries/<platform>/`, `documentation/index.html`
@@ -22,7 +24,7 @@
 //! either FMI version, say `linux64,win64`; see [`select`] for what a name brings along); a
 //! platform that cannot be built stops the build with what is missing, never a thinner FMU than
 //! asked for. `--no-build` packages the libraries already built; `--out DIR` writes elsewhere
-//! (the FMI 3.0 FMUs in `DIR/fmi3`); `--idle` builds the benchmarks' idle FMUs instead (the
+//! (the FMUs in `DIR/fmi2` and `DIR/fmi3`); `--idle` builds the benchmarks' idle FMUs instead (the
 //! export crates' `idle` feature: every FMI call as usual, but the step computes nothing; by
 //! default both versions with the library of the machine's own platform only) into a target
 //! directory of their own, `<target>/idle`, and writes them to `<target>/fmu-idle` (or `--out
@@ -198,10 +200,10 @@ fn run() -> Result<(), String> {
         }
         return Ok(());
     }
-    let normal_out = facts::fmu_dir();
+    let normal_out = facts::fmu_root();
     let out = out.unwrap_or_else(|| {
         if idle {
-            facts::fmu_idle_dir()
+            facts::fmu_idle_root()
         } else {
             normal_out.clone()
         }

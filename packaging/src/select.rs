@@ -1,5 +1,5 @@
-//! What one run packages: the FMI versions (2.0 and 3.0, each with its own platform list in
-//! facts.toml and its own output folder) and, of each, the platforms chosen.
+//! What one run packages: the FMI versions (2.0 and 3.0, each with its own table in facts.toml:
+//! its platforms and its output folder) and, of each, the platforms chosen.
 //!
 //! A platform named with `--platforms` brings along every platform of the other version that is
 //! built from the same Rust targets (`linux64` is also `x86_64-linux`; `darwin64` also
@@ -21,12 +21,17 @@ pub enum Version {
 impl Version {
     pub const ALL: [Version; 2] = [Version::Fmi2, Version::Fmi3];
 
-    /// Its platforms in facts.toml (`[[platforms]]`, `[[fmi3_platforms]]`).
-    pub fn platforms(self) -> &'static [Platform] {
+    /// Its table in facts.toml (`[fmi.2]`, `[fmi.3]`).
+    pub fn facts(self) -> &'static facts::Fmi {
         match self {
-            Version::Fmi2 => facts::PLATFORMS,
-            Version::Fmi3 => facts::FMI3_PLATFORMS,
+            Version::Fmi2 => &facts::FMI2,
+            Version::Fmi3 => &facts::FMI3,
         }
+    }
+
+    /// Its platforms in facts.toml.
+    pub fn platforms(self) -> &'static [Platform] {
+        self.facts().platforms
     }
 
     /// Its `binaries/` folder of the machine this runs on.
@@ -37,13 +42,10 @@ impl Version {
         }
     }
 
-    /// Where its FMUs and SSP go in the output folder `out`: FMI 2.0 in `out` itself (where
-    /// they always were), FMI 3.0 in facts.toml's `[paths] fmi3_dir` below it.
+    /// Where its FMUs and SSP go in the output root `out`: the version's `dir` of facts.toml
+    /// below it (`out/fmi2`, `out/fmi3`).
     pub fn folder(self, out: &Path) -> PathBuf {
-        match self {
-            Version::Fmi2 => out.to_path_buf(),
-            Version::Fmi3 => out.join(facts::FMI3_DIR),
-        }
+        out.join(self.facts().dir)
     }
 
     pub fn name(self) -> &'static str {
@@ -178,13 +180,13 @@ mod tests {
     fn all_builds_every_target_once() {
         let s = Selection::all();
         assert_eq!(s.triples().len(), facts::TARGETS.len());
-        assert_eq!(s.platforms(Version::Fmi3).len(), facts::FMI3_PLATFORMS.len());
+        assert_eq!(s.platforms(Version::Fmi3).len(), facts::FMI3.platforms.len());
     }
 
     #[test]
-    fn the_fmi3_fmus_go_below_the_fmi2_ones() {
+    fn each_version_has_its_folder_below_the_root() {
         let out = Path::new("out");
-        assert_eq!(Version::Fmi2.folder(out), out);
-        assert_eq!(Version::Fmi3.folder(out), out.join(facts::FMI3_DIR));
+        assert_eq!(Version::Fmi2.folder(out), out.join("fmi2"));
+        assert_eq!(Version::Fmi3.folder(out), out.join("fmi3"));
     }
 }

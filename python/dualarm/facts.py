@@ -23,20 +23,35 @@ PAPER: dict = _FACTS["paper"]
 TARGETS: dict = {t["triple"]: t for t in _FACTS["targets"]}
 
 
-def _platforms(key: str) -> list:
-    """facts.toml's list `key` with each platform's targets as the records of TARGETS."""
-    return [{**p, "targets": [TARGETS[t] for t in p["targets"]]} for p in _FACTS[key]]
+def _platforms(listed: list) -> list:
+    """A platform list of facts.toml with each platform's targets as the records of TARGETS."""
+    return [{**p, "targets": [TARGETS[t] for t in p["targets"]]} for p in listed]
 
 
-# The platforms each FMI 2.0 FMU carries a library for: folder, extension, targets (as TARGETS').
-PLATFORMS: list = _platforms("platforms")
-# The same for the FMI 3.0 FMUs, each folder an FMI 3.0 platform tuple with one target.
-FMI3_PLATFORMS: list = _platforms("fmi3_platforms")
+# Per FMI version (2, 3), facts.toml's [fmi.N]: "dir", the folder of the FMU root holding its FMUs
+# and SSP, and "platforms", those its FMUs carry a library for (folder, extension, targets as
+# TARGETS'; FMI 2.0's folders are platform names, FMI 3.0's platform tuples).
+FMI: dict = {int(major): {"dir": v["dir"], "platforms": _platforms(v["platforms"])}
+             for major, v in _FACTS["fmi"].items()}
 _PATHS = _FACTS["paths"]
-# The environment variable that names another folder of packaged FMUs.
+# The environment variable that names another FMU root.
 FMU_DIR_ENV: str = _PATHS["fmu_dir_env"]
-# The subfolder of the FMU folder that holds the FMI 3.0 FMUs and their SSP.
-FMI3_DIR: str = _PATHS["fmi3_dir"]
+
+
+def _version(fmi: int) -> dict:
+    if fmi not in FMI:
+        raise ValueError(f"FMI {fmi}: the FMUs are packaged for FMI {' and '.join(map(str, FMI))}")
+    return FMI[fmi]
+
+
+def platforms(fmi: int) -> list:
+    """The platforms the FMUs of FMI version `fmi` (2 or 3) carry a library for."""
+    return _version(fmi)["platforms"]
+
+
+def fmi_dir(fmi: int) -> str:
+    """The folder of FMI version `fmi`'s FMUs below the FMU root (and the idle root): "fmi2", "fmi3"."""
+    return _version(fmi)["dir"]
 
 
 def same_instant(a: float, b: float) -> bool:
@@ -49,16 +64,22 @@ def target_dir() -> Path:
     return Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
 
 
-def fmu_dir() -> Path:
-    """The folder of the packaged FMUs: $DUALARM_FMU_DIR, else fmu/ in cargo's target directory."""
+def fmu_root() -> Path:
+    """The FMU root, below which each version's FMUs are: $DUALARM_FMU_DIR, else fmu/ in cargo's
+    target directory."""
     return Path(os.environ.get(FMU_DIR_ENV, target_dir() / _PATHS["fmu_dir"]))
 
 
-def fmi3_fmu_dir() -> Path:
-    """The folder of the packaged FMI 3.0 FMUs and their SSP: fmi3/ in fmu_dir()."""
-    return fmu_dir() / FMI3_DIR
+def fmu_dir(fmi: int) -> Path:
+    """The folder of the packaged FMUs of FMI version `fmi` and their SSP: fmi2/ or fmi3/ of fmu_root()."""
+    return fmu_root() / fmi_dir(fmi)
 
 
-def fmu_idle_dir() -> Path:
-    """The folder of the benchmarks' idle FMUs: $DUALARM_IDLE_FMU_DIR, else fmu-idle/ beside fmu/."""
+def fmu_idle_root() -> Path:
+    """The root of the benchmarks' idle FMUs: $DUALARM_IDLE_FMU_DIR, else fmu-idle/ beside fmu/."""
     return Path(os.environ.get(_PATHS["fmu_idle_dir_env"], target_dir() / _PATHS["fmu_idle_dir"]))
+
+
+def fmu_idle_dir(fmi: int) -> Path:
+    """The folder of the idle FMUs of FMI version `fmi`: fmi2/ or fmi3/ of fmu_idle_root()."""
+    return fmu_idle_root() / fmi_dir(fmi)

@@ -25,17 +25,16 @@ INTEGERS = ("Integer", "Int32")
 
 def fmu_folder(fmi: int = 2):
     """The folder of the packaged FMUs of FMI version `fmi` (2 or 3)."""
-    if fmi not in (2, 3):
-        raise ValueError(f"FMI {fmi}: the FMUs are packaged for FMI 2 and 3")
-    return facts.fmu_dir() if fmi == 2 else facts.fmi3_fmu_dir()
+    return facts.fmu_dir(fmi)
 
 
 def fmu_path(name: str, suffix: str = ".fmu", folder: str | os.PathLike | None = None) -> str:
-    """The packaged file `name` + `suffix` in `folder` (default: `facts.fmu_dir()`)."""
-    path = os.path.join(folder if folder is not None else facts.fmu_dir(), name + suffix)
+    """The packaged file `name` + `suffix` in `folder` (default: the FMI 2.0 FMUs', `facts.fmu_dir(2)`)."""
+    path = os.path.join(folder if folder is not None else facts.fmu_dir(2), name + suffix)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"{path} not found: build it with `cargo run --release -p packaging` "
-                                f"(writes target/fmu/), or point {facts.FMU_DIR_ENV} at the folder holding it")
+                                f"(writes target/fmu/fmi2/ and target/fmu/fmi3/), or point {facts.FMU_DIR_ENV} at the "
+                                f"FMU root holding them")
     return path
 
 

@@ -168,7 +168,7 @@ impl Library {
 /// The library of the FMU extracted to `root` that this build of the host loads:
 /// `binaries/<PLATFORM>/<identifier>.<extension>`.
 pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
-    let extension = facts::platform(PLATFORM).map_or("so", |p| p.extension);
+    let extension = facts::FMI2.platform(PLATFORM).map_or("so", |p| p.extension);
     root.join("binaries")
         .join(PLATFORM)
         .join(format!("{identifier}.{extension}"))

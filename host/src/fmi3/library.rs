@@ -83,7 +83,9 @@ pub const PLATFORM: &str = facts::THIS_FMI3_PLATFORM;
 /// The library of the FMI 3.0 FMU extracted to `root` that this build of the host loads:
 /// `binaries/<PLATFORM>/<identifier>.<extension>`.
 pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
-    let extension = facts::fmi3_platform(PLATFORM).map_or(std::env::consts::DLL_EXTENSION, |p| p.extension);
+    let extension = facts::FMI3
+        .platform(PLATFORM)
+        .map_or(std::env::consts::DLL_EXTENSION, |p| p.extension);
     root.join("binaries")
         .join(PLATFORM)
         .join(format!("{identifier}.{extension}"))

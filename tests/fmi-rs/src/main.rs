@@ -11,7 +11,7 @@ use fmi_rs_master::{default_signals, run_closed_loop, Record, Recording, V2, V3}
 const USAGE: &str = "usage: fmi-rs-master [--fmi 2|3] [--fmu-dir DIR] [--law NAME] [--scale X] [--stop T] [--step H] [--record paper|outputs]
   --fmi 2|3      the FMI version of the FMUs (default 2)
   --fmu-dir DIR  folder holding DualArmPlant.fmu and DualArmController.fmu of that version
-                 (default: $DUALARM_FMU_DIR, else target/fmu, and its fmi3/ for FMI 3.0)
+                 (default: fmi2/ or fmi3/ of $DUALARM_FMU_DIR, else of target/fmu)
   --law NAME     the control law, an item of the controller's law: PID, SMC or SMC_sign
                  (default SMC)
   --scale X      Kp (PID) or Gamma (SMC, SMC_sign) relative to the paper's (default 1)
@@ -101,10 +101,10 @@ fn run(o: &Options) -> Result<(), Box<dyn std::error::Error>> {
         Record::Signals(&signals)
     };
     let rec: Recording = if o.fmi == 2 {
-        let dir = o.fmu_dir.clone().unwrap_or_else(facts::fmu_dir);
+        let dir = o.fmu_dir.clone().unwrap_or_else(|| facts::fmu_dir(&facts::FMI2));
         run_closed_loop::<V2>(&dir, &o.law, o.scale, o.stop, o.step, record)?
     } else {
-        let dir = o.fmu_dir.clone().unwrap_or_else(facts::fmi3_fmu_dir);
+        let dir = o.fmu_dir.clone().unwrap_or_else(|| facts::fmu_dir(&facts::FMI3));
         run_closed_loop::<V3>(&dir, &o.law, o.scale, o.stop, o.step, record)?
     };
     let mut out = BufWriter::new(std::io::stdout().lock());

@@ -1,7 +1,7 @@
 //! The packaged FMUs through the `fmi` crate: their model descriptions as it reads them, and the
 //! closed loop for each control law.
 //!
-//! The FMUs come from `$DUALARM_FMU_DIR`, else the workspace's `target/fmu`. A missing FMU fails
+//! The FMUs come from `fmi2/` of `$DUALARM_FMU_DIR`, else of the workspace's `target/fmu`. A missing FMU fails
 //! the tests (never skips them): a green run must mean the FMUs were exercised.
 
 // Helpers outside #[test] functions are test code too.
@@ -22,13 +22,16 @@ use fmi_rs_master::{
     CONTROLLER, LAW, PLANT, V2, V3,
 };
 
-use facts::fmu_dir;
+/// The FMI 2.0 FMUs' folder.
+fn fmu_dir() -> PathBuf {
+    facts::fmu_dir(&facts::FMI2)
+}
 
 /// The FMU's path; panics with the build command when it is missing.
 fn locate(model: &str) -> PathBuf {
     match fmu_path(&fmu_dir(), model) {
         Ok(path) => path,
-        Err(e) => panic!("{e}, or point DUALARM_FMU_DIR at the folder holding it"),
+        Err(e) => panic!("{e}, or point DUALARM_FMU_DIR at the FMU root holding its fmi2/ folder"),
     }
 }
 

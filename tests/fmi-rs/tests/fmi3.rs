@@ -1,7 +1,7 @@
 //! The packaged FMI 3.0 pair through the `fmi` crate's FMI 3.0 import: its variables as this
 //! master reads them, and its closed loop against the FMI 2.0 pair's, bit for bit.
 //!
-//! The FMUs come from `facts::fmi3_fmu_dir()` and `facts::fmu_dir()`. A missing FMU fails the
+//! The FMUs come from `facts::fmu_dir(&facts::FMI3)` and `facts::fmu_dir(&facts::FMI2)`. A missing FMU fails the
 //! tests (never skips them).
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -19,7 +19,7 @@ fn load<V: Version>(dir: &std::path::Path, model: &'static str) -> V::Import {
 
 #[test]
 fn the_wiring_variables_have_their_types_by_name() {
-    let dir = facts::fmi3_fmu_dir();
+    let dir = facts::fmu_dir(&facts::FMI3);
     let plant = load::<V3>(&dir, PLANT);
     let ctrl = load::<V3>(&dir, CONTROLLER);
     for j in 1..=4 {
@@ -53,8 +53,18 @@ fn the_wiring_variables_have_their_types_by_name() {
 /// Item names and values of FMI 3.0's `EnumerationType` are those of FMI 2.0's `SimpleType`.
 #[test]
 fn the_law_items_are_the_fmi2_items() {
-    let v3 = V3::items(&load::<V3>(&facts::fmi3_fmu_dir(), CONTROLLER), CONTROLLER, LAW).unwrap();
-    let v2 = V2::items(&load::<V2>(&facts::fmu_dir(), CONTROLLER), CONTROLLER, LAW).unwrap();
+    let v3 = V3::items(
+        &load::<V3>(&facts::fmu_dir(&facts::FMI3), CONTROLLER),
+        CONTROLLER,
+        LAW,
+    )
+    .unwrap();
+    let v2 = V2::items(
+        &load::<V2>(&facts::fmu_dir(&facts::FMI2), CONTROLLER),
+        CONTROLLER,
+        LAW,
+    )
+    .unwrap();
     assert_eq!(v3, v2);
     let names: Vec<&str> = v3.iter().map(|l| l.name.as_str()).collect();
     assert_eq!(names, ["PID", "SMC", "SMC_sign"]);
@@ -74,8 +84,8 @@ fn every_output<V: Version>(dir: &std::path::Path, law: &str) -> Recording {
 #[test]
 fn the_fmi3_pair_gives_the_fmi2_pairs_outputs_bit_for_bit() {
     for law in ["PID", "SMC", "SMC_sign"] {
-        let v3 = every_output::<V3>(&facts::fmi3_fmu_dir(), law);
-        let v2 = every_output::<V2>(&facts::fmu_dir(), law);
+        let v3 = every_output::<V3>(&facts::fmu_dir(&facts::FMI3), law);
+        let v2 = every_output::<V2>(&facts::fmu_dir(&facts::FMI2), law);
         assert_eq!(v3.names, v2.names, "{law}");
         assert!(v3.names.len() > 20, "{law}: only {:?}", v3.names);
         assert_eq!(v3.time, v2.time, "{law}");

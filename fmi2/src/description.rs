@@ -6,7 +6,7 @@ use fmu_core::description::{
     initial_knowns, log_categories, real_min, unit_definitions, Header, Page,
 };
 use fmu_core::{Kind, Model, Variable};
-use model_description as md;
+use model_description::fmi2 as md;
 use model_description::Causality;
 
 /// The tool named in `generationTool`.

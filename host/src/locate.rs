@@ -4,19 +4,18 @@
 use std::path::{Path, PathBuf};
 
 use crate::archive::{self, TempDir};
-use crate::{Error, Result};
+use crate::{Error, Result, Version};
 
-pub use facts::fmu_dir;
-
-/// The packaged FMI 2.0 `<identifier>.fmu` in [`fmu_dir`]; a missing file is an error that
-/// says how to build it.
-pub fn packaged(identifier: &str) -> Result<PathBuf> {
-    packaged_in(&fmu_dir(), identifier)
+/// The folder of the packaged FMUs of the FMI version `version`: its folder (facts.toml) below
+/// the FMU root, `$DUALARM_FMU_DIR`, else `target/fmu` (`target/fmu/fmi2`, `target/fmu/fmi3`).
+pub fn fmu_dir(version: Version) -> PathBuf {
+    facts::fmu_dir(version.facts())
 }
 
-/// The packaged FMI 3.0 `<identifier>.fmu` in [`facts::fmi3_fmu_dir`].
-pub fn packaged3(identifier: &str) -> Result<PathBuf> {
-    packaged_in(&facts::fmi3_fmu_dir(), identifier)
+/// The packaged `<identifier>.fmu` of the FMI version `version`, in [`fmu_dir`]; a missing
+/// file is an error that says how to build it.
+pub fn packaged(version: Version, identifier: &str) -> Result<PathBuf> {
+    packaged_in(&fmu_dir(version), identifier)
 }
 
 fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {
@@ -26,7 +25,7 @@ fn packaged_in(dir: &Path, identifier: &str) -> Result<PathBuf> {
     } else {
         Err(Error::Load(format!(
             "{} does not exist: build the FMUs first with `cargo run --release -p packaging` \
-             (DUALARM_FMU_DIR selects another directory)",
+             (DUALARM_FMU_DIR selects another FMU root)",
             path.display()
         )))
     }

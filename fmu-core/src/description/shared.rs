@@ -4,7 +4,7 @@
 //! both versions; which variables get which `initial`, `min` and display unit, and which knowns
 //! an output depends on in initialization mode, is the same decision in both.
 
-use model_description as md;
+use model_description::fmi2 as md;
 use model_description::{Causality, Initial};
 
 use crate::logging::CATEGORIES;

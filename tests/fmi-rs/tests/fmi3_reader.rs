@@ -29,10 +29,27 @@ fn the_crate_refuses_units_on_float64_variables() {
     let err = Fmi3ModelDescription::deserialize(XML)
         .err()
         .map(|e| e.to_string());
-    assert!(
-        err.is_some(),
+    // Refused for the attribute the workaround removes, not for anything else in the XML.
+    assert_eq!(
+        err.as_deref(),
+        Some(r#"unknown field "unit" in element "FmiFloat64""#),
         "the crate now reads unit on <Float64>: drop the workaround"
     );
+    // Each of the attributes removed is one the crate refuses, on its own.
+    let readable = without_unread_attributes(XML).unwrap();
+    for attribute in UNREAD_FLOAT64_ATTRIBUTES {
+        let time = r#"<Float64 name="time""#;
+        assert!(readable.contains(time), "{readable}");
+        let one = readable.replace(time, &format!(r#"<Float64 {attribute}="1" name="time""#));
+        let err = Fmi3ModelDescription::deserialize(&one)
+            .err()
+            .map(|e| e.to_string());
+        assert_eq!(
+            err,
+            Some(format!(r#"unknown field "{attribute}" in element "FmiFloat64""#)),
+            "the crate now reads {attribute} on <Float64>: drop it from the workaround"
+        );
+    }
 }
 
 #[test]

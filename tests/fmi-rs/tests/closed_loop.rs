@@ -382,17 +382,28 @@ fn missing_fmu_names_the_build_command() {
     }
 }
 
+/// A stop time that is not a whole number of steps is refused before any FMU is loaded (the
+/// folder here holds none), as `BadTiming` naming both times.
 #[test]
 fn a_bad_stop_time_is_refused() {
-    let err = run_closed_loop::<V2>(
-        &fmu_dir(),
-        "SMC",
-        1.0,
-        0.00015,
-        STEP,
-        Record::Signals(&default_signals()),
-    );
-    assert!(err.is_err());
+    let dir = std::env::temp_dir().join("fmi-rs-master-no-fmus");
+    let signals = default_signals();
+    let errors = [
+        run_closed_loop::<V2>(&dir, "SMC", 1.0, 0.00015, STEP, Record::Signals(&signals)).err(),
+        run_closed_loop::<V3>(&dir, "SMC", 1.0, 0.00015, STEP, Record::Signals(&signals)).err(),
+    ];
+    for err in errors {
+        match err {
+            Some(e @ Error::BadTiming { stop_time, step }) => {
+                assert_eq!((stop_time, step), (0.00015, STEP));
+                assert_eq!(
+                    e.to_string(),
+                    format!("stop time 0.00015 is not a multiple of step {STEP}")
+                );
+            }
+            other => panic!("not refused as a bad timing: {other:?}"),
+        }
+    }
 }
 
 /// The law's items as this master reads them, named as the options and tests name them; the

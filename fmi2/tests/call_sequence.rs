@@ -178,13 +178,28 @@ fn the_toy_reaches_every_synchronous_state() {
     assert_eq!(PointMass::reachable(), &expected[..]);
 }
 
-/// After fmi2Fatal, fmi2FreeInstance still releases the instance (and other instances are
+/// In every state, after fmi2Fatal too, fmi2FreeInstance releases the instance: every byte it
+/// and its model held is given back (counted on this thread by [`Held`]; other instances are
 /// untouched: see the panic tests).
 fn free_instance_works_in_every_reachable_state<S: Subject>() {
     for &state in S::reachable() {
-        let inst = Inst::<S>::new();
-        drive(&inst, state);
-        drop(inst);
+        // The first round builds what the layer builds once per process; the second is counted.
+        for counted in [false, true] {
+            let before = held();
+            let inst = Inst::<S>::new();
+            quietly(|| drive(&inst, state));
+            let live = held() - before;
+            drop(inst);
+            if counted {
+                assert!(live > 0, "{}: the instance holds no memory", state.name());
+                assert_eq!(
+                    held() - before,
+                    0,
+                    "{}: fmi2FreeInstance kept bytes of the {live} the instance held",
+                    state.name()
+                );
+            }
+        }
     }
 }
 
@@ -206,3 +221,76 @@ fn instantiate_is_independent_of_other_instances_states<S: Subject>() {
         assert_eq!(inst.state(), s);
     }
 }
+
+/// Runs `f` with this thread's panic messages unprinted (the others' still printed): the test
+/// harness keeps what a test prints in a buffer that would count as held.
+fn quietly<T>(f: impl FnOnce() -> T) -> T {
+    thread_local! {
+        static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET.with(std::cell::Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    QUIET.with(|q| q.set(true));
+    let result = f();
+    QUIET.with(|q| q.set(false));
+    result
+}
+
+/// Counts the bytes the current thread holds (allocated less freed), so that the harness's other
+/// threads do not disturb the count: what fmi2FreeInstance must give back.
+struct Held;
+
+thread_local! {
+    static HELD: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
+}
+
+fn hold(bytes: isize) {
+    let _ = HELD.try_with(|h| h.set(h.get() + bytes));
+}
+
+fn held() -> isize {
+    HELD.with(std::cell::Cell::get)
+}
+
+// SAFETY: forwards to the system allocator unchanged.
+unsafe impl std::alloc::GlobalAlloc for Held {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { std::alloc::System.alloc(layout) };
+        if !p.is_null() {
+            hold(layout.size() as isize);
+        }
+        p
+    }
+    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
+        if !p.is_null() {
+            hold(layout.size() as isize);
+        }
+        p
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
+        if !p.is_null() {
+            hold(new_size as isize - layout.size() as isize);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        hold(-(layout.size() as isize));
+        // SAFETY: forwarded contract.
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Held = Held;

@@ -603,8 +603,45 @@ fn results_do_not_depend_on_the_communication_points() {
 
 #[test]
 fn noise_samples_are_reproducible_and_standard_normal() {
+    // Reproducible: the samples are those recorded here (ChaCha8, seed and stream as in
+    // `standard_noise`, Box-Muller through libm), bit for bit on every platform; a change of the
+    // generator, the seeding, the stream or the transform changes them.
+    let recorded: [(i32, u64, [f64; 4]); 3] = [
+        (
+            1,
+            0,
+            [
+                1.180694150218985,
+                0.652803895210771,
+                0.19469728747317586,
+                0.9976188005194601,
+            ],
+        ),
+        (
+            1,
+            17,
+            [
+                0.08666062240149085,
+                0.5058439531094816,
+                -0.41134374974717836,
+                0.07833315955183874,
+            ],
+        ),
+        (
+            2,
+            123_456_789,
+            [
+                2.289997038342957,
+                1.4980135174943536,
+                -0.5015695141668722,
+                0.3759820323594408,
+            ],
+        ),
+    ];
+    for (seed, k, z) in recorded {
+        assert_eq!(standard_noise(seed, k), z, "seed {seed}, sample {k}");
+    }
     for k in [0, 1, 17, 123_456_789] {
-        assert_eq!(standard_noise(1, k), standard_noise(1, k));
         let (a, b) = (standard_noise(1, k), standard_noise(2, k));
         assert!(
             (0..4).all(|i| a[i] != b[i]),

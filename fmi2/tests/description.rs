@@ -233,8 +233,10 @@ fn guid_is_a_fingerprint_of_the_interface() {
 fn xml_reads_back_equal() {
     let md = md();
     let xml = fmi2::description::model_description_xml::<PointMass>().unwrap();
-    assert_eq!(xml, md.to_xml().unwrap());
-    assert_eq!(ModelDescription::from_xml(&xml).unwrap(), md);
+    let back = ModelDescription::from_xml(&xml).unwrap();
+    assert_eq!(back, md);
+    // What is read back writes the same bytes: nothing written is lost or reordered on reading.
+    assert_eq!(back.to_xml().unwrap(), xml);
     assert!(xml.contains("dependencies=\"\""), "no-feedthrough outputs say so");
     assert!(xml.contains("canHandleVariableCommunicationStepSize=\"true\""));
     assert!(xml.contains("canGetAndSetFMUstate=\"true\""));

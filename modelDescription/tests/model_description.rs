@@ -341,7 +341,8 @@ fn realistic_description_round_trips() -> TestResult {
 fn output_is_deterministic_and_indented() -> TestResult {
     let md = sample();
     let xml = md.to_xml()?;
-    assert_eq!(xml, md.clone().to_xml()?);
+    // Deterministic: `realistic_description_round_trips` writes the description read back from
+    // these bytes and gets them again.
     assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription "));
     assert!(xml.contains("\n  <CoSimulation "), "{xml}");
     assert!(xml.contains("\n    <ScalarVariable "), "{xml}");

@@ -271,8 +271,49 @@ fn wiring_variables_have_the_right_type_and_causality() {
 const STOP: f64 = 0.5;
 const STEP: f64 = facts::PAPER_STEP;
 
+/// The largest |e[j]| over the 0.5 s run, per law: what the model gives (the same on every
+/// platform and in both versions, bit for bit), pinned to a relative 1e-9. That margin only
+/// absorbs the last digits of a printed number; a change of the plant, the controller or the
+/// master's stepping that matters moves them by far more.
+/// Regenerate with `cargo test -p fmi-rs-master --test closed_loop -- --nocapture`, which
+/// prints them, when a change of the results is meant.
+const MAX_ERRORS: [(&str, [f64; 4]); 3] = [
+    (
+        "PID",
+        [
+            0.009469386429949045,
+            0.007808648744560331,
+            0.00954346133550521,
+            0.007715003092038097,
+        ],
+    ),
+    (
+        "SMC",
+        [
+            0.00044426515246809295,
+            0.0011677610831799523,
+            0.0004504571611771979,
+            0.0011463987349171756,
+        ],
+    ),
+    (
+        "SMC_sign",
+        [
+            3.640396596504836e-5,
+            0.0001699114934681223,
+            2.8043661069787618e-5,
+            0.0001452802670454112,
+        ],
+    ),
+];
+
 /// Runs 0.5 s and checks what must hold for any sane law; returns ise_e at the end per joint.
-fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
+fn sane_run(law: &str) -> [f64; 4] {
+    let max_errors = MAX_ERRORS
+        .iter()
+        .find(|(l, _)| *l == law)
+        .map(|(_, m)| *m)
+        .unwrap_or_else(|| panic!("no recorded errors for {law}"));
     for model in [PLANT, CONTROLLER] {
         locate(model);
     }
@@ -302,9 +343,11 @@ fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
         let ise_e = col(&format!("ise_e[{j}]"));
         let ise_u = col(&format!("ise_u[{j}]"));
         let e_max = e.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        println!("law {law}: max |e[{j}]| = {e_max:?}");
+        let recorded = max_errors[j - 1];
         assert!(
-            e_max < max_error,
-            "law {law}: |e[{j}]| reaches {e_max} rad (limit {max_error})"
+            (e_max - recorded).abs() <= 1e-9 * recorded,
+            "law {law}: |e[{j}]| reaches {e_max:?} rad, recorded {recorded:?}"
         );
         for (name, ise) in [("ise_e", &ise_e), ("ise_u", &ise_u)] {
             assert_eq!(ise[0], 0.0, "law {law}: {name}[{j}] starts at {}", ise[0]);
@@ -317,12 +360,13 @@ fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
                 "law {law}: {name}[{j}] does not grow"
             );
         }
-        // The running integrals agree with the recorded signals (to the quadrature rule).
+        // The running integrals are the sums of the recorded squares times h (the controller's
+        // rule): an identity, to rounding.
         let sum_e: f64 = e[1..].iter().map(|v| v * v * STEP).sum();
         let sum_u: f64 = u[1..].iter().map(|v| v * v * STEP).sum();
         for (name, ise, sum) in [("ise_e", ise_e[n], sum_e), ("ise_u", ise_u[n], sum_u)] {
             assert!(
-                (ise - sum).abs() <= 0.05 * sum,
+                (ise - sum).abs() <= 1e-9 * sum,
                 "law {law}: {name}[{j}] = {ise}, sum of squares x h = {sum}"
             );
         }
@@ -333,25 +377,25 @@ fn sane_run(law: &str, max_error: f64) -> [f64; 4] {
 
 #[test]
 fn closed_loop_pid() {
-    sane_run("PID", 0.02);
+    sane_run("PID");
 }
 
 #[test]
 fn closed_loop_smc() {
-    sane_run("SMC", 0.005);
+    sane_run("SMC");
 }
 
 #[test]
 fn closed_loop_smc_sign() {
-    sane_run("SMC_sign", 0.005);
+    sane_run("SMC_sign");
 }
 
 /// The paper's ranking: both sliding-mode laws track better than the PID on every joint.
 #[test]
 fn sliding_mode_beats_pid() {
-    let pid = sane_run("PID", 0.02);
+    let pid = sane_run("PID");
     for law in ["SMC", "SMC_sign"] {
-        let smc = sane_run(law, 0.005);
+        let smc = sane_run(law);
         for j in 0..4 {
             assert!(
                 smc[j] < pid[j],

@@ -45,9 +45,44 @@ fn a_fmu_and_its_extracted_directory_load_alike() {
     copy_fmu(lib.root(), &scratch.0);
     let from_dir = Library::load(&scratch.0).unwrap();
     assert_eq!(from_dir.guid(), lib.guid());
-    let mut inst = from_dir.instantiate("p").unwrap();
+    // Alike: the same description, and the same values of every variable after
+    // initialization and after each step, bit for bit.
+    assert_eq!(from_dir.model_description(), lib.model_description());
+    assert_eq!(from_dir.variables(), lib.variables());
+    assert_eq!(trajectory(&from_dir), trajectory(&lib));
+}
+
+/// Every Real, Integer (Enumeration too) and Boolean value of an instance, by name, Reals as
+/// their bits (the plant has no String variable to read).
+fn values(lib: &Library, inst: &mut fmu_host::Instance) -> Vec<(String, String)> {
+    use fmu_host::Type;
+    let mut out = Vec::new();
+    for v in lib.variables() {
+        let value = match v.ty {
+            Type::Real => format!("{:016x}", inst.get_real(&[v.vr]).unwrap()[0].to_bits()),
+            Type::Integer | Type::Enumeration => inst.get_integer(&[v.vr]).unwrap()[0].to_string(),
+            Type::Boolean => inst.get_boolean(&[v.vr]).unwrap()[0].to_string(),
+            Type::String | Type::Other => continue,
+        };
+        out.push((v.name.clone(), value));
+    }
+    out
+}
+
+/// Every value after initialization and after each of 20 steps of 1 ms, the torques on.
+fn trajectory(lib: &Library) -> Vec<Vec<(String, String)>> {
+    let u = lib.vrs(&["u[1]", "u[2]", "u[3]", "u[4]"]).unwrap();
+    let mut inst = lib.instantiate("p").unwrap();
     inst.initialize(0.0, None).unwrap();
-    inst.do_step(0.0, 1e-3).unwrap();
+    let mut out = vec![values(lib, &mut inst)];
+    for k in 0..20 {
+        inst.set_real(&u, &[2.0, -1.0, 0.5, -0.25]).unwrap();
+        inst.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
+        out.push(values(lib, &mut inst));
+    }
+    assert!(out.len() == 21 && out[0].len() > 40, "{} values", out[0].len());
+    assert_ne!(out[0], out[20], "the steps moved nothing");
+    out
 }
 
 #[test]

@@ -102,9 +102,11 @@ fn an_fmu_and_its_directory_load_alike_and_the_directory_goes_with_the_last_user
     let scratch = Scratch::plant("dir");
     let from_dir = Library::load(&scratch.0).unwrap();
     assert_eq!(from_dir.instantiation_token(), lib.instantiation_token());
-    let mut inst = from_dir.instantiate("p").unwrap();
-    inst.initialize(0.0, None).unwrap();
-    inst.do_step(0.0, 1e-3).unwrap();
+    // Alike: the same description, and the same values of every variable after
+    // initialization and after each step, bit for bit.
+    assert_eq!(from_dir.description(), lib.description());
+    assert_eq!(from_dir.variables(), lib.variables());
+    assert_eq!(trajectory(&from_dir), trajectory(&lib));
 
     let root = lib.root().to_path_buf();
     let inst = lib.instantiate("p").unwrap();
@@ -112,6 +114,39 @@ fn an_fmu_and_its_directory_load_alike_and_the_directory_goes_with_the_last_user
     assert!(root.exists(), "removed while an instance uses it");
     drop(inst);
     assert!(!root.exists());
+}
+
+/// Every Float64, Int32, Int64 (the Enumerations) and Boolean value of an instance, by name,
+/// Float64s as their bits (the plant has no other type to read).
+fn values(lib: &Library, inst: &mut Instance) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for v in lib.variables() {
+        let value = match v.ty {
+            Type::Real => format!("{:016x}", inst.get_float64(&[v.vr]).unwrap()[0].to_bits()),
+            Type::Integer => inst.get_int32(&[v.vr]).unwrap()[0].to_string(),
+            Type::Enumeration => inst.get_int64(&[v.vr]).unwrap()[0].to_string(),
+            Type::Boolean => inst.get_boolean(&[v.vr]).unwrap()[0].to_string(),
+            Type::String | Type::Other => continue,
+        };
+        out.push((v.name.clone(), value));
+    }
+    out
+}
+
+/// Every value after initialization and after each of 20 steps of 1 ms, the torques on.
+fn trajectory(lib: &Library) -> Vec<Vec<(String, String)>> {
+    let u = lib.vrs(&["u[1]", "u[2]", "u[3]", "u[4]"]).unwrap();
+    let mut inst = lib.instantiate("p").unwrap();
+    inst.initialize(0.0, None).unwrap();
+    let mut out = vec![values(lib, &mut inst)];
+    for k in 0..20 {
+        inst.set_float64(&u, &[2.0, -1.0, 0.5, -0.25]).unwrap();
+        inst.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
+        out.push(values(lib, &mut inst));
+    }
+    assert!(out.len() == 21 && out[0].len() > 40, "{} values", out[0].len());
+    assert_ne!(out[0], out[20], "the steps moved nothing");
+    out
 }
 
 #[test]
@@ -230,11 +265,17 @@ fn refused_calls_carry_the_fmu_s_message_and_change_nothing() {
     let law = lib.vrs(&["law"]).unwrap();
     refused(&mut inst, &["99"], |i| i.set_int64(&law, &[99]));
     refused(&mut inst, &["999999"], |i| i.get_float64(&[999_999]));
-    refused(&mut inst, &[], |i| i.do_step(0.0, 1e-3));
+    refused(
+        &mut inst,
+        &["illegal call sequence in state Initialization Mode"],
+        |i| i.do_step(0.0, 1e-3),
+    );
     inst.exit_initialization_mode().unwrap();
     // `time` is the independent variable: fmi3Set* may not write it (3.0.2, 2.4.7.4).
     refused(&mut inst, &["time"], |i| i.set_float64(&[0], &[1.0]));
-    refused(&mut inst, &[], |i| i.exit_initialization_mode());
+    refused(&mut inst, &["illegal call sequence in state Step Mode"], |i| {
+        i.exit_initialization_mode()
+    });
     let e = inst.set_float64(&[1, 2], &[0.0]).unwrap_err();
     assert!(matches!(e, Error::Usage(_)));
     inst.do_step(0.0, 1e-3).unwrap();

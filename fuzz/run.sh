@@ -7,7 +7,11 @@
 #
 # The corpus grows in fuzz/corpus/<target>, crashing inputs land in fuzz/artifacts/<target>;
 # inputs that once failed are kept in fuzz/regressions/<target> and run first.
+#
+# Strict: a model panic on a crafted FMU state fails the run like any other panic (the harness's
+# default; FUZZ_STRICT=0 only notes it, for exploring by hand).
 set -euo pipefail
+export FUZZ_STRICT="${FUZZ_STRICT:-1}"
 
 duration="${1:-60}"
 case "$duration" in
@@ -35,19 +39,21 @@ if [ -n "${CARGO_TARGET_DIR:-}" ]; then
     target_dir=(--target-dir "$CARGO_TARGET_DIR/fuzz")
 fi
 
-echo "==> building the fuzz targets"
+echo "==> building the fuzz targets (FUZZ_STRICT=$FUZZ_STRICT)"
 cargo "${toolchain[@]}" fuzz build "${target_dir[@]}"
 
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 failed=0
-for target in call_sequence deserialize fmi3_call_sequence fmi3_deserialize; do
-    # Inputs that once failed, kept in regressions/<target>: each is run once first.
+for target in fmi2_call_sequence fmi2_deserialize fmi3_call_sequence fmi3_deserialize; do
+    # Inputs that once failed, kept in regressions/<target>: each is run once first, with a
+    # minute for each (a hang is still one: the plant's refused step of a million internal steps
+    # takes seconds under AddressSanitizer, over 10 s on a loaded machine).
     regressions=(regressions/"$target"/*)
     if [ -e "${regressions[0]}" ]; then
         echo "==> $target on its ${#regressions[@]} regression input(s)"
         if ! cargo "${toolchain[@]}" fuzz run "${target_dir[@]}" "$target" "${regressions[@]}" -- \
-            -timeout=10 >"$log" 2>&1; then
+            -timeout=60 >"$log" 2>&1; then
             echo "$target: a regression input FAILED"
             grep -v '^#[0-9]' "$log" | tail -n 60
             failed=1
@@ -63,7 +69,8 @@ for target in call_sequence deserialize fmi3_call_sequence fmi3_deserialize; do
     fi
     runs="$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)"
     echo "$target: ${runs:-?} executions in $duration s, $result"
-    # The layer's guard catching a model panic on a crafted state (see src/model_panic.rs).
+    # With FUZZ_STRICT=0: the layer's guard catching a model panic on a crafted state (see
+    # src/model_panic.rs).
     grep '^note: ' "$log" || true
     if [ "$result" = FAILED ]; then
         grep -v '^#[0-9]' "$log" | tail -n 60

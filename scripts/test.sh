@@ -35,8 +35,9 @@ for fmu in "$DUALARM_FMU_DIR"/DualArmPlant.fmu "$DUALARM_FMU_DIR"/DualArmControl
     "$HOST_BIN/fmu-instances" "$fmu"
 done
 
-step "fuzzing (cargo-fuzz, ${DUALARM_FUZZ_SECONDS:-60} s per target)"
-bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-60}"
+step "fuzzing (cargo-fuzz, strict, ${DUALARM_FUZZ_SECONDS:-60} s per target)"
+# Strict: a model panic on a crafted FMU state fails CI too (fuzz/README.md).
+FUZZ_STRICT=1 bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-60}"
 step "the Windows host under Wine: its tests against the win64 libraries"
 ensure_wine
 export WINEPREFIX="$DUALARM_WINEPREFIX" WINEDEBUG=-all

@@ -1,5 +1,5 @@
 //! Random sequences of FMI 3.0 calls with random arguments on real instances: see
-//! `Fmi3Sequence` in src/fmi3_sequence.rs.
+//! `Fmi3Sequence` in src/fmi3/call_sequence.rs.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -1,4 +1,4 @@
-//! Bytes into fmi3DeserializeFMUState: see src/fmi3_state.rs.
+//! Bytes into fmi3DeserializeFMUState: see src/fmi3/deserialize.rs.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;

@@ -1,6 +1,8 @@
 //! A model panic on a crafted FMU state, let through to the layer's guard and reported once.
 //!
-//! libFuzzer's hook would abort on it; `FUZZ_STRICT=1` keeps that.
+//! Strict by default: a model panic fails the run (libFuzzer's hook aborts on it, and a harness
+//! that sees the guard's fmi2Fatal fails too). `FUZZ_STRICT=0` lets such a panic reach the
+//! layer's guard instead and notes it once, to look past it while exploring.
 
 thread_local! {
     static CAUGHT_BY_THE_LAYER: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
@@ -24,11 +26,11 @@ pub(crate) fn panics_caught_by_the_layer<T>(f: impl FnOnce() -> T) -> T {
     result
 }
 
-/// `FUZZ_STRICT=1`: a model panic while stepping a crafted state aborts the run too (see
-/// [`crate::deserialize`]).
+/// Whether a model panic while stepping a crafted state fails the run (see
+/// [`crate::fmi2::deserialize`]): unless `FUZZ_STRICT=0`.
 pub(crate) fn strict() -> bool {
     static STRICT: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_some())
+    *STRICT.get_or_init(|| std::env::var_os("FUZZ_STRICT").is_none_or(|v| v != "0"))
 }
 
 /// Prints the first caught model panic of the process, so that a run shows it once.

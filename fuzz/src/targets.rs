@@ -7,8 +7,8 @@ use fmu_plant::Plant;
 
 use crate::CallSequence;
 
-/// The `call_sequence` target.
-pub fn call_sequence(data: &[u8]) {
+/// The `fmi2_call_sequence` target.
+pub fn fmi2_call_sequence(data: &[u8]) {
     let Some((&model, data)) = data.split_first() else {
         return;
     };
@@ -18,14 +18,14 @@ pub fn call_sequence(data: &[u8]) {
     }
 }
 
-/// The `deserialize` target.
-pub fn deserialize(data: &[u8]) {
+/// The `fmi2_deserialize` target.
+pub fn fmi2_deserialize(data: &[u8]) {
     let Some((&model, data)) = data.split_first() else {
         return;
     };
     match model % 2 {
-        0 => crate::deserialize::deserialize::<Plant>(data),
-        _ => crate::deserialize::deserialize::<Controller>(data),
+        0 => crate::fmi2::deserialize::deserialize::<Plant>(data),
+        _ => crate::fmi2::deserialize::deserialize::<Controller>(data),
     }
 }
 
@@ -46,7 +46,43 @@ pub fn fmi3_deserialize(data: &[u8]) {
         return;
     };
     match model % 2 {
-        0 => crate::fmi3_state::deserialize::<Plant>(data),
-        _ => crate::fmi3_state::deserialize::<Controller>(data),
+        0 => crate::fmi3::deserialize::deserialize::<Plant>(data),
+        _ => crate::fmi3::deserialize::deserialize::<Controller>(data),
+    }
+}
+
+/// A target's entry point.
+pub type Target = fn(&[u8]);
+
+/// Every target by name, as `fuzz_targets/` and `regressions/` name them.
+pub const ALL: [(&str, Target); 4] = [
+    ("fmi2_call_sequence", fmi2_call_sequence),
+    ("fmi2_deserialize", fmi2_deserialize),
+    ("fmi3_call_sequence", fmi3_call_sequence),
+    ("fmi3_deserialize", fmi3_deserialize),
+];
+
+#[cfg(test)]
+mod tests {
+    /// The inputs in `regressions/<target>/`, which `run.sh` runs before fuzzing, run here too,
+    /// for every target (strictly: a model panic on a crafted state fails, as in `run.sh`).
+    #[test]
+    #[cfg_attr(
+        debug_assertions,
+        ignore = "a plant step of a million internal steps, a minute in a debug build: cargo test --release"
+    )]
+    fn regression_inputs_pass() {
+        for (target, run) in super::ALL {
+            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("regressions")
+                .join(target);
+            let Ok(entries) = std::fs::read_dir(&dir) else {
+                continue;
+            };
+            for entry in entries {
+                let path = entry.expect("a directory entry").path();
+                run(&std::fs::read(&path).expect("a regression input"));
+            }
+        }
     }
 }

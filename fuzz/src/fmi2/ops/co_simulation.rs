@@ -11,7 +11,7 @@ use fmi2::testing::white_box::{encoded, instance, time_of};
 use fmi2::{Model, Status};
 
 use super::{Checked, Effect, On};
-use crate::call_sequence::CallSequence;
+use crate::fmi2::call_sequence::CallSequence;
 use crate::input::{Encode, Encoder, Input};
 use crate::pools::{REALS, STEPS};
 

@@ -14,12 +14,12 @@ use fmi2::{Model, Status};
 use fmu_host::logger::Environment;
 
 use super::{Checked, Effect, On};
-use crate::call_sequence::{CallSequence, Slot};
-use crate::host::{callbacks, check_messages};
+use crate::fmi2::call_sequence::{CallSequence, Slot};
+use crate::fmi2::host::{callbacks, check_messages};
 use crate::input::{Encode, Encoder, Input};
 use crate::inspect::fresh;
 use crate::pools::{CATEGORIES, FMU_TYPES, NAMES, REALS, RESOURCES, START_TIMES, STOP_TIMES};
-use crate::regressions;
+use crate::fmi2::regressions;
 
 /// fmi2Instantiate's instanceName.
 #[derive(Debug, Clone, Copy, PartialEq)]

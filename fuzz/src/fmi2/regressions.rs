@@ -1,14 +1,14 @@
 //! The programs the call-sequence target runs on purpose, written with operations.
 //!
 //! The first instance, the warm start of half the runs and a master's first calls
-//! ([`Op::MasterStart`]), with their arguments; and tests that replay them and the inputs kept in
-//! `regressions/`.
+//! ([`Op::MasterStart`]), with their arguments; and tests that replay them (the inputs kept in
+//! `regressions/` are replayed by the tests of [`crate::targets`], for every target).
 
 use fmi2::state::Function;
 
 use crate::input::Encoder;
-use crate::op::{call, Op};
-use crate::ops::{
+use crate::fmi2::op::{call, Op};
+use crate::fmi2::ops::{
     BufferSize, Callbacks, Guid, Instantiation, Name, Serialization, Setup, StateOut, Step, StepTime,
 };
 use crate::pools::RESOURCES;
@@ -83,7 +83,7 @@ pub fn master_start(on: Option<usize>) -> Vec<Vec<u8>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::op::{slot_code, slot_of};
+    use crate::fmi2::op::{slot_code, slot_of};
     use crate::targets;
 
     /// The programs as they were first written, in bytes: each translation reads the same.
@@ -127,7 +127,7 @@ mod tests {
                 data.extend(call(Op::Instantiate, None, &second_instance()));
                 data.extend(call(Op::MasterStart, Some(1), &()));
                 data.extend(call(Op::MasterStart, None, &()));
-                targets::call_sequence(&data);
+                targets::fmi2_call_sequence(&data);
             }
         }
     }
@@ -143,30 +143,6 @@ mod tests {
             callbacks: Callbacks::WithLogger,
             visible: false,
             logging_on: true,
-        }
-    }
-
-    /// The inputs in `regressions/<target>/`, which `run.sh` runs before fuzzing, run here too.
-    #[test]
-    #[cfg_attr(
-        debug_assertions,
-        ignore = "a plant step of a million internal steps, a minute in a debug build: cargo test --release"
-    )]
-    fn regression_inputs_pass() {
-        for (target, run) in [
-            ("call_sequence", targets::call_sequence as fn(&[u8])),
-            ("deserialize", targets::deserialize),
-        ] {
-            let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("regressions")
-                .join(target);
-            let Ok(entries) = std::fs::read_dir(&dir) else {
-                continue;
-            };
-            for entry in entries {
-                let path = entry.expect("a directory entry").path();
-                run(&std::fs::read(&path).expect("a regression input"));
-            }
         }
     }
 }

@@ -13,11 +13,12 @@ use fmi2::testing::white_box::{encoded, state_of};
 use fmi2::{Fmu, Model, Status};
 use fmu_host::logger::Environment;
 
-use crate::host::{callbacks, check_messages};
+use crate::fmi2::host::{callbacks, check_messages};
 use crate::input::Input;
-use crate::op::{slot_of, Op};
-use crate::ops::{Checked, Effect, On};
-use crate::regressions;
+use crate::release::Release;
+use crate::fmi2::op::{slot_of, Op};
+use crate::fmi2::ops::{Checked, Effect, On};
+use crate::fmi2::regressions;
 
 /// A live instance and its logger environment.
 pub(crate) struct Slot {
@@ -30,7 +31,7 @@ pub(crate) struct Slot {
 pub struct CallSequence<M: Model> {
     /// `M`'s library in this process.
     pub(crate) fmu: &'static Fmu<M>,
-    /// `M`'s GUID, the one [`crate::ops::Guid::Right`] passes.
+    /// `M`'s GUID, the one [`crate::fmi2::ops::Guid::Right`] passes.
     pub(crate) guid: CString,
     pub(crate) slots: [Option<Slot>; 2],
     pub(crate) states: [FmuState; 4],
@@ -71,7 +72,7 @@ impl<M: Model> CallSequence<M> {
             s.call(&mut input);
             calls += 1;
         }
-        s.finish();
+        s.release();
     }
 
     fn component(&self, which: Option<usize>) -> Component {
@@ -246,39 +247,32 @@ impl<M: Model> CallSequence<M> {
             check_messages(&slot.env, &messages);
         }
     }
+}
 
-    /// Frees every state (with a live instance, made for that if need be) and every instance.
-    fn finish(&mut self) {
-        if self.states.iter().any(|s| !s.is_null()) {
-            if self.slots.iter().all(Option::is_none) {
-                let env = Environment::new("cleanup", false, None);
-                let cb = callbacks(&env, true);
-                // SAFETY: valid arguments.
-                let c = unsafe {
-                    instantiate_raw::<M>(c"cleanup".as_ptr(), 1, self.guid.as_ptr(), null(), &cb, false)
-                };
-                assert!(!c.is_null());
-                self.slots[0] = Some(Slot { c, env, logger: true });
-            }
-            let c = self
-                .slots
-                .iter()
-                .flatten()
-                .next()
-                .map(|s| s.c)
-                .expect("a live instance");
-            for s in &mut self.states {
-                if !s.is_null() {
-                    // SAFETY: a live state of this model.
-                    let status = unsafe { fmi2::api::free_fmu_state::<M>(Function::FreeFmuState, c, s) };
-                    assert_eq!(status, Status::Ok, "a state could not be freed");
-                }
-            }
-        }
-        for slot in self.slots.iter_mut().filter_map(Option::take) {
-            // SAFETY: a live instance, freed once.
-            unsafe { fmi2::api::free_instance::<M>(slot.c) };
-        }
+impl<M: Model> Release for CallSequence<M> {
+    type Slot = Slot;
+
+    fn parts(&mut self) -> (&mut [Option<Slot>; 2], &mut [FmuState; 4]) {
+        (&mut self.slots, &mut self.states)
+    }
+
+    fn fresh(&mut self) {
+        let env = Environment::new("cleanup", false, None);
+        let cb = callbacks(&env, true);
+        // SAFETY: valid arguments.
+        let c = unsafe { instantiate_raw::<M>(c"cleanup".as_ptr(), 1, self.guid.as_ptr(), null(), &cb, false) };
+        assert!(!c.is_null());
+        self.slots[0] = Some(Slot { c, env, logger: true });
+    }
+
+    unsafe fn free_state(slot: &Slot, state: &mut FmuState) -> Status {
+        // SAFETY: as the caller promises.
+        unsafe { fmi2::api::free_fmu_state::<M>(Function::FreeFmuState, slot.c, state) }
+    }
+
+    unsafe fn free_instance(slot: Slot) {
+        // SAFETY: as the caller promises.
+        unsafe { fmi2::api::free_instance::<M>(slot.c) }
     }
 }
 

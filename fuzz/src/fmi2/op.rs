@@ -18,7 +18,7 @@ pub enum Op {
     /// One of the fmi2Get*Status functions (a later byte picks which).
     Status,
     /// What a master does first: setup at 0, initialize, one step (see
-    /// [`crate::regressions::master_start`]), each call checked as usual.
+    /// [`crate::fmi2::regressions::master_start`]), each call checked as usual.
     MasterStart,
     /// A state handed over as an instance: the tags must tell them apart.
     StateAsInstance,

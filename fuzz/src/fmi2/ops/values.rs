@@ -11,7 +11,7 @@ use fmi2::state::{Function, State};
 use fmi2::{Kind, Model, Status};
 
 use super::{Checked, Effect, On};
-use crate::call_sequence::CallSequence;
+use crate::fmi2::call_sequence::CallSequence;
 use crate::input::Input;
 use crate::pools::{BOOLEANS, INTEGERS, PARAMETER_FACTORS, REALS};
 

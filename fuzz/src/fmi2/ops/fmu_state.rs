@@ -13,7 +13,7 @@ use fmi2::testing::white_box::encoded;
 use fmi2::{Model, Status};
 
 use super::{Checked, Effect, On};
-use crate::call_sequence::CallSequence;
+use crate::fmi2::call_sequence::CallSequence;
 use crate::input::{Encode, Encoder, Input};
 
 /// A state of the pool, and whether the call's out-parameter (the state's place, or the size)

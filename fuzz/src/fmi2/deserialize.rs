@@ -14,7 +14,7 @@ use fmi2::testing::white_box::{encoded, instance, state_of};
 use fmi2::{Kind, Model, Status};
 use fmu_host::logger::Environment;
 
-use crate::host::{callbacks, check_messages};
+use crate::fmi2::host::{callbacks, check_messages};
 use crate::input::Input;
 use crate::model_panic::{panics_caught_by_the_layer, report_model_panic, strict};
 
@@ -125,6 +125,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
                 );
                 assert_eq!(state_of::<M>(c), State::Fatal);
                 assert_eq!(api::reset::<M>(Function::Reset, c), Status::Error);
+                assert!(!strict(), "a crafted state made the model panic: {logged:?}");
                 report_model_panic(&logged);
                 // Only a live instance frees states: a second one, as the first is Fatal.
                 let c2 = instantiate_raw::<M>(c"fmu".as_ptr(), 1, guid.as_ptr(), null(), &cb, false);

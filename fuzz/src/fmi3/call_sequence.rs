@@ -1,4 +1,4 @@
-//! The `fmi3_call_sequence` target's driver: fuzzed FMI 3.0 calls (src/fmi3_calls.rs) on up to
+//! The `fmi3_call_sequence` target's driver: fuzzed FMI 3.0 calls (src/fmi3/calls.rs) on up to
 //! two instances sharing a pool of FMU states, and the layer's promises checked after each.
 //!
 //! Every instance function of `fmi3::state::Function::ALL` (through the functions behind its C
@@ -25,6 +25,7 @@ use fmi3::state::{Function as F, Rule, State};
 use fmi3::testing::{instantiate_raw, logger, HostLog, Instantiation};
 
 use crate::input::Input;
+use crate::release::Release;
 use crate::pools::NAMES;
 
 pub(crate) struct Slot {
@@ -89,7 +90,7 @@ impl<M: Model> Fmi3Sequence<M> {
             s.call(&mut input);
             calls += 1;
         }
-        s.finish();
+        s.release();
     }
 
     fn instantiate(&mut self, k: usize, how: u8) {
@@ -252,31 +253,26 @@ impl<M: Model> Fmi3Sequence<M> {
             assert!(r.message.len() < 2000, "message of {} bytes", r.message.len());
         }
     }
+}
 
-    /// Frees every state (with a live instance, made for that if need be) and every instance.
-    fn finish(&mut self) {
-        if self.states.iter().any(|s| !s.is_null()) {
-            if self.slots.iter().all(Option::is_none) {
-                self.instantiate(0, 0);
-            }
-            let c = self
-                .slots
-                .iter()
-                .flatten()
-                .next()
-                .map(|s| s.c)
-                .expect("a live instance");
-            for s in &mut self.states {
-                if !s.is_null() {
-                    // SAFETY: a live state of this model.
-                    let status = unsafe { shared::free_fmu_state::<M>(F::FreeFmuState, c, s) };
-                    assert_eq!(status, Status::Ok, "a state could not be freed");
-                }
-            }
-        }
-        for slot in self.slots.iter_mut().filter_map(Option::take) {
-            // SAFETY: a live instance, freed once.
-            unsafe { shared::free_instance::<M>(slot.c) };
-        }
+impl<M: Model> Release for Fmi3Sequence<M> {
+    type Slot = Slot;
+
+    fn parts(&mut self) -> (&mut [Option<Slot>; 2], &mut [FmuState; 4]) {
+        (&mut self.slots, &mut self.states)
+    }
+
+    fn fresh(&mut self) {
+        self.instantiate(0, 0);
+    }
+
+    unsafe fn free_state(slot: &Slot, state: &mut FmuState) -> Status {
+        // SAFETY: as the caller promises.
+        unsafe { shared::free_fmu_state::<M>(F::FreeFmuState, slot.c, state) }
+    }
+
+    unsafe fn free_instance(slot: Slot) {
+        // SAFETY: as the caller promises.
+        unsafe { shared::free_instance::<M>(slot.c) }
     }
 }

@@ -1,5 +1,5 @@
 //! The `fmi3_deserialize` target's driver: bytes into fmi3DeserializeFMUState on a live
-//! instance, built as the FMI 2.0 target builds them (`crate::deserialize::build`) around the
+//! instance, built as the FMI 2.0 target builds them (`crate::fmi2::deserialize::build`) around the
 //! FMI 3.0 instantiationToken.
 //!
 //! The instance must be unchanged whatever the bytes; only the layer's own bytes pass without a
@@ -14,7 +14,7 @@ use fmi2::testing::white_box::{encoded, instance, peek};
 use fmi2::{Model, Status};
 use fmi3::testing::Inst;
 
-use crate::deserialize::{build, crafted, steppable};
+use crate::fmi2::deserialize::{build, crafted, steppable};
 use crate::input::Input;
 use crate::model_panic::{panics_caught_by_the_layer, strict};
 
@@ -85,6 +85,7 @@ pub fn deserialize<M: Model>(data: &[u8]) {
     if status == Status::Fatal {
         // A crafted state can hold what the model never produces itself: the layer's guard
         // catches the panic, the instance is Fatal, only fmi3FreeInstance is accepted.
+        assert!(!strict(), "a crafted state made the model panic (fmi3DoStep returned fmi3Fatal)");
         assert_eq!(inst.core_state(), Core::Fatal);
         assert_eq!(inst.reset(), Status::Error);
         let other = Inst::<M>::with_logging(false);

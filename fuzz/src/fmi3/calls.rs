@@ -15,7 +15,7 @@ use fmi3::api;
 use fmi3::ffi::FmuState;
 use fmi3::state::Function as F;
 
-use crate::fmi3_sequence::{Effect, Fmi3Sequence};
+use crate::fmi3::call_sequence::{Effect, Fmi3Sequence};
 use crate::input::Input;
 use crate::pools::{CATEGORIES, REALS, START_TIMES, STEPS, STOP_TIMES};
 

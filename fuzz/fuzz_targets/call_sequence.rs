@@ -1,7 +1,0 @@
-//! Random sequences of FMI calls with random arguments on real instances: see
-//! `CallSequence` in src/call_sequence.rs for the driver and src/ops/ for the calls.
-#![no_main]
-
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| dual_arm_fuzz::targets::call_sequence(data));

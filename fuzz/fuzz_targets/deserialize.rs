@@ -1,6 +1,0 @@
-//! Bytes into fmi2DeSerializeFMUstate: see `deserialize` in src/deserialize.rs.
-#![no_main]
-
-use libfuzzer_sys::fuzz_target;
-
-fuzz_target!(|data: &[u8]| dual_arm_fuzz::targets::deserialize(data));

@@ -48,14 +48,14 @@ fn a_fmu_and_its_extracted_directory_load_alike() {
     assert_eq!(from_dir.guid(), lib.guid());
     // Alike: the same description, and the same values of every variable after
     // initialization and after each step, bit for bit.
-    assert_eq!(from_dir.model_description(), lib.model_description());
+    assert_eq!(from_dir.description(), lib.description());
     assert_eq!(from_dir.variables(), lib.variables());
     assert_eq!(trajectory(&from_dir), trajectory(&lib));
 }
 
 /// Every Real, Integer (Enumeration too) and Boolean value of an instance, by name, Reals as
 /// their bits (the plant has no String variable to read).
-fn values(lib: &Library, inst: &mut fmu_host::Instance) -> Vec<(String, String)> {
+fn values(lib: &Library, inst: &mut fmu_host::fmi2::Instance) -> Vec<(String, String)> {
     use fmu_host::Type;
     let mut out = Vec::new();
     for v in lib.variables() {

@@ -8,12 +8,21 @@ import re
 from dataclasses import dataclass
 from typing import Callable
 
+import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.model_description import ModelDescription
 
+from conftest import SPECS
 from dualarm import versions
 from fmi_host import Slave, assert_same_run, enter_initialization, last_error, raw, set_values
+
+
+def cases(per_spec):
+    """pytest parameters (fmu name, *case) for every FMU and every case `per_spec(spec)` lists,
+    each case a tuple whose first element is its id."""
+    return [pytest.param(name, *case[1:], id=f"{name}-{case[0]}")
+            for name, spec in SPECS.items() for case in per_spec(spec)]
 
 
 def prefix(md: ModelDescription) -> str:

@@ -24,17 +24,11 @@ from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
 import fmi_checks
+from fmi_checks import cases
 import fmi_host as H
 from conftest import SPECS
 from dualarm import fmus
 from fmi_host import assert_same_run, last_error, raw, reals, refs, texts
-
-
-def cases(per_spec):
-    """pytest parameters (fmu name, *case) for every FMU and every case `per_spec(spec)` lists,
-    each case a tuple whose first element is its id."""
-    return [pytest.param(name, *case[1:], id=f"{name}-{case[0]}")
-            for name, spec in SPECS.items() for case in per_spec(spec)]
 
 
 def other(fmu) -> str:

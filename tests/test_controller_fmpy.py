@@ -1,6 +1,6 @@
 """DualArmController through fmpy: its own interface and parameter values, the laws against a hand
 computation, the controller replaying a closed-loop run, the timing of the Gauss-Seidel loop, and
-the steps it discards. The FMI rules both FMUs follow are in test_fmi_conformance.py."""
+the steps it discards. The FMI rules both FMUs follow are in test_conformance_fmi2.py."""
 
 from __future__ import annotations
 

@@ -1,28 +1,66 @@
-"""The paper's scenario through our fmpy master: Tables 1-2 within tolerance, SMC better than PID,
-errors under the paper's bounds, the residual squeeze, and SMC-sign's chattering."""
+"""The paper's scenario through our fmpy master: every figure of the job equal to the committed
+baseline (tests/paper_baseline.py), Table 1's PID rows and Table 2 against the paper's values, SMC
+better than PID, errors under the paper's bounds, the residual squeeze, and SMC-sign's chattering."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
+import paper_baseline
 from dualarm import paper
-from dualarm.master import load_pair
 
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    loop = load_pair(str(tmp_path_factory.mktemp("closed-loop")))
-    results = {run.name: paper.simulate(loop, run) for run in paper.RUNS}
-    return results, {name: paper.metrics(r) for name, r in results.items()}
+    simulated = paper_baseline.simulate_all(str(tmp_path_factory.mktemp("closed-loop")))
+    return ({name: r for name, (r, _) in simulated.items()},
+            {name: m for name, (_, m) in simulated.items()})
+
+
+def test_every_figure_of_the_job_equals_the_committed_baseline_bit_for_bit(runs):
+    """Every figure `paper.metrics` gives for the eight runs (both tables, the largest errors, the
+    squeezes, m g / mu, the chattering counts) against tests/data/paper_baseline.json, exactly.
+
+    Exact because the run is deterministic: the same FMUs give the same bits on every run, every
+    platform (test_windows_wine.py, test_aarch64_qemu.py) and both FMI versions
+    (test_versions_agree.py), the master's arithmetic is numpy's float64 sums in a fixed order. Were
+    it not, the tolerance would come from that spread, rounding at about 1e-15 relative per step over
+    50,000 steps, say rel 1e-9; the smallest change the baseline must catch (a 2 % damping, a one-
+    sample shift of the reference) moves the figures by far more (see README's paper section).
+
+    A change of the results that is meant: `PYTHONPATH=python python tests/paper_baseline.py
+    --write`, and commit the file with the change."""
+    _, metrics = runs
+    differences = paper_baseline.differences(paper_baseline.read(), metrics)
+    assert not differences, "\n".join(differences)
+
+
+# Ours against the paper: each PID cell of Table 1 is within 3.8 % of the paper's (joint 2 of
+# PID-20 % the farthest, 3.83 % below); 4 % holds them there. Any drift at all shows in the
+# baseline; this says how far from the paper we are.
+PID_TABLE_1 = 0.04
 
 
 @pytest.mark.parametrize("name", ["PID", "PID+20%", "PID-20%"])
-def test_pid_ise_within_ten_percent_of_table_1(runs, name):
+def test_pid_ise_within_four_percent_of_table_1(runs, name):
     _, metrics = runs
     ours = np.array(metrics[name].ise_e) / 1e-5
     theirs = np.array(paper.PAPER_ISE_E[name])
-    assert np.all(np.abs(ours / theirs - 1) < 0.10), f"{name}: ours {ours}, paper {theirs}"
+    assert np.all(np.abs(ours / theirs - 1) < PID_TABLE_1), f"{name}: ours {ours}, paper {theirs}"
+
+
+# Table 2 (ISE of the torques): every cell of the six rows is 1.6-7.6 % below the paper's (joint 2
+# the farthest, 7.64 % for PID+20 %); 8 % holds them there.
+TABLE_2 = 0.08
+
+
+@pytest.mark.parametrize("name", list(paper.PAPER_ISE_U))
+def test_torque_ise_within_table_2(runs, name):
+    _, metrics = runs
+    ours = np.array(metrics[name].ise_u) / 1e4
+    theirs = np.array(paper.PAPER_ISE_U[name])
+    assert np.all(np.abs(ours / theirs - 1) < TABLE_2), f"{name}: ours {ours}, paper {theirs}"
 
 
 @pytest.mark.parametrize("gain", ["", "+20%", "-20%"])
@@ -45,11 +83,16 @@ def test_largest_joint_errors_are_within_the_papers_bounds(runs):
     assert max(metrics["SMC"].max_error_deg) < 0.5
 
 
+# Without disturbances the load comes to rest and the squeeze is m g / mu: ours is 2.3e-7 above it
+# at 5 s (the last of the settling), held within 3e-7.
+QUIET_SQUEEZE = 3e-7
+
+
 def test_residual_squeeze_is_the_weight_over_mu(runs):
     results, metrics = runs
     quiet = metrics["SMC_quiet"]
-    assert quiet.residual_expected == pytest.approx(2.0 * 9.81 / 0.3)
-    assert quiet.residual_force == pytest.approx(quiet.residual_expected, rel=0.005)
+    assert quiet.residual_expected == pytest.approx(2.0 * 9.81 / 0.3, rel=1e-15)
+    assert quiet.residual_force == pytest.approx(quiet.residual_expected, rel=QUIET_SQUEEZE)
     # With disturbances the jittering load needs a little more squeeze on average, never less.
     noisy = metrics["SMC"]
     assert noisy.residual_expected <= noisy.residual_mean < 1.06 * noisy.residual_expected

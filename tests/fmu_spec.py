@@ -1,6 +1,6 @@
 """What the FMI conformance tests need to know of an FMU, filled in by plant_spec and controller_spec.
 
-The conformance tests (test_fmi_conformance.py) check the same FMI 2.0 rules on both FMUs; what
+The conformance tests (test_conformance_fmi2.py) check the same FMI 2.0 rules on both FMUs; what
 differs between the two is data: the interface, which variables play which role in a refused
 call, which parameter values are refused, and the runs that show whether a refused call, a
 reset or a restored state changed anything.
@@ -68,13 +68,13 @@ class Spec:
     unitless: frozenset  # the Real variables declared without a unit
     h: float  # the communication step of the tests
     scenario: Scenario  # the reference run for "the refused call changed nothing"
+    check_reference: Callable  # (run of `scenario`) -> None: asserts the run shows its inputs
     roles: Roles
     non_finite_inputs: Sequence[str]
     bad_parameters: Sequence[BadParameter]
     busy: Busy
     # Inputs set before the initial unknowns are read, so that they depend on all they can.
     initial_inputs: Mapping[str, float] = field(default_factory=dict)
-    check_reference: Callable = lambda run: None  # asserts the reference run is busy enough
     # Invalid-argument cases of this FMU alone: (what, state, call(slave, md), words).
     extra_invalid_arguments: Sequence[tuple] = ()
 

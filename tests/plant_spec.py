@@ -70,6 +70,15 @@ SCENARIO_INPUTS = {"u[1]": 20.0, "u[4]": -10.0, "w_ext[2]": 3.0}
 SCENARIO = H.Scenario(SCENARIO_INPUTS, OUTPUTS, 200, H_STEP)
 
 
+def check_reference(run) -> None:
+    # The torques drive their joints their way (u[1] = 20 N m to 0.15 rad/s, u[4] = -10 N m to
+    # -0.11 rad/s in 20 ms) and the noise moves every joint, so that a refused call that changed an
+    # input, a parameter or the state would show in the outputs.
+    assert run["omega[1]"][-1] > 0.1 and run["omega[4]"][-1] < -0.05
+    for j in range(1, 5):
+        assert np.ptp(run[f"theta[{j}]"]) > 0 and np.ptp(run[f"w[{j}]"]) > 0, j
+
+
 def bad(name: str, value: float, what: str) -> BadParameter:
     return BadParameter(what, {name: value}, [name], rf"{re.escape(name)} = {value:g}\b")
 
@@ -136,6 +145,7 @@ SPEC = Spec(
     unitless=frozenset(DIMENSIONLESS),
     h=H_STEP,
     scenario=SCENARIO,
+    check_reference=check_reference,
     roles=Roles(real_input="u[1]", other_real_input="u[2]", real_output="theta[1]",
                 boolean="grasp", integer="noise.seed", integer_type="Integer",
                 real_parameter="noise.sigma", fixed_parameter="m[1]"),

@@ -496,5 +496,6 @@ def test_instances_in_threads_give_identical_results(make, fmu, report):
     report("threads", f"{n_threads} x {busy.steps} steps in {time.perf_counter() - start:.3f} s")
     assert not errors, errors
     sequential = busy.run(make(name="sequential"), fmu.md)
+    busy.check(sequential)
     for r in results:
         assert_same_run(r, sequential)

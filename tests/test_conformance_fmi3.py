@@ -166,7 +166,7 @@ def refused(spec):
          ["999999"]),
         ("setFloat64 nValues short", "StepComplete",
          lambda s, md: raw(s, "fmi3SetFloat64", refs(*vr(md, r.real_input, r.other_real_input)), 2,
-                           reals(5.0, 5.0), 1), []),
+                           reals(5.0, 5.0), 1), ["nValues = 1", "nValueReferences = 2"]),
         ("setFloat64 on a Boolean", "StepComplete",
          lambda s, md: raw(s, "fmi3SetFloat64", refs(*vr(md, r.other_real_input, r.boolean)), 2,
                            reals(5.0, 1.0), 2), ["Boolean"]),

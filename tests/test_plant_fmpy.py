@@ -1,6 +1,6 @@
 """DualArmPlant through fmpy: its own interface and parameter values, simulate_fmu, a diverging step,
 the disturbances on any communication grid, and the physics a control engineer expects. The FMI
-rules both FMUs follow are in test_fmi_conformance.py."""
+rules both FMUs follow are in test_conformance_fmi2.py."""
 
 from __future__ import annotations
 
@@ -81,9 +81,25 @@ def test_simulate_fmu_torque_step_turns_joint_1_its_way(plant_fmu, sign):
     # Before the step only the noise (sigma 10 N m, 1 ms samples) moves the arm: milliradians.
     assert np.max(np.abs(theta1[before])) < 0.01
     assert np.all(sign * omega1[after] > 0.5)
+    # Settled at u / b = 1 rad/s: the noise (sigma 10 N m against b = 100 N m s) moves it by about
+    # 5 %, and averages to within 0.7 % over 0.3-0.5 s (0.6 % here); a 2 % damping error fails.
+    assert sign * np.mean(omega1[after]) == pytest.approx(1.0, abs=0.01)
     assert sign * (theta1[-1] - theta1[t <= 0.1][-1]) > 0.25
     # The other arm is not driven and not grasped: it only feels the noise.
     assert np.max(np.abs(result["theta[3]"] - PI)) < 0.01
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0], ids=["positive", "negative"])
+def test_simulate_fmu_torque_step_without_noise_settles_at_u_over_b(plant_fmu, sign):
+    # 100 N m against b = 100 N m s: omega[1] -> 1 rad/s. Not exactly: joint 2 swings back at
+    # -0.005 rad/s, and the coupling leaves omega[1] 5e-5 below; held within 1e-3, so that a 2 %
+    # damping error (0.98 rad/s) fails.
+    signal = input_signal([{"time": 0.0}, {"time": 0.1}, {"time": 0.1, "u[1]": 100.0 * sign},
+                           {"time": 0.5, "u[1]": 100.0 * sign}])
+    result = fmpy.simulate_fmu(str(plant_fmu), stop_time=0.5, output_interval=1e-3, input=signal,
+                               start_values=QUIET)
+    settled = result["omega[1]"][result["time"] >= 0.3]
+    np.testing.assert_allclose(sign * settled, 1.0, rtol=1e-3)
 
 
 def test_simulate_fmu_reaches_a_stop_time_between_output_points(plant_fmu, make_plant, plant_md):

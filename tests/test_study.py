@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import textwrap
 
+import numpy as np
 import pytest
 
 from dualarm import engine, metrics, study
@@ -59,12 +60,24 @@ def test_combinations_are_cases_then_grid_then_seeds_with_stable_ids(tmp_path, n
     assert [r.key() for r in study.load(small(tmp_path)).runs()] == [r.key() for r in runs]
 
 
-def test_random_draws_are_seeded_and_within_their_bounds(tmp_path):
+def test_random_draws_are_seeded_distinct_within_their_bounds_and_reach_the_runs(tmp_path, names):
     extra = '[random]\ndraws = 4\nseed = 11\nmu = { dist = "uniform", low = 0.2, high = 0.5 }\n'
     first, again = study.load(small(tmp_path, extra)), study.load(small(tmp_path, extra))
-    assert first.random == again.random and len(first.random["mu"]) == 4
-    assert all(0.2 <= v <= 0.5 for v in first.random["mu"])
-    assert len(first.runs()) == 4 * 6
+    draws = first.random["mu"]
+    assert draws == again.random["mu"] and len(draws) == 4
+    # numpy's generator of that seed, so a study file keeps its draws; four different values.
+    assert draws == np.random.default_rng(11).uniform(0.2, 0.5, 4).tolist()
+    assert len(set(draws)) == 4 and all(0.2 <= v <= 0.5 for v in draws)
+    other = study.load(small(tmp_path, extra.replace("seed = 11", "seed = 12"))).random["mu"]
+    assert len(other) == 4 and set(other).isdisjoint(draws)
+    # Each draw is the plant's mu in every combination of the other axes: 2 PID runs (seeds) and
+    # 4 SMC runs (Gamma x seeds), in the payload a worker gets.
+    runs = first.runs()
+    assert len(runs) == 4 * 6
+    for d in draws:
+        mine = [r for r in runs if r.coords["mu"] == d]
+        assert len(mine) == 6 and {r.case for r in mine} == {"PID", "SMC"}
+        assert [r.payload(names)["plant"]["mu"] for r in mine] == [d] * 6
 
 
 def test_a_law_runs_at_its_paper_gain_unless_the_scenario_sets_it(names):

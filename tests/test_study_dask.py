@@ -90,12 +90,16 @@ def test_twenty_runs_on_two_workers_equal_the_serial_runs_bit_for_bit(tmp_path, 
 def test_a_worker_killed_mid_study_and_every_run_still_done_exactly_once(tmp_path, names, client, serial_table):
     _, specs = twenty(tmp_path, 0.5)
     pids = client.run(os.getpid)
-    victim = sorted(pids.values())[0]
-    seen = []
+    victim_address, victim = min(pids.items(), key=lambda item: item[1])
+    seen, in_flight = [], []
 
     def kill_after_three(record):
         seen.append(record["run_id"])
         if len(seen) == 3:
+            # The runs the scheduler has on the victim at the kill (one runs, more may wait):
+            # run ids, from the task keys "<run_id>-<key>".
+            keys = client.processing(workers=[victim_address])[victim_address]
+            in_flight.extend(str(k).rsplit("-", 1)[0] for k in keys)
             os.kill(victim, signal.SIGKILL)
 
     store, lost = run_into(tmp_path / "out", specs, names, client, kill_after_three)
@@ -103,7 +107,15 @@ def test_a_worker_killed_mid_study_and_every_run_still_done_exactly_once(tmp_pat
     with pytest.raises(ProcessLookupError):
         os.kill(victim, 0)
     assert sorted(seen) == sorted(r.run_id for r in specs)  # each arrived once
-    table = store.table(specs, store.read())
+    # The victim had a run in flight when it died, and each such run was done again elsewhere:
+    # its record comes from another worker (the survivor, or the victim's replacement, which
+    # its nanny starts at another address).
+    records = store.read()
+    assert in_flight, "the victim had no run in flight when it was killed"
+    redone_on = {records[run_id]["worker"] for run_id in in_flight}
+    assert victim_address not in redone_on, redone_on
+    assert set(seen[:3]).isdisjoint(in_flight)
+    table = store.table(specs, records)
     pd.testing.assert_frame_equal(table, serial_table, check_exact=True)
 
 

@@ -100,13 +100,14 @@ def test_rust_and_fmpy_masters_agree_bit_for_bit(rust_master, fmpy_loop, report,
     report(f"{law}: fmpy master, 5 s", f"{time.perf_counter() - start:.1f} s")
 
     assert len(rust["time"]) == len(ours.time) == int(round(paper.STOP_TIME / paper.STEP)) + 1
-    np.testing.assert_array_equal(rust["time"], ours.time)
+    np.testing.assert_array_equal(rust["time"].view(np.uint64), ours.time.view(np.uint64))
     worst = 0.0
     differing = []
     for name in COLUMNS:
         a, b = rust[name], ours[name]
         assert np.all(np.isfinite(a)), name
-        if not np.array_equal(a, b):
+        # As bits, so that -0.0 against 0.0 would count as a difference.
+        if not np.array_equal(a.view(np.uint64), b.view(np.uint64)):
             differing.append(name)
             scale = np.maximum(np.abs(b), np.finfo(float).tiny)
             worst = max(worst, float(np.max(np.abs(a - b) / scale)))

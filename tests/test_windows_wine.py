@@ -13,6 +13,7 @@ missing.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -81,6 +82,7 @@ def test_the_closed_loop_under_wine_gives_the_linux_outputs_bit_for_bit(law, tmp
 @pytest.mark.parametrize("model_identifier", ["DualArmPlant", "DualArmController"])
 def test_1000_life_cycles_and_1000_instances_under_wine(model_identifier):
     out = wine(windows_host("fmu-cycles"), locate(model_identifier))
-    assert "1000" in out, out
+    # Every cycle ran (the host stops at the first failing one, with its number).
+    assert re.search(r": 1000 cycles of \d+ \+ \d+ steps, \d+ messages logged", out), out
     out = wine(windows_host("fmu-instances"), locate(model_identifier))
     assert "1000 instances alive" in out and "all equal to a lone instance" in out, out

@@ -9,6 +9,7 @@ import pytest
 
 import paper_baseline
 from dualarm import paper
+from dualarm.master import load_pair
 
 
 @pytest.fixture(scope="module")
@@ -33,6 +34,19 @@ def test_every_figure_of_the_job_equals_the_committed_baseline_bit_for_bit(runs)
     --write`, and commit the file with the change."""
     _, metrics = runs
     differences = paper_baseline.differences(paper_baseline.read(), metrics)
+    assert not differences, "\n".join(differences)
+
+
+def test_the_fmus_own_defaults_run_the_papers_smc(runs, tmp_path):
+    """Both FMUs at their start values, nothing set, give the SMC run of the job bit for bit: the
+    controller's defaults are the paper's SMC (law, Gamma and the other gains), the plant's the
+    paper's plant. The job sets the law and the gain it scales, so the baseline alone would not
+    see a changed default of those."""
+    result = load_pair(str(tmp_path)).run(record_plant=paper.PLANT_RECORD,
+                                          record_controller=paper.CONTROLLER_RECORD)
+    _, metrics = runs
+    differences = paper_baseline.differences({"SMC": paper_baseline.figures(metrics["SMC"])},
+                                             {"SMC": paper.metrics(result)})
     assert not differences, "\n".join(differences)
 
 

@@ -32,6 +32,7 @@ def test_without_a_command_it_runs_the_paper_job(tmp_path):
     code, out, err = finish(dualarm("--out", tmp_path, "--stop-time", 0.05, "--no-csv", "--jobs", 2))
     assert code == 0, err
     assert "Table 1. ISE of the joint errors" in out and "Table 2." in out
+    assert "[8/8] " in out  # the progress line of the last of the eight runs
     assert (tmp_path / "fig11_torques.png").is_file()
 
 

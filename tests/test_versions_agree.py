@@ -132,7 +132,7 @@ def test_sweep_gives_the_same_table_on_either_version(tmp_path):
         done = dualarm("sweep", study, "--fmi", fmi, "--workers", 0, "--no-progress", "--out", out)
         assert done.returncode == 0, done.stderr
         tables[fmi] = (out / "runs.csv").read_text()
-    assert tables[2].count("\n") == 5 and ",ok," in tables[2]
+    assert tables[2].count("\n") == 5 and tables[2].count(",ok,") == 4  # every run ok
     assert tables[3] == tables[2]
 
 

@@ -407,7 +407,7 @@ def test_non_finite_input_refused(make, fmu, reference, name, value):
         "status", raw(s, "fmi2SetReal", refs(*H.vr(fmu.md, name)), 1, reals(value))))
     assert seen["status"] == fmi2Error
     text = last_error(slave).text
-    assert text.startswith("fmi2SetReal: ") and name in text, text
+    assert text.startswith("fmi2SetReal: ") and f"{name} = " in text and "not a finite number" in text, text
     assert_same_run(run, reference)
 
 

@@ -181,7 +181,7 @@ def refused(spec):
          [r.fixed_parameter]),
         *[(f"{name} = nan", "StepComplete",
            lambda s, md, name=name: raw(s, "fmi3SetFloat64", refs(*vr(md, name)), 1, reals(math.nan), 1),
-           [name]) for name in spec.non_finite_inputs],
+           [f"{name} = ", "not a finite number"]) for name in spec.non_finite_inputs],
         ("getFMUState NULL", "StepComplete", lambda s, md: raw(s, "fmi3GetFMUState", None), ["NULL"]),
     ]
 

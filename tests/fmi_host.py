@@ -276,8 +276,13 @@ class Scenario:
 
 
 def assert_same_run(a: dict, b: dict, names=None) -> None:
-    """Two recordings agree bit for bit (in `names`, default: every signal of `a`)."""
+    """Two recordings agree bit for bit (in `names`, default: every signal of either, which must
+    be the same): as bytes, so that -0.0 against 0.0 differs and NaN equals the same NaN."""
+    if names is None:
+        assert sorted(a) == sorted(b), f"signals {sorted(a)} against {sorted(b)}"
     for name in names or a:
-        assert np.array_equal(a[name], b[name]), (
-            f"{name} differs (first at sample {int(np.argmax(a[name] != b[name]))})"
+        x, y = np.ascontiguousarray(a[name]), np.ascontiguousarray(b[name])
+        assert x.dtype == y.dtype and x.shape == y.shape, f"{name}: {x.dtype}{x.shape} against {y.dtype}{y.shape}"
+        assert x.tobytes() == y.tobytes(), (
+            f"{name} differs (first at sample {int(np.argmax(x.view(np.uint8) != y.view(np.uint8)) // x.itemsize)})"
         )

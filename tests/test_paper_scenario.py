@@ -27,8 +27,10 @@ def test_every_figure_of_the_job_equals_the_committed_baseline_bit_for_bit(runs)
     platform (test_windows_wine.py, test_aarch64_qemu.py) and both FMI versions
     (test_versions_agree.py), the master's arithmetic is numpy's float64 sums in a fixed order. Were
     it not, the tolerance would come from that spread, rounding at about 1e-15 relative per step over
-    50,000 steps, say rel 1e-9; the smallest change the baseline must catch (a 2 % damping, a one-
-    sample shift of the reference) moves the figures by far more (see README's paper section).
+    50,000 steps, say rel 1e-9 on the tables' cells. What it must catch moves them by more: a 2 %
+    plant damping moves 136 of the figures, ISE(e) by about 4 %; the controller's reference one
+    sample (1e-4 s) late moves 123, the tables' cells by 1e-7 to 7e-6 relative (the squeezes by as
+    little as 4e-16, so only the exact comparison sees those).
 
     A change of the results that is meant: `PYTHONPATH=python python tests/paper_baseline.py
     --write`, and commit the file with the change."""

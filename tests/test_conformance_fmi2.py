@@ -24,17 +24,11 @@ from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
 import fmi_checks
+from fmi_checks import cases
 import fmi_host as H
 from conftest import SPECS
 from dualarm.cosim import fmus
 from fmi_host import assert_same_run, last_error, raw, reals, refs, texts
-
-
-def cases(per_spec):
-    """pytest parameters (fmu name, *case) for every FMU and every case `per_spec(spec)` lists,
-    each case a tuple whose first element is its id."""
-    return [pytest.param(name, *case[1:], id=f"{name}-{case[0]}")
-            for name, spec in SPECS.items() for case in per_spec(spec)]
 
 
 def other(fmu) -> str:
@@ -413,7 +407,7 @@ def test_non_finite_input_refused(make, fmu, reference, name, value):
         "status", raw(s, "fmi2SetReal", refs(*H.vr(fmu.md, name)), 1, reals(value))))
     assert seen["status"] == fmi2Error
     text = last_error(slave).text
-    assert text.startswith("fmi2SetReal: ") and name in text, text
+    assert text.startswith("fmi2SetReal: ") and f"{name} = " in text and "not a finite number" in text, text
     assert_same_run(run, reference)
 
 
@@ -502,5 +496,6 @@ def test_instances_in_threads_give_identical_results(make, fmu, report):
     report("threads", f"{n_threads} x {busy.steps} steps in {time.perf_counter() - start:.3f} s")
     assert not errors, errors
     sequential = busy.run(make(name="sequential"), fmu.md)
+    busy.check(sequential)
     for r in results:
         assert_same_run(r, sequential)

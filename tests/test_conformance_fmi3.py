@@ -23,17 +23,11 @@ from fmpy.fmi3 import (fmi3ClockUpdateCallback, fmi3Error, fmi3LockPreemptionCal
 from fmpy.validation import validate_fmu
 
 import fmi_checks
+from fmi_checks import cases
 import fmi_host as H
 from conftest import SPECS
 from dualarm.cosim import fmus
 from fmi_host import assert_same_run, last_error, raw, reals, refs
-
-
-def cases(per_spec):
-    """pytest parameters (fmu name, *case) for every FMU and every case `per_spec(spec)` lists,
-    each case a tuple whose first element is its id."""
-    return [pytest.param(name, *case[1:], id=f"{name}-{case[0]}")
-            for name, spec in SPECS.items() for case in per_spec(spec)]
 
 
 # ============================================================================================
@@ -173,7 +167,7 @@ def refused(spec):
          ["999999"]),
         ("setFloat64 nValues short", "StepComplete",
          lambda s, md: raw(s, "fmi3SetFloat64", refs(*vr(md, r.real_input, r.other_real_input)), 2,
-                           reals(5.0, 5.0), 1), []),
+                           reals(5.0, 5.0), 1), ["nValues = 1", "nValueReferences = 2"]),
         ("setFloat64 on a Boolean", "StepComplete",
          lambda s, md: raw(s, "fmi3SetFloat64", refs(*vr(md, r.other_real_input, r.boolean)), 2,
                            reals(5.0, 1.0), 2), ["Boolean"]),
@@ -188,7 +182,7 @@ def refused(spec):
          [r.fixed_parameter]),
         *[(f"{name} = nan", "StepComplete",
            lambda s, md, name=name: raw(s, "fmi3SetFloat64", refs(*vr(md, name)), 1, reals(math.nan), 1),
-           [name]) for name in spec.non_finite_inputs],
+           [f"{name} = ", "not a finite number"]) for name in spec.non_finite_inputs],
         ("getFMUState NULL", "StepComplete", lambda s, md: raw(s, "fmi3GetFMUState", None), ["NULL"]),
     ]
 

@@ -1,7 +1,7 @@
-//! FMU state, reset, communication steps and tunable parameters of the FMI 3.0 layer: a
-//! restored state continues bit for bit, a state of the FMI 2.0 FMU is refused, reset is a
-//! fresh instance, variable steps and a gain set in Step Mode give what the FMI 2.0 FMU gives,
-//! and fmi3DoStep's Discard leaves the instance as it was.
+//! FMU state, reset and communication steps of the FMI 3.0 layer: a restored state continues
+//! bit for bit, reset is a fresh instance, and fmi3DoStep's Discard leaves the instance as it
+//! was. (Against the FMI 2.0 layer, its states refused and its values matched:
+//! tests/versions.)
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
 // #[test] functions, not in the helpers of an integration test).
@@ -13,7 +13,6 @@ use std::ptr::null_mut;
 
 use common::*;
 use fmi3::state::State;
-use fmu_controller::Controller;
 use fmu_core::{Kind, Model, Status};
 use fmu_plant::Plant;
 
@@ -32,14 +31,6 @@ fn values3<M: Model>(inst: &Inst<M>) -> Vec<u64> {
     let vrs: Vec<u32> = reals::<M>().into_iter().map(fmi3::dialect::of_index).collect();
     let (s, v) = inst.get_f64(&vrs);
     assert_eq!(s, Status::Ok, "{:?}", inst.records());
-    v.into_iter().map(f64::to_bits).collect()
-}
-
-/// Every Real value of an FMI 2.0 instance, as bits.
-fn values2<M: Model>(inst: &fmi2::testing::Inst<M>) -> Vec<u64> {
-    let vrs: Vec<u32> = reals::<M>().into_iter().map(|i| i as u32).collect();
-    let (s, v) = inst.get_real(&vrs);
-    assert_eq!(s, Status::Ok);
     v.into_iter().map(f64::to_bits).collect()
 }
 
@@ -68,11 +59,7 @@ fn running<S: Subject>() -> Inst<S> {
     inst
 }
 
-for_each_subject!(
-    restored_state_continues_bit_for_bit,
-    reset_is_a_fresh_instance,
-    state_of_the_fmi2_fmu_is_refused
-);
+for_each_subject!(restored_state_continues_bit_for_bit, reset_is_a_fresh_instance);
 
 /// Saved at step 5 of 20, restored by fmi3SetFMUState into the same instance and by
 /// fmi3DeserializeFMUState into a fresh one: steps 6 to 20 again, bit for bit.
@@ -119,104 +106,6 @@ fn reset_is_a_fresh_instance<S: Subject>() {
     drive(&inst, Column::StepMode);
     drive(&fresh, Column::StepMode);
     assert!(run(&inst, 5, S::H) == run(&fresh, 5, S::H));
-}
-
-/// A state of the FMI 2.0 FMU of the same model, serialized: its GUID is not this FMU's
-/// instantiationToken, so fmi3DeserializeFMUState refuses it and changes nothing.
-fn state_of_the_fmi2_fmu_is_refused<S: Subject>() {
-    let fmi2 = fmi2::testing::Inst::<S>::new();
-    let bytes2 = fmi2.snapshot();
-    let inst = running::<S>();
-    let before = inst.fingerprint();
-    inst.take();
-    let mut s = null_mut();
-    assert_eq!(inst.deserialize(&bytes2, &mut s), Status::Error);
-    assert!(s.is_null());
-    let errors = inst.errors();
-    assert_eq!(errors.len(), 1, "{errors:?}");
-    assert!(errors[0].starts_with("fmi3DeserializeFMUState: "), "{errors:?}");
-    assert!(inst.fingerprint() == before);
-    // And the other way round.
-    let bytes3 = inst.snapshot();
-    let mut s2 = null_mut();
-    assert_eq!(fmi2.deserialize(&bytes3, &mut s2), Status::Error);
-    assert!(s2.is_null());
-    // A live state handle of the FMI 2.0 FMU (both libraries loaded in one process) is refused
-    // as well, by fmi3SetFMUState and fmi3FreeFMUState, and stays the FMI 2.0 FMU's.
-    let mut live2 = null_mut();
-    assert_eq!(fmi2.get_state(&mut live2), Status::Ok);
-    inst.take();
-    assert_eq!(inst.set_state(live2), Status::Error);
-    assert_eq!(inst.free_state(&mut live2), Status::Error);
-    let errors = inst.errors();
-    assert_eq!(errors.len(), 2, "{errors:?}");
-    assert!(errors[0].contains("another FMU of this model"), "{errors:?}");
-    assert!(inst.fingerprint() == before);
-    assert_eq!(fmi2.set_state(live2), Status::Ok);
-    assert_eq!(fmi2.free_state(&mut live2), Status::Ok);
-}
-
-/// Steps of varying size (canHandleVariableCommunicationStepSize) and a tunable gain (SMC's
-/// Gamma[1], SMC being the default law) set in Step Mode: the FMI 3.0 controller and plant give
-/// the FMI 2.0 ones' values bit for bit, and the gain changes the controller's output from the
-/// step after it was set.
-#[test]
-fn variable_steps_and_a_tunable_gain_as_in_fmi2() {
-    let steps = [1e-3, 5e-4, 2.5e-3, 1e-4, 1e-3, 3e-3];
-    let gamma = fmu_core::testing::vr::<Controller>("Gamma[1]");
-    let theta = fmu_core::testing::vr::<Controller>("theta[1]");
-    let u = fmu_core::testing::vr::<Controller>("u[1]");
-    let go = |gain: Option<f64>| {
-        let c3 = Inst::<Controller>::new();
-        let c2 = fmi2::testing::Inst::<Controller>::new();
-        c3.init(0.0, None);
-        c2.init(0.0, None);
-        let mut t = 0.0;
-        let mut outputs = Vec::new();
-        for (k, &h) in steps.iter().enumerate() {
-            // A tracking error, so that the gain matters.
-            assert_eq!(
-                c3.set_f64(&[fmi3::dialect::of_index(theta as usize)], &[0.01]),
-                Status::Ok
-            );
-            assert_eq!(c2.set_real(&[theta], &[0.01]), Status::Ok);
-            if let (Some(g), 3) = (gain, k) {
-                assert_eq!(
-                    c3.set_f64(&[fmi3::dialect::of_index(gamma as usize)], &[g]),
-                    Status::Ok
-                );
-                assert_eq!(c2.set_real(&[gamma], &[g]), Status::Ok);
-            }
-            assert_eq!(c3.step(t, h), Status::Ok, "{:?}", c3.records());
-            assert_eq!(c2.step(t, h), Status::Ok);
-            t += h;
-            assert_eq!(c3.time().to_bits(), t.to_bits());
-            assert!(
-                values3(&c3) == values2(&c2),
-                "FMI 3.0 and 2.0 differ after step {k}"
-            );
-            outputs.push(c3.get_f64(&[fmi3::dialect::of_index(u as usize)]).1[0].to_bits());
-        }
-        outputs
-    };
-    let plain = go(None);
-    let tuned = go(Some(1500.0));
-    assert_eq!(plain[..3], tuned[..3], "the gain acted before it was set");
-    assert!(
-        plain[3..].iter().zip(&tuned[3..]).all(|(a, b)| a != b),
-        "the gain had no effect"
-    );
-
-    let p3 = Inst::<Plant>::new();
-    let p2 = fmi2::testing::Inst::<Plant>::new();
-    p3.init(0.0, None);
-    p2.init(0.0, None);
-    let mut t = 0.0;
-    for h in steps {
-        assert_eq!((p3.step(t, h), p2.step(t, h)), (Status::Ok, Status::Ok));
-        t += h;
-        assert!(values3(&p3) == values2(&p2));
-    }
 }
 
 /// A step the plant cannot start (a torque whose first stage overflows): fmi3Discard, still in

@@ -40,10 +40,9 @@ fn instantiation_refused<S: Subject>(edit: impl FnOnce(&mut Instantiation), frag
 
 fn instantiation_arguments<S: Subject>() {
     let foreign = token::<S::Foreign>();
-    let fmi2_guid = fmi2::testing::guid::<S>();
     let garbage = CString::new("{not-a-token}").unwrap();
-    // Another FMU's token, this model's FMI 2.0 GUID, garbage.
-    for t in [&foreign, &fmi2_guid, &garbage] {
+    // Another FMU's token, garbage (this model's FMI 2.0 GUID: tests/versions).
+    for t in [&foreign, &garbage] {
         instantiation_refused::<S>(|a| a.token = t.as_ptr(), "wrong instantiationToken");
     }
     instantiation_refused::<S>(|a| a.token = null(), "wrong instantiationToken: NULL");

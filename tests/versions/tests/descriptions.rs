@@ -1,5 +1,5 @@
 //! The FMI 3.0 modelDescription of both real models, against the FMI 3.0.2 schema and their
-//! FMI 2.0 description: here, where both layers are dependencies, as fmi3 depends on no fmi2.
+//! FMI 2.0 description: here, where both layers are dependencies, as neither depends on the other.
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
 // #[test] functions, not in the helpers of an integration test).
@@ -25,7 +25,7 @@ fn both<M: Model>() -> (md2::ModelDescription, v3::ModelDescription, String) {
 }
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// The project's Python environment (`$DUALARM_VENV`, else `.venv` at the root), which

@@ -12,6 +12,7 @@ import sys
 import pandas as pd
 import pytest
 
+import dualarm
 from dualarm.studies import engine, study
 from dualarm.studies.params import Names
 from dualarm.studies.store import Store
@@ -137,9 +138,17 @@ def test_a_cluster_without_our_files_gets_the_package_and_the_fmus_from_the_clie
     from distributed import Client, LocalCluster
 
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "DUALARM_FMU_DIR")}
+    # The test's environment has the package installed editable: a path entry for the checkout's
+    # python/ folder, from a .pth file in site-packages. The worker drops that entry before dask
+    # starts (the process its nanny spawns takes this sys.path), so it has none of our files.
+    ours = os.path.realpath(os.path.dirname(os.path.dirname(dualarm.__file__)))
+    boot = ("import os, sys\n"
+            f"sys.path[:] = [p for p in sys.path if os.path.realpath(p or '.') != {ours!r}]\n"
+            "from distributed.cli.dask_worker import main\n"
+            "main()\n")
     with LocalCluster(n_workers=0, dashboard_address=":0") as cluster:
         worker = subprocess.Popen(
-            [sys.executable, "-m", "distributed.cli.dask_worker", cluster.scheduler_address,
+            [sys.executable, "-c", boot, cluster.scheduler_address,
              "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
             cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         try:

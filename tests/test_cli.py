@@ -4,22 +4,17 @@ before any run, and a sweep interrupted with SIGINT whose --resume completes it 
 from __future__ import annotations
 
 import json
-import os
 import signal
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pandas as pd
 import pytest
 
-PYTHON = Path(__file__).resolve().parents[1] / "python"
-
 
 def dualarm(*args, cwd=None, **kwargs):
-    env = {**os.environ, "PYTHONPATH": f"{PYTHON}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    return subprocess.Popen([sys.executable, "-m", "dualarm", *map(str, args)], cwd=cwd, env=env, text=True,
+    return subprocess.Popen([sys.executable, "-m", "dualarm", *map(str, args)], cwd=cwd, text=True,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, **kwargs)
 
 

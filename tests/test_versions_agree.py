@@ -6,10 +6,8 @@ the figures of `--fmi 2`, and `run --fmi 3` gives the metrics of `run --fmi 2`."
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,7 +17,6 @@ from dualarm import paper
 from dualarm.cosim import versions
 from dualarm.cosim.master import load_pair
 
-PYTHON = Path(__file__).resolve().parents[1] / "python"
 LAWS = ["PID", "SMC", "SMC_sign"]
 
 
@@ -87,8 +84,7 @@ def test_a_pair_of_two_versions_is_refused(pairs):
 
 
 def dualarm(*args, timeout=600):
-    env = {**os.environ, "PYTHONPATH": f"{PYTHON}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-    return subprocess.run([sys.executable, "-m", "dualarm", *map(str, args)], env=env, text=True,
+    return subprocess.run([sys.executable, "-m", "dualarm", *map(str, args)], text=True,
                           capture_output=True, timeout=timeout)
 
 

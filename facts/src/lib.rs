@@ -51,9 +51,9 @@ pub struct Target {
     pub macos: Option<&'static str>,
 }
 
-/// The `binaries/` folder of the platform this code is built for (where a library of the FMUs
+/// The FMI 2.0 `binaries/` folder of the platform this code is built for (where a library of the FMUs
 /// loads into this process).
-pub const THIS_PLATFORM: &str = if cfg!(windows) {
+pub const THIS_FMI2_PLATFORM: &str = if cfg!(windows) {
     "win64"
 } else if cfg!(target_os = "macos") {
     "darwin64"
@@ -157,7 +157,7 @@ mod tests {
             .platform("aarch64-linux")
             .is_some_and(|p| p.targets[0].glibc.is_some()));
         assert!(FMI3.platform(THIS_FMI3_PLATFORM).is_some());
-        assert!(FMI2.platform(THIS_PLATFORM).is_some());
+        assert!(FMI2.platform(THIS_FMI2_PLATFORM).is_some());
         assert_eq!(VERSIONS.map(|v| v.major), [2, 3]);
     }
 

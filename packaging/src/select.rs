@@ -37,7 +37,7 @@ impl Version {
     /// Its `binaries/` folder of the machine this runs on.
     fn this_platform(self) -> &'static str {
         match self {
-            Version::Fmi2 => facts::THIS_PLATFORM,
+            Version::Fmi2 => facts::THIS_FMI2_PLATFORM,
             Version::Fmi3 => facts::THIS_FMI3_PLATFORM,
         }
     }

@@ -75,7 +75,7 @@ pub struct Library {
 }
 
 /// The platform folder of `binaries/` whose library this build of the host loads.
-pub const PLATFORM: &str = facts::THIS_PLATFORM;
+pub const PLATFORM: &str = facts::THIS_FMI2_PLATFORM;
 
 library_methods!(Version::Fmi2, "fmi2GetVersion");
 

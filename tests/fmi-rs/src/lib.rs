@@ -21,10 +21,11 @@ mod version;
 
 pub use closed_loop::{run_closed_loop, Record};
 pub use error::Error;
+pub use fmi2::import;
 pub use fmi2::V2;
 pub use fmi2::{enumeration_items, Item};
 pub use fmi3::V3;
-pub use fmu::{fmu_path, import};
+pub use fmu::fmu_path;
 pub use law::{Law, LAW};
 pub use signals::{default_signals, Recording, Side, Signal};
 pub use version::{Calls, Instance, Kind, Version};

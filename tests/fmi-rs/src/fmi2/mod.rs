@@ -2,6 +2,7 @@
 //! enumeration items it leaves out read by [`enumeration`], and the instance calls.
 
 mod enumeration;
+mod import;
 
 use std::path::Path;
 
@@ -14,6 +15,7 @@ use crate::error::Check;
 use crate::version::{Calls, Instance, Kind, Version};
 use crate::{Error, Law};
 pub use enumeration::{enumeration_items, Item};
+pub use import::import;
 
 /// FMI 2.0 Co-Simulation.
 pub struct V2;
@@ -24,7 +26,7 @@ impl Version for V2 {
     type Instance = Instance<InstanceCS>;
 
     fn import(fmu_dir: &Path, model: &'static str) -> Result<Fmi2Import, Error> {
-        crate::fmu::import(fmu_dir, model)
+        import(fmu_dir, model)
     }
 
     fn vr(imp: &Fmi2Import, model: &'static str, name: &str, kind: Kind) -> Result<u32, Error> {

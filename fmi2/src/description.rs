@@ -2,8 +2,8 @@
 //! documentation, from the parts both versions share (`fmu_core::description`).
 
 use fmu_core::description::{
-    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, initial,
-    initial_knowns, log_categories, real_min, unit_definitions, Header, Page,
+    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, header,
+    initial, initial_knowns, log_categories, real_min, unit_definitions, Page,
 };
 use fmu_core::{Kind, Model, Variable};
 use model_description::fmi2 as md;
@@ -59,18 +59,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         }),
     };
 
-    let header = Header::of(&info);
     md::ModelDescription {
-        fmi_version: "2.0".into(),
-        model_name: header.model_name,
-        guid: String::new(),
-        description: header.description,
-        author: header.author,
-        version: header.version,
-        copyright: header.copyright,
-        license: header.license,
-        generation_tool: Some(GENERATION_TOOL.into()),
-        variable_naming_convention: Some("structured".into()),
         number_of_event_indicators: Some(0),
         co_simulation: Some(md::CoSimulation {
             model_identifier: info.model_identifier.into(),
@@ -103,6 +92,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         default_experiment: Some(default_experiment(&info)),
         model_variables,
         model_structure,
+        ..md::ModelDescription::from(header(&info, GENERATION_TOOL, "structured"))
     }
     .with_computed_guid()
 }

@@ -32,8 +32,8 @@ use model_description::fmi3 as v3;
 use model_description::Causality;
 
 use fmu_core::description::{
-    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, initial,
-    initial_knowns, log_categories, real_min, unit_definitions, DocRow, Header, Page,
+    default_experiment, display_unit, doc_rows, documentation_page, enum_types, enumeration_items, header,
+    initial, initial_knowns, log_categories, real_min, unit_definitions, DocRow, Page,
 };
 use fmu_core::{Kind, Model, Variable};
 
@@ -83,20 +83,7 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
         c.description = c.description.take().map(|d| d.replace("fmi2", "fmi3"));
     }
 
-    let header = Header::of(&info);
     v3::ModelDescription {
-        fmi_version: "3.0".into(),
-        model_name: header.model_name,
-        instantiation_token: String::new(),
-        description: header.description,
-        author: header.author,
-        version: header.version,
-        copyright: header.copyright,
-        license: header.license,
-        generation_tool: Some(GENERATION_TOOL.into()),
-        // FMI 2.0 writes no generationDateAndTime either: the same build gives the same bytes.
-        generation_date_and_time: None,
-        variable_naming_convention: Some("flat".into()),
         co_simulation: Some(v3::CoSimulation {
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: Some(false),
@@ -134,6 +121,7 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
         default_experiment: Some(default_experiment(&info)),
         model_variables: v3::ModelVariables { variables },
         model_structure,
+        ..v3::ModelDescription::from(header(&info, GENERATION_TOOL, "flat"))
     }
     .with_computed_instantiation_token()
 }

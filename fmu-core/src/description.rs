@@ -14,35 +14,23 @@ pub use shared::{
     real_min, unit_definitions,
 };
 
+use model_description::ModelAttributes;
+
 use crate::ModelInfo;
 
-/// The attributes of the modelDescription root that come from the model's [`ModelInfo`], the
-/// same in both versions.
-pub struct Header {
-    /// `modelName`.
-    pub model_name: String,
-    /// `description`.
-    pub description: Option<String>,
-    /// `author`.
-    pub author: Option<String>,
-    /// `version`.
-    pub version: Option<String>,
-    /// `copyright`.
-    pub copyright: Option<String>,
-    /// `license`.
-    pub license: Option<String>,
-}
-
-impl Header {
-    /// The header of a model.
-    pub fn of(info: &ModelInfo) -> Header {
-        Header {
-            model_name: info.model_name.into(),
-            description: Some(info.description.into()),
-            author: Some(info.author.into()),
-            version: Some(info.version.into()),
-            copyright: Some(info.copyright.into()),
-            license: Some(info.license.into()),
-        }
+/// The attributes of the modelDescription root, the same in both versions but for the tool
+/// that wrote it and the naming convention of its variables: the model's from its
+/// [`ModelInfo`], no `generationDateAndTime` (the same build gives the same bytes).
+pub fn header(info: &ModelInfo, generation_tool: &str, variable_naming_convention: &str) -> ModelAttributes {
+    ModelAttributes {
+        model_name: info.model_name.into(),
+        description: Some(info.description.into()),
+        author: Some(info.author.into()),
+        version: Some(info.version.into()),
+        copyright: Some(info.copyright.into()),
+        license: Some(info.license.into()),
+        generation_tool: Some(generation_tool.into()),
+        generation_date_and_time: None,
+        variable_naming_convention: Some(variable_naming_convention.into()),
     }
 }

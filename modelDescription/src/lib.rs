@@ -61,6 +61,9 @@
 // categories, the default experiment, the enumeration items, the causality, variability and
 // initial attributes, the writing and reading, the fingerprint) is here and re-exported by both
 // version modules, so that `fmi2::Unit` and `fmi3::Unit` name the same type.
+#[macro_use]
+mod root;
+
 pub mod fmi2;
 pub mod fmi3;
 
@@ -78,5 +81,6 @@ pub use enums::{Causality, Initial, Variability};
 pub use guid::GUID_NAMESPACE;
 pub use items::Item;
 pub use log_categories::{Category, LogCategories};
+pub use root::ModelAttributes;
 pub use units::{BaseUnit, DisplayUnit, Unit, UnitDefinitions};
 pub use xml::Error;

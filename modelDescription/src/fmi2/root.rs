@@ -6,91 +6,20 @@ use super::{CoSimulation, ModelStructure, ModelVariables, TypeDefinitions};
 use crate::guid::fingerprint;
 use crate::{xml, DefaultExperiment, Error, LogCategories, UnitDefinitions};
 
-/// The root element `<fmiModelDescription>`.
-///
-/// Field order is the XSD's element order; serde writes fields in declaration
-/// order, which is what makes the output valid.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename = "fmiModelDescription")]
-pub struct ModelDescription {
-    /// Always `"2.0"` for this schema.
-    #[serde(rename = "@fmiVersion")]
-    pub fmi_version: String,
-    #[serde(rename = "@modelName")]
-    pub model_name: String,
+root_element! {
+    /// The root element `<fmiModelDescription>`.
+    fmi_version: "2.0",
     /// Fingerprint checked by the FMU at instantiation; see
     /// [`ModelDescription::computed_guid`].
     #[serde(rename = "@guid")]
-    pub guid: String,
-    #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
-    pub description: Option<String>,
-    #[serde(rename = "@author", default, skip_serializing_if = "Option::is_none")]
-    pub author: Option<String>,
-    #[serde(rename = "@version", default, skip_serializing_if = "Option::is_none")]
-    pub version: Option<String>,
-    #[serde(rename = "@copyright", default, skip_serializing_if = "Option::is_none")]
-    pub copyright: Option<String>,
-    #[serde(rename = "@license", default, skip_serializing_if = "Option::is_none")]
-    pub license: Option<String>,
-    #[serde(rename = "@generationTool", default, skip_serializing_if = "Option::is_none")]
-    pub generation_tool: Option<String>,
-    /// `"flat"` or `"structured"`.
-    #[serde(
-        rename = "@variableNamingConvention",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
-    pub variable_naming_convention: Option<String>,
-    #[serde(
-        rename = "@numberOfEventIndicators",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
-    pub number_of_event_indicators: Option<u32>,
-    #[serde(rename = "CoSimulation", default, skip_serializing_if = "Option::is_none")]
-    pub co_simulation: Option<CoSimulation>,
-    #[serde(rename = "UnitDefinitions", default, skip_serializing_if = "Option::is_none")]
-    pub unit_definitions: Option<UnitDefinitions>,
-    #[serde(rename = "TypeDefinitions", default, skip_serializing_if = "Option::is_none")]
-    pub type_definitions: Option<TypeDefinitions>,
-    #[serde(rename = "LogCategories", default, skip_serializing_if = "Option::is_none")]
-    pub log_categories: Option<LogCategories>,
-    #[serde(
-        rename = "DefaultExperiment",
-        default,
-        skip_serializing_if = "Option::is_none"
-    )]
-    pub default_experiment: Option<DefaultExperiment>,
-    #[serde(rename = "ModelVariables", default)]
-    pub model_variables: ModelVariables,
-    #[serde(rename = "ModelStructure", default)]
-    pub model_structure: ModelStructure,
-}
-
-impl Default for ModelDescription {
-    /// An empty FMI 2.0 description: `fmi_version` is `"2.0"`, everything
-    /// else empty, so callers can write `..Default::default()`.
-    fn default() -> Self {
-        ModelDescription {
-            fmi_version: "2.0".to_owned(),
-            model_name: String::new(),
-            guid: String::new(),
-            description: None,
-            author: None,
-            version: None,
-            copyright: None,
-            license: None,
-            generation_tool: None,
-            variable_naming_convention: None,
-            number_of_event_indicators: None,
-            co_simulation: None,
-            unit_definitions: None,
-            type_definitions: None,
-            log_categories: None,
-            default_experiment: None,
-            model_variables: ModelVariables::default(),
-            model_structure: ModelStructure::default(),
-        }
+    guid,
+    own attributes {
+        #[serde(
+            rename = "@numberOfEventIndicators",
+            default,
+            skip_serializing_if = "Option::is_none"
+        )]
+        number_of_event_indicators: Option<u32>,
     }
 }
 
@@ -105,8 +34,7 @@ impl ModelDescription {
     /// Reads a `modelDescription.xml`.
     ///
     /// Elements and attributes that this crate does not model (for example
-    /// `ModelExchange`, `VendorAnnotations`, `generationDateAndTime`,
-    /// `dependenciesKind`) are ignored, so files from other tools can be read.
+    /// `ModelExchange`, `VendorAnnotations`, `dependenciesKind`) are ignored, so files from other tools can be read.
     pub fn from_xml(xml: &str) -> Result<Self, Error> {
         xml::read(xml)
     }

@@ -63,6 +63,8 @@
 // version modules, so that `fmi2::Unit` and `fmi3::Unit` name the same type.
 #[macro_use]
 mod root;
+#[macro_use]
+mod variable;
 
 pub mod fmi2;
 pub mod fmi3;

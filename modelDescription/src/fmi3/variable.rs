@@ -23,29 +23,14 @@ pub enum Variable {
     Enumeration(Enumeration),
 }
 
-/// Declares a variable element's struct: the attributes of `fmi3AbstractVariable` and
-/// `initial`, which every type here shares, written once, followed by the type's own.
+/// Declares a variable element's struct: the attributes every type here shares (see
+/// `variable_attributes!`), followed by the type's own.
 macro_rules! variable_element {
-    ($(#[$meta:meta])* $element:ident { $($(#[$field_meta:meta])* $field:ident: $ty:ty,)* }) => {
-        $(#[$meta])*
-        #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-        pub struct $element {
-            #[serde(rename = "@name")]
-            pub name: String,
-            /// Unique across all variables of the FMU, whatever their type (FMI 3.0.2, 2.4.7).
-            #[serde(rename = "@valueReference")]
-            pub value_reference: u32,
-            #[serde(rename = "@description", default, skip_serializing_if = "Option::is_none")]
-            pub description: Option<String>,
-            /// Absent means `local`.
-            #[serde(rename = "@causality", default, skip_serializing_if = "Option::is_none")]
-            pub causality: Option<Causality>,
-            /// Absent means `continuous` for Float64, `discrete` for the other types.
-            #[serde(rename = "@variability", default, skip_serializing_if = "Option::is_none")]
-            pub variability: Option<Variability>,
-            #[serde(rename = "@initial", default, skip_serializing_if = "Option::is_none")]
-            pub initial: Option<Initial>,
-            $($(#[$field_meta])* pub $field: $ty,)*
+    ($(#[$meta:meta])* $element:ident { $($body:tt)* }) => {
+        variable_attributes! {
+            $(#[$meta])*
+            #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+            $element { $($body)* }
         }
     };
 }

@@ -12,6 +12,7 @@ mod common;
 use common::*;
 use fmi2::state::{Function, State};
 use fmi2::Status;
+use fmu_core::testing::alloc::{held, quietly, Held};
 
 /// The standard's table, one row per function, one column per state in the order
 /// Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled,
@@ -219,76 +220,6 @@ fn instantiate_is_independent_of_other_instances_states<S: Subject>() {
     assert_eq!(fresh.step(0.0, S::H), Status::Ok);
     for (inst, &s) in others.iter().zip(S::reachable().iter()) {
         assert_eq!(inst.state(), s);
-    }
-}
-
-/// Runs `f` with this thread's panic messages unprinted (the others' still printed): the test
-/// harness keeps what a test prints in a buffer that would count as held.
-fn quietly<T>(f: impl FnOnce() -> T) -> T {
-    thread_local! {
-        static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-    }
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !QUIET.with(std::cell::Cell::get) {
-                previous(info);
-            }
-        }));
-    });
-    QUIET.with(|q| q.set(true));
-    let result = f();
-    QUIET.with(|q| q.set(false));
-    result
-}
-
-/// Counts the bytes the current thread holds (allocated less freed), so that the harness's other
-/// threads do not disturb the count: what fmi2FreeInstance must give back.
-struct Held;
-
-thread_local! {
-    static HELD: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
-}
-
-fn hold(bytes: isize) {
-    let _ = HELD.try_with(|h| h.set(h.get() + bytes));
-}
-
-fn held() -> isize {
-    HELD.with(std::cell::Cell::get)
-}
-
-// SAFETY: forwards to the system allocator unchanged.
-unsafe impl std::alloc::GlobalAlloc for Held {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.alloc(layout) };
-        if !p.is_null() {
-            hold(layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
-        if !p.is_null() {
-            hold(layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
-        if !p.is_null() {
-            hold(new_size as isize - layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        hold(-(layout.size() as isize));
-        // SAFETY: forwarded contract.
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
     }
 }
 

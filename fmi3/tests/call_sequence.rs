@@ -10,6 +10,7 @@ mod common;
 
 use common::*;
 use fmi3::state::{Function as F, Rule};
+use fmu_core::testing::alloc::{held, quietly, Held};
 use fmu_core::Status;
 
 /// The standard's table for a Co-Simulation FMU without event mode: one row per function that
@@ -277,76 +278,6 @@ fn free_instance_works_in_every_reachable_state<S: Subject>() {
 #[test]
 fn the_toy_reaches_every_column() {
     assert_eq!(Toy3::reachable(), &Column::ALL);
-}
-
-/// Runs `f` with this thread's panic messages unprinted (the others' still printed): the test
-/// harness keeps what a test prints in a buffer that would count as held.
-fn quietly<T>(f: impl FnOnce() -> T) -> T {
-    thread_local! {
-        static QUIET: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-    }
-    static HOOK: std::sync::Once = std::sync::Once::new();
-    HOOK.call_once(|| {
-        let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !QUIET.with(std::cell::Cell::get) {
-                previous(info);
-            }
-        }));
-    });
-    QUIET.with(|q| q.set(true));
-    let result = f();
-    QUIET.with(|q| q.set(false));
-    result
-}
-
-/// Counts the bytes the current thread holds (allocated less freed), so that the harness's other
-/// threads do not disturb the count: what fmi3FreeInstance must give back.
-struct Held;
-
-thread_local! {
-    static HELD: std::cell::Cell<isize> = const { std::cell::Cell::new(0) };
-}
-
-fn hold(bytes: isize) {
-    let _ = HELD.try_with(|h| h.set(h.get() + bytes));
-}
-
-fn held() -> isize {
-    HELD.with(std::cell::Cell::get)
-}
-
-// SAFETY: forwards to the system allocator unchanged.
-unsafe impl std::alloc::GlobalAlloc for Held {
-    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.alloc(layout) };
-        if !p.is_null() {
-            hold(layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn alloc_zeroed(&self, layout: std::alloc::Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.alloc_zeroed(layout) };
-        if !p.is_null() {
-            hold(layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { std::alloc::System.realloc(ptr, layout, new_size) };
-        if !p.is_null() {
-            hold(new_size as isize - layout.size() as isize);
-        }
-        p
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
-        hold(-(layout.size() as isize));
-        // SAFETY: forwarded contract.
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
-    }
 }
 
 #[global_allocator]

@@ -3,7 +3,8 @@
 //! What the layers' integration tests, the models' unit tests and the fuzz harnesses share:
 //! what a recording host logger keeps ([`Records`], [`Record`]), white-box reads of the instance
 //! behind a C handle ([`white_box`]), variables looked up by name in the table ([`vr`], [`var`],
-//! [`Setting`]), and the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]).
+//! [`Setting`]), and the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]), and
+//! a per-thread counting allocator for the call-sequence tests ([`alloc`]).
 //! Each version's own test host (its logger callback, its library and instance handle) is in
 //! its crate's `testing`.
 //!
@@ -12,6 +13,7 @@
 // Test support: a failed unwrap or assertion is a failed test, and should be loud.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+pub mod alloc;
 pub mod drivers;
 mod lookup;
 mod records;

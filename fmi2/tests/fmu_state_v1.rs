@@ -10,7 +10,7 @@
 
 use std::ptr::null_mut;
 
-use fmi2::testing::{vr, Inst};
+use fmi2::testing::{vr, Inst, Recorded};
 use fmi2::Status;
 use fmu_core::testing::white_box::encoded;
 use fmu_plant::Plant;

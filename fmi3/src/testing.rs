@@ -15,7 +15,7 @@ mod handle;
 mod host_log;
 mod library;
 
-pub use fmu_core::testing::Record;
+pub use fmu_core::testing::{Record, Recorded};
 pub use handle::{Inst, StepOut, INSTANCE_NAME};
 pub use host_log::{logger, HostLog};
 pub use library::{fmu, instantiate_raw, token, vr, Instantiation};

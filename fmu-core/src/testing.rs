@@ -1,7 +1,8 @@
 //! Test support for models and for both versions' layers, behind the feature `testing`.
 //!
 //! What the layers' integration tests, the models' unit tests and the fuzz harnesses share:
-//! what a recording host logger keeps ([`Records`], [`Record`]), white-box reads of the instance
+//! what a recording host logger keeps ([`Records`], [`Record`], and [`Recorded`] for the loggers
+//! and instance handles that hold them), white-box reads of the instance
 //! behind a C handle ([`white_box`]), variables looked up by name in the table ([`vr`], [`var`],
 //! [`Setting`]), and the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]), and
 //! a per-thread counting allocator for the call-sequence tests ([`alloc`]).
@@ -23,4 +24,4 @@ pub use drivers::{
     configured, get, get_boolean, get_elements, initialized, set, set_elements, step, try_set, DEFAULTS,
 };
 pub use lookup::{boolean, integer, real, unknown_vr, var, vr, Setting, Value, Var};
-pub use records::{Record, Records};
+pub use records::{Record, Recorded, Records};

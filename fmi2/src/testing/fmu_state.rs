@@ -2,7 +2,7 @@
 
 use std::ptr::null_mut;
 
-use super::Inst;
+use super::{Inst, Recorded};
 use crate::api;
 use crate::ffi::FmuState;
 use crate::{Model, Status};

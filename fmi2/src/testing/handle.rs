@@ -4,7 +4,7 @@ use std::ffi::{c_int, CString};
 use std::marker::PhantomData;
 use std::ptr::null;
 
-use fmu_core::testing::{white_box, Record};
+use fmu_core::testing::{white_box, Recorded, Records};
 
 use super::{guid, instantiate_raw, HostLog};
 use crate::api;
@@ -64,19 +64,6 @@ impl<M: Model> Inst<M> {
     /// The component, for calls of `crate::api` the handle does not wrap.
     pub fn c(&self) -> Component {
         self.c
-    }
-
-    pub fn records(&self) -> Vec<Record> {
-        self.host.records.records()
-    }
-
-    pub fn take(&self) -> Vec<Record> {
-        self.host.records.take()
-    }
-
-    /// Messages with status fmi2Error.
-    pub fn errors(&self) -> Vec<String> {
-        self.host.records.errors()
     }
 
     // --- white box -------------------------------------------------------------------------
@@ -176,6 +163,12 @@ impl<M: Model> Inst<M> {
         let mut v = -7;
         let s = unsafe { api::get_boolean_status::<M>(self.c, kind, &mut v) };
         (s, v)
+    }
+}
+
+impl<M: Model> Recorded for Inst<M> {
+    fn log(&self) -> &Records {
+        &self.host.records
     }
 }
 

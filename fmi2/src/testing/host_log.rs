@@ -1,6 +1,6 @@
 //! The recording host logger: a C callback that keeps every message of an instance in a list.
 
-use fmu_core::testing::{Record, Records};
+use fmu_core::testing::{Record, Recorded, Records};
 use std::ffi::{c_char, c_int, c_void, CStr};
 
 use crate::ffi::{CallbackFunctions, CallbackLogger, FmiString};
@@ -25,15 +25,6 @@ impl HostLog {
         })
     }
 
-    pub fn records(&self) -> Vec<Record> {
-        self.records.records()
-    }
-
-    /// The records so far, leaving the list empty.
-    pub fn take(&self) -> Vec<Record> {
-        self.records.take()
-    }
-
     /// The componentEnvironment that [`logger`] expects.
     pub fn env(&self) -> *mut c_void {
         self as *const HostLog as *mut c_void
@@ -42,6 +33,12 @@ impl HostLog {
     /// Callbacks that record into this log.
     pub fn callbacks(&self) -> CallbackFunctions {
         callbacks(logger(), self.env())
+    }
+}
+
+impl Recorded for HostLog {
+    fn log(&self) -> &Records {
+        &self.records
     }
 }
 

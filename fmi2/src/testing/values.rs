@@ -1,6 +1,6 @@
 //! [`Inst`]'s fmi2Get* and fmi2Set* calls, by value reference and by [`Setting`].
 
-use super::{Inst, Setting, Value};
+use super::{Inst, Recorded, Setting, Value};
 use crate::api;
 use crate::ffi::{Boolean, ValueReference, FALSE};
 use crate::{Model, Status};

@@ -5,7 +5,7 @@ use std::cell::Cell;
 
 use fmi2::Status;
 
-use super::{Inst, Subject, INSTANCE_NAME};
+use super::{Inst, Recorded, Subject, INSTANCE_NAME};
 
 /// Counts the cases of one test.
 #[derive(Default)]

@@ -1,7 +1,7 @@
 //! Driving a fresh instance into each state it can reach.
 
 use fmi2::state::State;
-use fmi2::testing::Inst;
+use fmi2::testing::{Inst, Recorded};
 use fmi2::Status;
 
 use super::Subject;

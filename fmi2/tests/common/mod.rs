@@ -25,6 +25,6 @@ pub use toy::*;
 pub use toys::*;
 
 pub use fmi2::testing::{
-    boolean, fmu, guid, instantiate_raw, integer, real, unknown_vr, var, HostLog, Inst, Record, Setting,
-    Value, Var, INSTANCE_NAME,
+    boolean, fmu, guid, instantiate_raw, integer, real, unknown_vr, var, HostLog, Inst, Record, Recorded,
+    Setting, Value, Var, INSTANCE_NAME,
 };

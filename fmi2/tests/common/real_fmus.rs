@@ -1,7 +1,7 @@
 //! The two real FMUs, the plant and the controller, as subjects of the shared suites.
 
 use fmi2::state::State;
-use fmi2::testing::{boolean, integer, real, var, Inst, Setting, Value, Var};
+use fmi2::testing::{boolean, integer, real, var, Inst, Recorded, Setting, Value, Var};
 use fmi2::Status;
 use fmu_controller::Controller;
 use fmu_plant::Plant;

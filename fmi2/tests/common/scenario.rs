@@ -2,7 +2,7 @@
 //!
 //! Inputs change at every step, tunable parameters at fixed steps.
 
-use fmi2::testing::Inst;
+use fmi2::testing::{Inst, Recorded};
 use fmi2::Status;
 
 use super::{vr, Toy};

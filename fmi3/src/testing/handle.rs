@@ -7,10 +7,10 @@ use std::ptr::{null, null_mut};
 
 use fmu_core::api as shared;
 use fmu_core::call::State as Core;
-use fmu_core::testing::white_box;
+use fmu_core::testing::{white_box, Recorded, Records};
 use fmu_core::{Model, Status};
 
-use super::{instantiate_raw, logger, token, HostLog, Instantiation, Record};
+use super::{instantiate_raw, logger, token, HostLog, Instantiation};
 use crate::api;
 use crate::ffi::{Boolean, FmuState, FALSE, TRUE};
 use crate::state::{Function as F, State};
@@ -69,19 +69,6 @@ impl<M: Model> Inst<M> {
     /// The instance pointer, for calls the handle does not wrap.
     pub fn c(&self) -> *mut c_void {
         self.c
-    }
-
-    pub fn records(&self) -> Vec<Record> {
-        self.host.records.records()
-    }
-
-    pub fn take(&self) -> Vec<Record> {
-        self.host.records.take()
-    }
-
-    /// Messages with status fmi3Error.
-    pub fn errors(&self) -> Vec<String> {
-        self.host.records.errors()
     }
 
     // --- white box -------------------------------------------------------------------------
@@ -281,6 +268,12 @@ impl<M: Model> Inst<M> {
         assert_eq!(self.free_state(&mut s), Status::Ok);
         assert!(s.is_null());
         bytes
+    }
+}
+
+impl<M: Model> Recorded for Inst<M> {
+    fn log(&self) -> &Records {
+        &self.host.records
     }
 }
 

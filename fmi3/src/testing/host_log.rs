@@ -1,7 +1,7 @@
 //! The recording host logger of FMI 3.0: a `fmi3LogMessageCallback` that keeps every message of
 //! an instance in a list.
 
-use fmu_core::testing::{Record, Records};
+use fmu_core::testing::{Record, Recorded, Records};
 use std::ffi::{c_char, c_void, CStr};
 
 use crate::ffi::{LogMessageCallback, Status};
@@ -29,18 +29,15 @@ impl HostLog {
         })
     }
 
-    pub fn records(&self) -> Vec<Record> {
-        self.records.records()
-    }
-
-    /// The records so far, leaving the list empty.
-    pub fn take(&self) -> Vec<Record> {
-        self.records.take()
-    }
-
     /// The instanceEnvironment that [`logger`] expects.
     pub fn env(&self) -> *mut c_void {
         self as *const HostLog as *mut c_void
+    }
+}
+
+impl Recorded for HostLog {
+    fn log(&self) -> &Records {
+        &self.records
     }
 }
 

@@ -12,5 +12,5 @@ pub use subject::*;
 pub use toy::*;
 
 pub use fmi3::testing::{
-    fmu, instantiate_raw, logger, token, vr, HostLog, Inst, Instantiation, Record, INSTANCE_NAME,
+    fmu, instantiate_raw, logger, token, vr, HostLog, Inst, Instantiation, Record, Recorded, INSTANCE_NAME,
 };

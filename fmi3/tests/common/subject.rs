@@ -2,7 +2,7 @@
 //! call-sequence matrix, and [`drive`], which takes a fresh instance into one of them.
 
 use fmi3::state::State;
-use fmi3::testing::{vr, Inst};
+use fmi3::testing::{vr, Inst, Recorded};
 use fmu_controller::Controller;
 use fmu_core::{Model, Status};
 use fmu_plant::Plant;

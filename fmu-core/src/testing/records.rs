@@ -42,3 +42,26 @@ impl Records {
             .collect()
     }
 }
+
+/// What holds the records of one instance: a recording host logger, or an instance handle whose
+/// logger keeps them. The methods are [`Records`]'s, written once for the loggers and handles of
+/// both versions.
+pub trait Recorded {
+    /// The records.
+    fn log(&self) -> &Records;
+
+    /// The records so far.
+    fn records(&self) -> Vec<Record> {
+        self.log().records()
+    }
+
+    /// The records so far, leaving the list empty.
+    fn take(&self) -> Vec<Record> {
+        self.log().take()
+    }
+
+    /// The messages with status Error.
+    fn errors(&self) -> Vec<String> {
+        self.log().errors()
+    }
+}

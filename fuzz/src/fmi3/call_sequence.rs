@@ -22,7 +22,7 @@ use fmu_core::{Model, Status};
 use fmi3::api;
 use fmi3::ffi::FmuState;
 use fmi3::state::{Function as F, Rule, State};
-use fmi3::testing::{instantiate_raw, logger, HostLog, Instantiation};
+use fmi3::testing::{instantiate_raw, logger, HostLog, Instantiation, Recorded};
 
 use crate::input::Input;
 use crate::release::Release;

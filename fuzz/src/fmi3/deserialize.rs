@@ -12,7 +12,7 @@ use std::ptr::null_mut;
 use fmu_core::call::State as Core;
 use fmu_core::testing::white_box::{encoded, instance, peek};
 use fmu_core::{Model, Status};
-use fmi3::testing::Inst;
+use fmi3::testing::{Inst, Recorded};
 
 use crate::fmi2::deserialize::{build, crafted, steppable};
 use crate::input::Input;

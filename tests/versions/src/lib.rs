@@ -3,6 +3,7 @@
 //! bit, descriptions that say the same) and what each must refuse of the other (its FMU states,
 //! its GUID as an instantiationToken) is checked here. This file holds what those tests share.
 
+use fmu_core::testing::Recorded;
 use fmu_core::{Kind, Model, Status};
 
 /// The table positions of every Real (Float64) variable of `M`.

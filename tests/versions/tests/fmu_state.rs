@@ -8,6 +8,7 @@
 
 use std::ptr::null_mut;
 
+use fmu_core::testing::Recorded;
 use fmu_core::{Model, Status};
 use versions_agree::for_both_models;
 

@@ -7,6 +7,7 @@
 
 use std::ffi::CString;
 
+use fmu_core::testing::Recorded;
 use fmu_core::{Model, Status};
 use versions_agree::for_both_models;
 

@@ -7,6 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use fmu_controller::Controller;
+use fmu_core::testing::Recorded;
 use fmu_core::Status;
 use fmu_plant::Plant;
 use versions_agree::{values2, values3};

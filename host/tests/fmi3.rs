@@ -7,6 +7,8 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use std::path::PathBuf;
 
 use fmu_host::fmi3::{self, binary_path, Instance, Library};
@@ -241,15 +243,7 @@ fn refused<T: std::fmt::Debug>(
 ) {
     let before = snapshot(inst);
     let e = call(inst).expect_err("the call was accepted");
-    let Error::Call { status, messages, .. } = &e else {
-        panic!("not refused by the FMU: {e}")
-    };
-    assert_eq!(*status, Status::Error, "{e}");
-    assert!(!messages.is_empty(), "the refusal is not logged: {e}");
-    let text = messages.join("\n");
-    for w in words {
-        assert!(text.contains(w), "the message does not name {w:?}: {text}");
-    }
+    common::assert_refused(&e, words);
     assert_eq!(
         snapshot(inst),
         before,

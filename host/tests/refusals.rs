@@ -6,8 +6,10 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
+mod common;
+
 use fmu_host::fmi2::{Instance, Library};
-use fmu_host::{Error, Status};
+use fmu_host::Status;
 
 fn load(identifier: &str) -> Library {
     Library::load_packaged(identifier).unwrap_or_else(|e| panic!("{e}"))
@@ -26,14 +28,7 @@ fn snapshot(inst: &mut Instance) -> Vec<u8> {
 fn refused(inst: &mut Instance, words: &[&str], call: impl FnOnce(&mut Instance) -> fmu_host::Result<()>) {
     let before = snapshot(inst);
     let e = call(inst).expect_err("the call was accepted");
-    let Error::Call { status, messages, .. } = &e else {
-        panic!("not refused by the FMU: {e}")
-    };
-    assert_eq!(*status, Status::Error, "{e}");
-    let text = messages.join("\n");
-    for w in words {
-        assert!(text.contains(w), "the message does not name {w:?}: {text}");
-    }
+    common::assert_refused(&e, words);
     assert_eq!(
         snapshot(inst),
         before,

@@ -25,11 +25,13 @@ use serde::{Deserialize, Serialize};
 
 mod links;
 mod pose;
+mod real;
 #[cfg(feature = "table")]
 pub mod variables;
 
 pub use links::{DualArmLinks, Links};
 pub use pose::{sin_cos_small, Pose, SMALL_ANGLE};
+pub use real::{Dual, Real};
 
 /// Which of the two inverse-kinematics solutions to take: the sign of the elbow angle q2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -107,16 +109,25 @@ impl Arm {
         [self.a1, self.a2, self.a3]
     }
 
+    // The quantities below are generic over the scalar (see [`Real`]); each product and sum of a
+    // parameter and a variable is written variable first (`p.c2 * a3` for `a3 * c2`), which is
+    // the same IEEE operation (both are commutative), so the `f64` instantiation keeps its bits.
+
     /// Joint-space mass matrix M(q), the q'' coefficients of Eqs. (3)-(4).
-    pub fn mass_matrix(&self, p: &Pose) -> Matrix2<f64> {
-        let off = self.a2 + self.a3 * p.c2;
-        Matrix2::new(self.a1 + self.a2 + 2.0 * self.a3 * p.c2, off, off, self.a2)
+    pub fn mass_matrix<T: Real>(&self, p: &Pose<T>) -> Matrix2<T> {
+        let off = p.c2 * self.a3 + self.a2;
+        Matrix2::new(
+            p.c2 * (2.0 * self.a3) + (self.a1 + self.a2),
+            off,
+            off,
+            T::constant(self.a2),
+        )
     }
 
     /// Coriolis and centrifugal torques c(q, q') of Eqs. (3)-(4).
-    pub fn coriolis(&self, p: &Pose, qd: &Vector2<f64>) -> Vector2<f64> {
-        let h = self.a3 * p.s2;
-        Vector2::new(-h * (qd[1] * qd[1] + 2.0 * qd[0] * qd[1]), h * qd[0] * qd[0])
+    pub fn coriolis<T: Real>(&self, p: &Pose<T>, qd: &Vector2<T>) -> Vector2<T> {
+        let h = p.s2 * self.a3;
+        Vector2::new(-h * (qd[1] * qd[1] + qd[0] * 2.0 * qd[1]), h * qd[0] * qd[0])
     }
 
     /// Kinetic energy 1/2 q'^T M(q) q', J.
@@ -125,34 +136,34 @@ impl Arm {
     }
 
     /// Tip position (forward kinematics, Eqs. (7)-(8) without the load offset), m.
-    pub fn tip(&self, p: &Pose) -> Vector2<f64> {
+    pub fn tip<T: Real>(&self, p: &Pose<T>) -> Vector2<T> {
         let [la, lb] = self.links.length;
         Vector2::new(
-            self.links.base[0] + la * p.c1 + lb * p.c12,
-            self.links.base[1] + la * p.s1 + lb * p.s12,
+            p.c1 * la + self.links.base[0] + p.c12 * lb,
+            p.s1 * la + self.links.base[1] + p.s12 * lb,
         )
     }
 
     /// Tip Jacobian d(tip)/dq.
-    pub fn jacobian(&self, p: &Pose) -> Matrix2<f64> {
+    pub fn jacobian<T: Real>(&self, p: &Pose<T>) -> Matrix2<T> {
         let [la, lb] = self.links.length;
         Matrix2::new(
-            -la * p.s1 - lb * p.s12,
-            -lb * p.s12,
-            la * p.c1 + lb * p.c12,
-            lb * p.c12,
+            p.s1 * -la - p.s12 * lb,
+            p.s12 * -lb,
+            p.c1 * la + p.c12 * lb,
+            p.c12 * lb,
         )
     }
 
     /// The velocity-product part of the tip acceleration, J'(q, q') q', so that the tip
     /// acceleration is J q'' + J' q'.
-    pub fn jacobian_dot_qdot(&self, p: &Pose, qd: &Vector2<f64>) -> Vector2<f64> {
+    pub fn jacobian_dot_qdot<T: Real>(&self, p: &Pose<T>, qd: &Vector2<T>) -> Vector2<T> {
         let [la, lb] = self.links.length;
         let w1 = qd[0] * qd[0];
         let w12 = (qd[0] + qd[1]) * (qd[0] + qd[1]);
         Vector2::new(
-            -la * p.c1 * w1 - lb * p.c12 * w12,
-            -la * p.s1 * w1 - lb * p.s12 * w12,
+            p.c1 * -la * w1 - p.c12 * lb * w12,
+            p.s1 * -la * w1 - p.s12 * lb * w12,
         )
     }
 

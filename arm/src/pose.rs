@@ -2,33 +2,35 @@
 
 use nalgebra::Vector2;
 
+use crate::Real;
+
 /// The trigonometry of one joint configuration, computed once and shared by every quantity of
-/// that configuration.
+/// that configuration, in the scalar `T` of the evaluation (`f64`, or dual numbers for derivatives).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Pose {
-    pub(crate) s1: f64,
-    pub(crate) c1: f64,
-    pub(crate) s2: f64,
-    pub(crate) c2: f64,
-    pub(crate) s12: f64,
-    pub(crate) c12: f64,
+pub struct Pose<T = f64> {
+    pub(crate) s1: T,
+    pub(crate) c1: T,
+    pub(crate) s2: T,
+    pub(crate) c2: T,
+    pub(crate) s12: T,
+    pub(crate) c12: T,
     /// The angles, kept in debug builds to check [`Pose::moved`] against a fresh computation.
     #[cfg(debug_assertions)]
     q: [f64; 2],
 }
 
-impl Pose {
+impl<T: Real> Pose<T> {
     /// The sines and cosines of q1, q2 and q1 + q2 (those of q1 + q2 by the angle-addition
     /// formulas, to rounding the same as computing them anew).
-    pub fn new(q: &Vector2<f64>) -> Self {
-        let (s1, c1) = libm::sincos(q[0]);
-        let (s2, c2) = libm::sincos(q[1]);
-        Self::from_trig(s1, c1, s2, c2, [q[0], q[1]])
+    pub fn new(q: &Vector2<T>) -> Self {
+        let (s1, c1) = q[0].sin_cos();
+        let (s2, c2) = q[1].sin_cos();
+        Self::from_trig(s1, c1, s2, c2, [q[0].value(), q[1].value()])
     }
 
     /// The pose whose angles have these sines and cosines (`q` only for the debug check).
     #[cfg_attr(not(debug_assertions), allow(unused_variables))]
-    pub(crate) fn from_trig(s1: f64, c1: f64, s2: f64, c2: f64, q: [f64; 2]) -> Self {
+    pub(crate) fn from_trig(s1: T, c1: T, s2: T, c2: T, q: [f64; 2]) -> Self {
         Pose {
             s1,
             c1,
@@ -40,7 +42,9 @@ impl Pose {
             q,
         }
     }
+}
 
+impl Pose {
     /// The pose at q + dq, from this pose at q, by the angle-addition formulas: no trigonometric
     /// call for a move of at most [`SMALL_ANGLE`] per joint (see [`sin_cos_small`]), `sincos` of
     /// dq above it. The result agrees with `Pose::new` at the rounded angles q + dq to a few units

@@ -42,11 +42,13 @@ impl Plant {
                     )
                 });
             }
-            let seg = Segment {
+            let seg = Segment::new(
                 load_m,
-                torque: std::array::from_fn(|i| self.input.u[i] + self.noise[i] + self.input.w_ext[i]),
-                filter_rate: 1.0 / self.p.load_t_f,
-            };
+                &self.input.u,
+                &self.noise,
+                &self.input.w_ext,
+                self.p.load_t_f,
+            );
             let n = ((end - now) / self.p.h_max * (1.0 - 1e-12)).ceil().max(1.0);
             taken += n;
             if taken > MAX_INTERNAL_STEPS {

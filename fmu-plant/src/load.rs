@@ -2,6 +2,7 @@
 
 use fmu_core::Log;
 use nalgebra::Vector2;
+use planar_arm::Real;
 
 use crate::{same_time_tolerance, Plant};
 
@@ -16,11 +17,12 @@ impl Plant {
     }
 
     /// Load centre while grasped: the mean of the two estimates of Eqs. (7)-(8).
-    pub(crate) fn held_load_position(&self, tips: &[Vector2<f64>; 2]) -> [f64; 2] {
+    /// Generic over the scalar for its derivatives (the same operations for `f64`).
+    pub(crate) fn held_load_position<T: Real>(&self, tips: &[Vector2<T>; 2]) -> [T; 2] {
         let half = 0.5 * self.p.d1;
         [
-            0.5 * ((tips[0][0] - half) + (tips[1][0] + half)),
-            0.5 * (tips[0][1] + tips[1][1]),
+            ((tips[0][0] - half) + (tips[1][0] + half)) * 0.5,
+            (tips[0][1] + tips[1][1]) * 0.5,
         ]
     }
 

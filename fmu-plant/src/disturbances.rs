@@ -48,11 +48,27 @@ impl Plant {
         let k = self.noise_index_at(t);
         if self.noise_index != Some(k) {
             self.noise_index = Some(k);
-            self.noise = if self.p.noise_sigma == 0.0 {
-                [0.0; 4]
-            } else {
-                standard_noise(self.p.noise_seed, k).map(|z| self.p.noise_sigma * z)
-            };
+            self.noise = self.noise_sample(k);
+        }
+    }
+
+    /// The disturbance torques in effect at `t`, without caching them (for evaluations at any
+    /// instant, such as the derivatives' Jacobian).
+    pub(crate) fn noise_at(&self, t: f64) -> [f64; 4] {
+        let k = self.noise_index_at(t);
+        if self.noise_index == Some(k) {
+            self.noise
+        } else {
+            self.noise_sample(k)
+        }
+    }
+
+    /// Disturbance sample `k`, sigma included.
+    fn noise_sample(&self, k: u64) -> [f64; 4] {
+        if self.p.noise_sigma == 0.0 {
+            [0.0; 4]
+        } else {
+            standard_noise(self.p.noise_seed, k).map(|z| self.p.noise_sigma * z)
         }
     }
 }

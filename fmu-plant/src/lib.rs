@@ -25,6 +25,7 @@ mod doc;
 mod dynamics;
 mod integrator;
 mod load;
+pub mod sensitivity;
 pub mod variables;
 
 pub use disturbances::standard_noise;

@@ -55,7 +55,7 @@ fn simpson(f: &[f64], h: f64) -> f64 {
 
 /// The paper's grasp pose: tips at (0.1, 1.5) and (-0.1, 1.5), by the arm crate's inverse
 /// kinematics on the paper's elbow branches, continuous with the initial angles.
-fn grasp_pose() -> [f64; 4] {
+pub(crate) fn grasp_pose() -> [f64; 4] {
     let inst = initialized::<Plant>(0.0, DEFAULTS);
     let arms = model(&inst).arms();
     let ik = |a: usize, target: [f64; 2], elbow, near: [f64; 2]| {

@@ -232,8 +232,8 @@ impl Plant {
         out
     }
 
-    /// The knowns' values now: the state, `u`, `w_ext`.
-    fn knowns(&self) -> [f64; KNOWNS] {
+    /// The knowns' values now: the state, `u`, `w_ext` (by [`Known::index`]).
+    pub fn known_values(&self) -> [f64; KNOWNS] {
         let mut k = [0.0; KNOWNS];
         k[..STATES].copy_from_slice(&self.x);
         k[STATES..STATES + 4].copy_from_slice(&self.input.u);
@@ -243,13 +243,19 @@ impl Plant {
 
     /// The unknowns' values at time `t` (the values whose derivatives [`Plant::jacobian`] gives).
     pub fn unknown_values(&self, t: f64) -> [f64; UNKNOWNS] {
-        self.unknowns(t, &self.knowns())
+        self.unknowns(t, &self.known_values())
+    }
+
+    /// The unknowns' values at time `t` for other values `knowns` of the knowns, the rest of the
+    /// plant as it is (for finite differences, or an evaluation at a state not taken).
+    pub fn unknowns_at(&self, t: f64, knowns: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
+        self.unknowns(t, knowns)
     }
 
     /// The directional derivative J `seed` at time `t` (`seed` by [`Known::index`], the result by
     /// [`Unknown::index`]), in one evaluation on dual numbers, without forming J.
     pub fn directional_derivative(&self, t: f64, seed: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
-        let k = self.knowns();
+        let k = self.known_values();
         let duals: [Dual<1>; KNOWNS] = std::array::from_fn(|i| Dual::new(k[i], [seed[i]]));
         self.unknowns(t, &duals).map(|d| d.eps[0])
     }
@@ -257,7 +263,7 @@ impl Plant {
     /// The dense Jacobian d(unknowns)/d(knowns) at time `t`, in one evaluation on dual numbers
     /// carrying all [`KNOWNS`] directions.
     pub fn jacobian(&self, t: f64) -> Jacobian {
-        let k = self.knowns();
+        let k = self.known_values();
         let duals: [Dual<KNOWNS>; KNOWNS] = std::array::from_fn(|i| {
             let mut e = [0.0; KNOWNS];
             e[i] = 1.0;

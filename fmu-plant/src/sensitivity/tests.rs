@@ -50,7 +50,7 @@ const CASES: [(bool, f64); 4] = [(false, 1.0), (false, -1.0), (true, 1.0), (true
 
 /// Central difference of the unknowns' values along `seed` with step `h`.
 fn central_difference(plant: &Plant, t: f64, seed: &[f64; KNOWNS], h: f64) -> [f64; UNKNOWNS] {
-    let k = plant.knowns();
+    let k = plant.known_values();
     let plus: [f64; KNOWNS] = std::array::from_fn(|i| k[i] + h * seed[i]);
     let minus: [f64; KNOWNS] = std::array::from_fn(|i| k[i] - h * seed[i]);
     let (fp, fm) = (plant.unknowns(t, &plus), plant.unknowns(t, &minus));
@@ -246,7 +246,7 @@ fn unknown_values_are_the_fmus_outputs_and_the_integrators_derivatives() {
         let dx = p.derivatives(&p.x, &seg);
         assert_eq!(values[..STATES], dx[..], "the derivatives the integrator steps");
         // The dual evaluation computes the same values beside its derivatives.
-        let k = p.knowns();
+        let k = p.known_values();
         let duals: [Dual<2>; KNOWNS] = std::array::from_fn(|i| Dual::new(k[i], [1.0, -0.5]));
         for (d, v) in p.unknowns(t, &duals).iter().zip(values) {
             assert_eq!(d.re.to_bits(), v.to_bits());
@@ -297,7 +297,7 @@ fn state_jacobian_eigenvalues_at_the_grasped_pose_at_rest_are_those_of_finite_di
     let j = p.jacobian(t);
     let exact = SMatrix::<f64, STATES, STATES>::from_fn(|r, c| j[r][c]);
     let h = FD_STEP;
-    let k = p.knowns();
+    let k = p.known_values();
     let at = |c: usize, d: f64| {
         let mut kk = k;
         kk[c] += d;

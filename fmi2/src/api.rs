@@ -15,7 +15,8 @@
 //! The functions whose work is the same in FMI 3.0 (freeing, exit from initialization,
 //! terminate, reset, the six FMU-state functions) are the core's (`fmu_core::api`), re-exported
 //! here; they take the C function they serve as a [`Call`], which this layer's macro passes as
-//! its [`crate::state::Function`]. A Model Exchange group would sit beside `co_simulation.rs`.
+//! its [`crate::state::Function`]. The Model Exchange group (`model_exchange.rs`, with the
+//! directional derivative both interfaces share) sits beside `co_simulation.rs`.
 #![allow(clippy::missing_safety_doc)]
 
 pub use fmu_core::api::{guard, pointers, Call};
@@ -23,11 +24,12 @@ pub use fmu_core::api::{guard, pointers, Call};
 mod co_simulation;
 mod fmu_state;
 mod life_cycle;
+mod model_exchange;
 mod values;
 
 pub use co_simulation::{
-    cancel_step, do_step, get_boolean_status, get_directional_derivative, get_integer_status,
-    get_real_output_derivatives, get_real_status, get_status, get_string_status, set_real_input_derivatives,
+    cancel_step, do_step, get_boolean_status, get_integer_status, get_real_output_derivatives,
+    get_real_status, get_status, get_string_status, set_real_input_derivatives,
 };
 pub use fmu_core::api::{exit_initialization_mode, free_instance, reset, terminate, unload};
 pub use fmu_state::{
@@ -37,6 +39,11 @@ pub use fmu_state::{
 pub use life_cycle::{
     enter_initialization_mode, get_types_platform, get_version, instantiate, set_debug_logging,
     setup_experiment,
+};
+pub use model_exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_directional_derivative, get_event_indicators, get_nominals_of_continuous_states,
+    new_discrete_states, set_continuous_states, set_time,
 };
 pub use values::{
     get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string,

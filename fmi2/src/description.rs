@@ -27,24 +27,33 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
 
     // 1-based positions in ModelVariables.
     let index = |i: usize| i as u32 + 1;
+    let by_name = |name: &String| vars.iter().position(|v| &v.name == name).map(index);
     let outputs: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Output)
         .collect();
+    let derivatives: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].derivative_of.is_some())
+        .collect();
+    // Between events an output or a derivative depends on the states and inputs its row names.
+    // A Co-Simulation-only model's outputs change only in fmi2DoStep: no direct feedthrough.
+    let continuous = |i: usize| md::Unknown {
+        index: index(i),
+        dependencies: Some(vars[i].dependencies.iter().filter_map(by_name).collect()),
+    };
+    let initial_unknowns: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].causality == Causality::Output || vars[i].derivative_of.is_some())
+        .collect();
     let model_structure = md::ModelStructure {
-        // A co-simulation output of this layer only changes in fmi2DoStep: no direct feedthrough.
         outputs: (!outputs.is_empty()).then(|| md::Unknowns {
-            unknowns: outputs
-                .iter()
-                .map(|&i| md::Unknown {
-                    index: index(i),
-                    dependencies: Some(vec![]),
-                })
-                .collect(),
+            unknowns: outputs.iter().map(|&i| continuous(i)).collect(),
         }),
-        derivatives: None,
-        // Every output is calculated (no start value), so every output is an initial unknown.
-        initial_unknowns: (!outputs.is_empty()).then(|| md::Unknowns {
-            unknowns: outputs
+        derivatives: (!derivatives.is_empty()).then(|| md::Unknowns {
+            unknowns: derivatives.iter().map(|&i| continuous(i)).collect(),
+        }),
+        // Every output and every derivative is calculated (no start value), so each is an
+        // initial unknown.
+        initial_unknowns: (!initial_unknowns.is_empty()).then(|| md::Unknowns {
+            unknowns: initial_unknowns
                 .iter()
                 .map(|&i| md::Unknown {
                     index: index(i),
@@ -60,7 +69,17 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
     };
 
     md::ModelDescription {
-        number_of_event_indicators: Some(0),
+        number_of_event_indicators: Some(M::EVENT_INDICATORS as u32),
+        model_exchange: M::MODEL_EXCHANGE.then(|| md::ModelExchange {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: Some(false),
+            completed_integrator_step_not_needed: Some(true),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_not_use_memory_management_functions: Some(true),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
+            provides_directional_derivative: Some(M::DIRECTIONAL_DERIVATIVES),
+        }),
         co_simulation: Some(md::CoSimulation {
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: Some(false),
@@ -72,7 +91,7 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
             can_not_use_memory_management_functions: Some(true),
             can_get_and_set_fmu_state: Some(true),
             can_serialize_fmu_state: Some(true),
-            provides_directional_derivative: Some(false),
+            provides_directional_derivative: Some(M::DIRECTIONAL_DERIVATIVES),
         }),
         unit_definitions: unit_definitions(vars),
         type_definitions: (!enums.is_empty()).then(|| md::TypeDefinitions {
@@ -110,7 +129,7 @@ fn scalar_variable<M>(position: usize, v: &Variable<M>) -> md::ScalarVariable {
             nominal: None,
             unbounded: None,
             start: *start,
-            derivative: None,
+            derivative: v.derivative_of.map(|i| i as u32 + 1),
             reinit: None,
         }),
         Kind::Integer { start, .. } => md::VariableKind::Integer(md::IntegerAttributes {
@@ -155,7 +174,11 @@ pub fn model_description_xml<M: Model>() -> Result<String, String> {
 pub fn documentation_html<M: Model>() -> String {
     let guid = model_description::<M>().guid;
     let page = Page {
-        interface: "FMI 2.0 Co-Simulation",
+        interface: if M::MODEL_EXCHANGE {
+            "FMI 2.0 Model Exchange and Co-Simulation"
+        } else {
+            "FMI 2.0 Co-Simulation"
+        },
         token_name: "GUID",
         token: &guid,
         value_references: "The value reference is the variable's position in this table.",

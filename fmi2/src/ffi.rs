@@ -72,3 +72,15 @@ pub struct CallbackFunctions {
     /// Passed back as the first argument of every logger call.
     pub component_environment: ComponentEnvironment,
 }
+
+/// `fmi2EventInfo`: what fmi2NewDiscreteStates reports.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct EventInfo {
+    pub new_discrete_states_needed: Boolean,
+    pub terminate_simulation: Boolean,
+    pub nominals_of_continuous_states_changed: Boolean,
+    pub values_of_continuous_states_changed: Boolean,
+    pub next_event_time_defined: Boolean,
+    pub next_event_time: Real,
+}

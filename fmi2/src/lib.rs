@@ -1,6 +1,6 @@
-//! The FMI 2.0 Co-Simulation layer over the version-neutral core (`fmu_core`).
+//! The FMI 2.0 Co-Simulation and Model Exchange layer over the version-neutral core (`fmu_core`).
 //!
-//! A model implements `fmu_core::Model` once; this crate exports it as FMI 2.0: the 34 C
+//! A model implements `fmu_core::Model` once; this crate exports it as FMI 2.0: the 44 C
 //! functions ([`export_fmu!`], their arguments checked in [`api`]), the state machine of FMI
 //! 2.0.4 section 4.2.4 ([`state`]), the numbering of value references ([`dialect`]), the sink
 //! of the host's `fmi2CallbackLogger` ([`logger`]), and the modelDescription.xml and
@@ -21,7 +21,9 @@ pub mod testing;
 pub use fmu_core;
 pub use fmu_core::{Fmu, Instance, Model, Status};
 
-/// Exports the 34 FMI 2.0 Co-Simulation functions for a model type. Invoke it once, in the
+/// Exports the 44 FMI 2.0 functions for a model type: the 25 common ones, the 9 of Co-Simulation
+/// and the 10 of Model Exchange (all of them whatever the model offers: a function of an
+/// interface the model lacks refuses). Invoke it once, in the
 /// `cdylib` crate of the FMU, and nowhere else: two sets of exports cannot share a binary.
 #[macro_export]
 macro_rules! export_fmu {
@@ -52,7 +54,7 @@ macro_rules! export_fmu {
             use $crate::api;
             use $crate::state::Function;
             use $crate::ffi::{
-                Boolean, CallbackFunctions, Component, FmiString, FmuState, Status, ValueReference,
+                Boolean, CallbackFunctions, Component, EventInfo, FmiString, FmuState, Status, ValueReference,
             };
             type M = $model;
             type Vr = *const ValueReference;
@@ -119,14 +121,36 @@ macro_rules! export_fmu {
                     => api::deserialize_fmu_state::<M>(Function::DeSerializeFmuState, c, bytes, size, s);
                 fmi2GetDirectionalDerivative(
                     c: Component,
-                    _unknowns: Vr,
-                    _n_unknowns: usize,
-                    _knowns: Vr,
-                    _n_knowns: usize,
-                    _dv_known: *const f64,
-                    _dv_unknown: *mut f64
+                    unknowns: Vr,
+                    n_unknowns: usize,
+                    knowns: Vr,
+                    n_knowns: usize,
+                    dv_known: *const f64,
+                    dv_unknown: *mut f64
                 ) -> Status
-                    => api::get_directional_derivative::<M>(c);
+                    => api::get_directional_derivative::<M>(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown);
+                fmi2EnterEventMode(c: Component) -> Status => api::enter_event_mode::<M>(c);
+                fmi2NewDiscreteStates(c: Component, info: *mut EventInfo) -> Status
+                    => api::new_discrete_states::<M>(c, info);
+                fmi2EnterContinuousTimeMode(c: Component) -> Status => api::enter_continuous_time_mode::<M>(c);
+                fmi2CompletedIntegratorStep(
+                    c: Component,
+                    no_prior: Boolean,
+                    enter_event_mode: *mut Boolean,
+                    terminate: *mut Boolean
+                ) -> Status
+                    => api::completed_integrator_step::<M>(c, no_prior, enter_event_mode, terminate);
+                fmi2SetTime(c: Component, t: f64) -> Status => api::set_time::<M>(c, t);
+                fmi2SetContinuousStates(c: Component, x: *const f64, nx: usize) -> Status
+                    => api::set_continuous_states::<M>(c, x, nx);
+                fmi2GetDerivatives(c: Component, dx: *mut f64, nx: usize) -> Status
+                    => api::get_derivatives::<M>(c, dx, nx);
+                fmi2GetEventIndicators(c: Component, z: *mut f64, ni: usize) -> Status
+                    => api::get_event_indicators::<M>(c, z, ni);
+                fmi2GetContinuousStates(c: Component, x: *mut f64, nx: usize) -> Status
+                    => api::get_continuous_states::<M>(c, x, nx);
+                fmi2GetNominalsOfContinuousStates(c: Component, x: *mut f64, nx: usize) -> Status
+                    => api::get_nominals_of_continuous_states::<M>(c, x, nx);
                 fmi2SetRealInputDerivatives(
                     c: Component,
                     _vr: Vr,

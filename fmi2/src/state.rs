@@ -1,5 +1,9 @@
-//! The Co-Simulation state machine of FMI 2.0.4, section 4.2.4, as a table: each function has
-//! the set of states in which it may be called, checked in one place before it does anything.
+//! The state machines of FMI 2.0.4, Co-Simulation (section 4.2.4) and Model Exchange (section
+//! 3.2.3), as one table: each function has the set of states in which it may be called, checked
+//! in one place before it does anything. The two machines share Instantiated,
+//! InitializationMode, Terminated, Error and Fatal; a Co-Simulation instance never reaches
+//! EventMode or ContinuousTimeMode, a Model Exchange one never the Step* states, and each
+//! interface's own functions also refuse an instance of the other (`api/model_exchange.rs`).
 
 pub use fmu_core::call::{Call, State};
 
@@ -39,6 +43,16 @@ pub enum Function {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 const fn mask(states: &[State]) -> u16 {
@@ -62,6 +76,8 @@ const ANY_BUT_FATAL: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 ]);
 /// Reset and the FMU-state functions: not while a step runs, not after a fatal error.
 const RESETTABLE: u16 = mask(&[
@@ -72,6 +88,8 @@ const RESETTABLE: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 ]);
 /// Getters: once initialization has begun; in Error for debugging.
 const READABLE: u16 = mask(&[
@@ -81,9 +99,30 @@ const READABLE: u16 = mask(&[
     StepCanceled,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 ]);
-/// Setters (inputs, parameters as their variability allows).
-const WRITABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
+/// fmi2SetReal (inputs, parameters as their variability allows; between events continuous-time
+/// inputs only, which the core checks).
+const WRITABLE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// fmi2SetInteger, fmi2SetBoolean, fmi2SetString: discrete values change at events only.
+const WRITABLE_DISCRETE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, EventMode]);
+/// Model Exchange: the two modes between initialization and termination.
+const EVENT_OR_CONTINUOUS: u16 = mask(&[EventMode, ContinuousTimeMode]);
+/// fmi2GetEventIndicators, fmi2GetContinuousStates.
+const ME_READABLE: u16 = mask(&[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+]);
 /// Output derivatives: after initialization.
 const OUTPUT_DERIVATIVES: u16 = mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// The fmi2Get*Status family.
@@ -136,6 +175,16 @@ impl Function {
             Function::GetIntegerStatus => "fmi2GetIntegerStatus",
             Function::GetBooleanStatus => "fmi2GetBooleanStatus",
             Function::GetStringStatus => "fmi2GetStringStatus",
+            Function::EnterEventMode => "fmi2EnterEventMode",
+            Function::NewDiscreteStates => "fmi2NewDiscreteStates",
+            Function::EnterContinuousTimeMode => "fmi2EnterContinuousTimeMode",
+            Function::CompletedIntegratorStep => "fmi2CompletedIntegratorStep",
+            Function::SetTime => "fmi2SetTime",
+            Function::SetContinuousStates => "fmi2SetContinuousStates",
+            Function::GetDerivatives => "fmi2GetDerivatives",
+            Function::GetEventIndicators => "fmi2GetEventIndicators",
+            Function::GetContinuousStates => "fmi2GetContinuousStates",
+            Function::GetNominalsOfContinuousStates => "fmi2GetNominalsOfContinuousStates",
         }
     }
 
@@ -148,7 +197,7 @@ impl Function {
             Function::FreeInstance => u16::MAX,
             Function::SetupExperiment | Function::EnterInitializationMode => mask(&[Instantiated]),
             Function::ExitInitializationMode => mask(&[InitializationMode]),
-            Function::Terminate => mask(&[StepComplete, StepFailed]),
+            Function::Terminate => mask(&[StepComplete, StepFailed, EventMode, ContinuousTimeMode]),
             Function::Reset
             | Function::GetFmuState
             | Function::SetFmuState
@@ -161,11 +210,9 @@ impl Function {
             | Function::GetBoolean
             | Function::GetString
             | Function::GetDirectionalDerivative => READABLE,
-            Function::SetReal
-            | Function::SetInteger
-            | Function::SetBoolean
-            | Function::SetString
-            | Function::SetRealInputDerivatives => WRITABLE,
+            Function::SetReal => WRITABLE,
+            Function::SetInteger | Function::SetBoolean | Function::SetString => WRITABLE_DISCRETE,
+            Function::SetRealInputDerivatives => mask(&[Instantiated, InitializationMode, StepComplete]),
             Function::GetRealOutputDerivatives => OUTPUT_DERIVATIVES,
             Function::DoStep => mask(&[StepComplete]),
             Function::CancelStep => mask(&[StepInProgress]),
@@ -174,6 +221,14 @@ impl Function {
             | Function::GetIntegerStatus
             | Function::GetBooleanStatus
             | Function::GetStringStatus => STATUS,
+            Function::EnterEventMode | Function::SetTime => EVENT_OR_CONTINUOUS,
+            Function::NewDiscreteStates | Function::EnterContinuousTimeMode => mask(&[EventMode]),
+            Function::CompletedIntegratorStep | Function::SetContinuousStates => mask(&[ContinuousTimeMode]),
+            Function::GetDerivatives => mask(&[EventMode, ContinuousTimeMode, Terminated, Error]),
+            Function::GetEventIndicators | Function::GetContinuousStates => ME_READABLE,
+            Function::GetNominalsOfContinuousStates => {
+                mask(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error])
+            }
         }
     }
 

@@ -3,7 +3,10 @@
 //! run from the start.
 //!
 //! `data/plant_state_v1.bin` was written by that build: the plant initialized at t = 0 with
-//! `u[1]` = 2, then 50 steps of 1 ms, serialized.
+//! `u[1]` = 2, then 50 steps of 1 ms, serialized. Its GUID is that build's; the plant's
+//! interface has grown since (Model Exchange: its `der(...)` variables), which changed the GUID
+//! but neither the instance core nor the format, so the test gives the state this build's GUID
+//! (and a new checksum) before loading it.
 
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -31,15 +34,28 @@ fn run(steps: usize) -> (Inst<Plant>, f64) {
     (inst, t)
 }
 
+/// `state` (magic, version, GUID, payload, checksum) with the GUID `guid` and its checksum anew.
+fn with_guid(state: &[u8], guid: &[u8]) -> Vec<u8> {
+    let old_len = u32::from_le_bytes(state[14..18].try_into().unwrap()) as usize;
+    let mut out = state[..14].to_vec();
+    out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
+    out.extend_from_slice(guid);
+    out.extend_from_slice(&state[18 + old_len..state.len() - 4]);
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    out
+}
+
 #[test]
 fn a_version_1_state_loads_and_continues_identically() {
     assert_eq!(&STATE_V1[..10], b"FMI2STATE\0");
     assert_eq!(STATE_V1[10..14], 1u32.to_le_bytes());
+    let state = with_guid(STATE_V1, fmi2::testing::guid::<Plant>().as_bytes());
     let (reference, t) = run(50);
     let (restored, _) = run(0);
     let mut s = null_mut();
     assert_eq!(
-        restored.deserialize(STATE_V1, &mut s),
+        restored.deserialize(&state, &mut s),
         Status::Ok,
         "{:?}",
         restored.records()

@@ -99,10 +99,21 @@ fn instantiate_arguments<S: Subject>() {
     case();
     failed(attempt::<S>(n, CO_SIMULATION, c"".as_ptr(), null()), "wrong GUID");
     case();
-    failed(
-        attempt::<S>(n, MODEL_EXCHANGE, g.as_ptr(), null()),
-        "fmi2ModelExchange",
-    );
+    let me = attempt::<S>(n, MODEL_EXCHANGE, g.as_ptr(), null());
+    if <S as fmu_core::ModelExchange>::MODEL_EXCHANGE {
+        // The same GUID serves both interfaces; a Model Exchange instance does not step.
+        assert!(!me.c.is_null(), "{:?}", me.host.records());
+        // SAFETY: instantiated with callbacks into `me.host`, and owned by nothing else.
+        let inst = unsafe { Inst::<S>::adopt(me.c, me.host) };
+        inst.init(0.0, None);
+        assert_eq!(inst.step(0.0, S::H), Status::Error);
+        assert!(inst
+            .records()
+            .iter()
+            .any(|r| r.message.contains("illegal call sequence")));
+    } else {
+        failed(me, "fmi2ModelExchange");
+    }
     case();
     failed(attempt::<S>(n, 7, g.as_ptr(), null()), "(7)");
     case();

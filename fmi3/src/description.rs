@@ -61,6 +61,8 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
                 dependencies: Some(vec![]),
             })
             .collect(),
+        continuous_state_derivatives: vec![],
+        event_indicators: vec![],
         // Every output is calculated (no start value), so every output is an initial unknown.
         initial_unknowns: outputs
             .iter()

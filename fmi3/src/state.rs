@@ -34,6 +34,10 @@ pub enum State {
     Terminated,
     /// After a call returned fmi3Fatal.
     Fatal,
+    /// Model Exchange: Event Mode.
+    EventMode,
+    /// Model Exchange: Continuous-Time Mode.
+    ContinuousTimeMode,
 }
 
 impl State {
@@ -54,6 +58,8 @@ impl State {
             Core::StepComplete | Core::StepInProgress => State::StepMode,
             Core::StepFailed | Core::StepCanceled | Core::Terminated | Core::Error => State::Terminated,
             Core::Fatal => State::Fatal,
+            Core::EventMode => State::EventMode,
+            Core::ContinuousTimeMode => State::ContinuousTimeMode,
         }
     }
 
@@ -65,6 +71,8 @@ impl State {
             State::StepMode => "Step Mode",
             State::Terminated => "Terminated",
             State::Fatal => "Fatal (after fmi3Fatal)",
+            State::EventMode => "Event Mode",
+            State::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 

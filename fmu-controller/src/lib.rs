@@ -237,6 +237,9 @@ impl Controller {
     }
 }
 
+/// Co-Simulation only, for now.
+impl fmu_core::ModelExchange for Controller {}
+
 impl Model for Controller {
     const INFO: ModelInfo = ModelInfo {
         model_name: "DualArmController",

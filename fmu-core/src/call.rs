@@ -1,9 +1,10 @@
 //! The life-cycle stages of an instance, which both versions share, and the [`Call`] trait: a C
 //! function of either version as the shared code sees it (its name and the stages it is allowed in).
 //!
-//! The stages are those of FMI 2.0.4's Co-Simulation state machine (section 4.2.4); FMI 3.0's
-//! layer reads them as its own states. They are part of the FMU-state format, so they keep their
-//! order.
+//! The stages are those of FMI 2.0.4's Co-Simulation state machine (section 4.2.4) followed by
+//! the two that Model Exchange adds (section 3.2.3); FMI 3.0's layer reads them as its own
+//! states. They are part of the FMU-state format, so they keep their order: new stages are
+//! appended.
 
 use serde::{Deserialize, Serialize};
 
@@ -28,11 +29,16 @@ pub enum State {
     Error,
     /// After a call returned fmi2Fatal: only fmi2FreeInstance is allowed.
     Fatal,
+    /// Model Exchange: after initialization or fmi2EnterEventMode, where discrete states change.
+    EventMode,
+    /// Model Exchange: between events, where the master integrates the continuous states.
+    ContinuousTimeMode,
 }
 
 impl State {
-    /// Every state, in the order of the standard's table.
-    pub const ALL: [State; 9] = [
+    /// Every state, in the order of the standard's tables (Co-Simulation's, then Model
+    /// Exchange's own).
+    pub const ALL: [State; 11] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepComplete,
@@ -42,6 +48,8 @@ impl State {
         State::Terminated,
         State::Error,
         State::Fatal,
+        State::EventMode,
+        State::ContinuousTimeMode,
     ];
 
     /// The state's name as the standard writes it.
@@ -56,6 +64,8 @@ impl State {
             State::Terminated => "Terminated",
             State::Error => "Error",
             State::Fatal => "Fatal",
+            State::EventMode => "EventMode",
+            State::ContinuousTimeMode => "ContinuousTimeMode",
         }
     }
 

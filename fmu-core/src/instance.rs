@@ -31,6 +31,15 @@ pub(crate) const fn fnv1a(bytes: &[u8]) -> u64 {
     h
 }
 
+/// The interface type an instance was made for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation: the FMU integrates itself in steps.
+    CoSimulation,
+    /// Model Exchange: the master integrates the continuous states.
+    ModelExchange,
+}
+
 /// An instance as handed to the host (`fmi2Component`).
 ///
 /// The first field is a tag derived from the model identifier: a pointer that is not a live
@@ -44,6 +53,9 @@ pub struct Instance<M: Model> {
     pub(crate) core: Core<M>,
     /// For an instance made by fmi2Instantiate: its use of the library's per-load data.
     fmu_use: Option<FmuUse>,
+    /// The interface type it was made for (not part of an FMU state: a state restores into an
+    /// instance of the same interface only).
+    pub(crate) interface: Interface,
 }
 
 impl<M: Model> Instance<M> {
@@ -57,7 +69,19 @@ impl<M: Model> Instance<M> {
             log,
             core: Core::fresh(),
             fmu_use: None,
+            interface: Interface::CoSimulation,
         }
+    }
+
+    /// The instance made for Model Exchange instead of Co-Simulation.
+    pub fn for_model_exchange(mut self) -> Self {
+        self.interface = Interface::ModelExchange;
+        self
+    }
+
+    /// The interface type the instance was made for.
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// As `new`, holding `fmu_use` until the instance is dropped (fmi2Instantiate and
@@ -174,7 +198,10 @@ impl<M: Model> Instance<M> {
         }
         core.outputs_stale = false;
         core.outputs_ready = false;
-        core.state = State::StepComplete;
+        core.state = match self.interface {
+            Interface::CoSimulation => State::StepComplete,
+            Interface::ModelExchange => State::EventMode,
+        };
         core.time = core.start_time;
         core.last_successful_time = core.start_time;
         self.log.event(&format!("initialized at t = {}", core.start_time));

@@ -8,6 +8,7 @@ use serde::{de::DeserializeOwned, Serialize};
 
 use crate::checks::ParameterError;
 use crate::logging::Log;
+use crate::model_exchange::ModelExchange;
 use crate::table::VariableTable;
 use crate::variable::{Kind, Variable};
 
@@ -57,11 +58,12 @@ pub enum StepFailure {
 }
 
 /// A model that the layer can export as an FMI 2.0 Co-Simulation FMU (and the fmi3 crate as an
-/// FMI 3.0 one, from the same implementation).
+/// FMI 3.0 one, from the same implementation), and, where its [`ModelExchange`] side says so,
+/// as Model Exchange too.
 ///
 /// The whole model, parameters, inputs, outputs and internal state, is one plain value: the layer
 /// saves and restores FMU states by cloning and serializing it.
-pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + ModelExchange + 'static {
     /// Identity, capabilities and documentation.
     const INFO: ModelInfo;
 

@@ -110,10 +110,35 @@ impl<M> Row<'_, M> {
         self.initial_dependencies(|i| InitialDependencies::ParametersAnd(vec![format!("{input}[{}]", i + 1)]))
     }
 
+    /// Outputs and state derivatives whose element `i` depends in initialization mode on the
+    /// parameters and the inputs named by `names(i)`.
+    pub fn initial_dependencies_on(self, names: impl Fn(usize) -> Vec<String>) -> Self {
+        self.initial_dependencies(|i| InitialDependencies::ParametersAnd(names(i)))
+    }
+
     fn initial_dependencies(self, deps: impl Fn(usize) -> InitialDependencies) -> Self {
         for v in self.vars.iter_mut() {
-            debug_assert_eq!(v.causality, Causality::Output, "{} is not an output", v.name);
+            debug_assert!(
+                v.causality == Causality::Output || v.derivative_of.is_some(),
+                "{} is neither an output nor a state derivative",
+                v.name
+            );
             v.initial_dependencies = deps(v.index);
+        }
+        self
+    }
+
+    /// Outputs and state derivatives whose element `i` depends, between events (Model
+    /// Exchange), on the continuous states and inputs named by `names(i)`; without this option
+    /// they depend on none (on the time and the parameters only).
+    pub fn continuous_dependencies<S: Into<String>>(self, names: impl Fn(usize) -> Vec<S>) -> Self {
+        for v in self.vars.iter_mut() {
+            debug_assert!(
+                v.causality == Causality::Output || v.derivative_of.is_some(),
+                "{} is neither an output nor a state derivative",
+                v.name
+            );
+            v.dependencies = names(v.index).into_iter().map(Into::into).collect();
         }
         self
     }
@@ -164,6 +189,8 @@ impl<M> Table<M> {
                 kind,
                 initial_dependencies: InitialDependencies::Parameters,
                 rule: None,
+                derivative_of: None,
+                dependencies: Vec::new(),
             });
         }
         Row {
@@ -294,6 +321,49 @@ impl<M> Table<M> {
             get,
             set: None,
         })
+    }
+}
+
+impl<M> Table<M> {
+    /// The state derivatives `der(x)` of the continuous states `states` (names of Real
+    /// variables declared before, each with the unit of its derivative), appended in that
+    /// order, which is the order of the state vector; element `k` reads `get(model, k)`. Each
+    /// state then is a continuous state of Model Exchange, and its derivative a local variable
+    /// whose `derivative` names it. `{x}` in the description is replaced by the state's name.
+    pub fn state_derivatives(
+        &mut self,
+        states: &[(&str, Option<&'static Unit>)],
+        description: &str,
+        get: Getter<M, f64>,
+    ) -> Row<'_, M> {
+        let from = self.vars.len();
+        for (k, &(state, unit)) in states.iter().enumerate() {
+            let position = self.vars.iter().position(|v| v.name == state);
+            debug_assert!(
+                position.is_some(),
+                "state {state} is not declared before its derivative"
+            );
+            self.vars.push(Variable {
+                name: format!("der({state})"),
+                description: description.replace("{x}", state),
+                index: k,
+                causality: Causality::Local,
+                variability: Variability::Continuous,
+                kind: Kind::Real {
+                    unit,
+                    start: None,
+                    get,
+                    set: None,
+                },
+                initial_dependencies: InitialDependencies::Parameters,
+                rule: None,
+                derivative_of: position,
+                dependencies: Vec::new(),
+            });
+        }
+        Row {
+            vars: &mut self.vars[from..],
+        }
     }
 }
 

@@ -62,6 +62,8 @@ pub const M: Unit = unit("m", 0, 1, 0, 0);
 pub const S: Unit = unit("s", 0, 0, 1, 0);
 /// Linear acceleration.
 pub const M_PER_S2: Unit = unit("m/s2", 0, 1, -2, 0);
+/// Jerk (rate of change of an acceleration).
+pub const M_PER_S3: Unit = unit("m/s3", 0, 1, -3, 0);
 /// Rate (inverse time).
 pub const PER_S: Unit = unit("1/s", 0, 0, -1, 0);
 /// Proportional gain of a joint controller: torque per radian.

@@ -88,9 +88,23 @@ impl<M: Model> Instance<M> {
     fn check_writable(&self, d: &Dialect, vr: u32, v: &Variable<M>) -> Outcome {
         let where_ = || format!("{} (value reference {vr})", v.name);
         match v.causality {
+            // Model Exchange: between events only continuous-time inputs change.
+            Causality::Input
+                if self.core.state == State::ContinuousTimeMode
+                    && v.variability != Variability::Continuous =>
+            {
+                Err(Failure::refused(format!(
+                    "discrete input {} can only be set in Event Mode",
+                    where_()
+                )))
+            }
             Causality::Input => Ok(()),
             Causality::Parameter => match (v.variability, self.core.state) {
                 (Variability::Fixed, State::Instantiated | State::InitializationMode) => Ok(()),
+                (Variability::Tunable, State::ContinuousTimeMode) => Err(Failure::refused(format!(
+                    "tunable parameter {} can only be set in Event Mode",
+                    where_()
+                ))),
                 (Variability::Tunable, _) => Ok(()),
                 _ => Err(Failure::refused(format!(
                     "fixed parameter {} can only be set before {}",
@@ -141,7 +155,8 @@ impl<M: Model> Instance<M> {
             tunable |= v.causality == Causality::Parameter && v.variability == Variability::Tunable;
             check(v, convert(value))?;
         }
-        let before = (tunable && self.core.state == State::StepComplete).then(|| self.core.model.clone());
+        let before = (tunable && matches!(self.core.state, State::StepComplete | State::EventMode))
+            .then(|| self.core.model.clone());
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = Self::settable(d, vars, vr, wanted)?;
             let value = convert(value);
@@ -156,7 +171,10 @@ impl<M: Model> Instance<M> {
                 )));
             }
         }
-        if matches!(self.core.state, State::Instantiated | State::InitializationMode) {
+        if matches!(
+            self.core.state,
+            State::Instantiated | State::InitializationMode | State::EventMode | State::ContinuousTimeMode
+        ) {
             self.core.outputs_stale = true;
         }
         Ok(())
@@ -266,6 +284,7 @@ impl<M: Model> Instance<M> {
             Self::slot(d, vars, vr, wanted)?;
         }
         self.refresh_initial_outputs();
+        self.refresh_model_exchange_outputs();
         for (&vr, slot) in vrs.iter().zip(out.iter_mut()) {
             *slot = get(Self::slot(d, vars, vr, wanted)?, &self.core);
         }

@@ -137,6 +137,11 @@ pub struct Variable<M> {
     pub initial_dependencies: InitialDependencies,
     /// A range check applied at fmi2ExitInitializationMode (and when a tunable parameter is set).
     pub rule: Option<Rule>,
+    /// For a state derivative `der(x)`: the table position of its state `x`.
+    pub derivative_of: Option<usize>,
+    /// For outputs and state derivatives under Model Exchange: the names of the continuous
+    /// states and inputs it depends on between events (`ModelStructure`'s `dependencies`).
+    pub dependencies: Vec<String>,
 }
 
 impl<M> Variable<M> {

@@ -10,6 +10,9 @@
 //! otherwise (the force law of Eqs. (13)-(16) has a kink at a_x = 0, which a fixed-step integrator
 //! does not locate, so moving the grid moves the error there).
 //!
+//! The same model is a Model Exchange FMU too (`model_exchange.rs`): the ten states are then the
+//! master's to integrate, with the derivative function the RK4 steps.
+//!
 //! The variables (what each parameter, input and output means, its unit and range) are declared
 //! in [`variables`]; the structs below hold their values.
 
@@ -25,6 +28,7 @@ mod doc;
 mod dynamics;
 mod integrator;
 mod load;
+mod model_exchange;
 pub mod variables;
 
 pub use disturbances::standard_noise;
@@ -141,10 +145,15 @@ impl Plant {
     /// Outputs for the state at time `t`.
     fn update_outputs(&mut self, t: f64) {
         self.refresh_noise(t);
+        self.update_outputs_with(self.load_mass(t));
+    }
+
+    /// Outputs for the state, the disturbance sample held and the load mass `load_m`.
+    fn update_outputs_with(&mut self, load_m: f64) {
         let poses = self.state_poses();
         let tips: [Vector2<f64>; 2] = std::array::from_fn(|a| self.arms[a].tip(&poses[a]));
         self.out.tips = [tips[0][0], tips[0][1], tips[1][0], tips[1][1]];
-        self.out.load_m = self.load_mass(t);
+        self.out.load_m = load_m;
         if self.grasped {
             self.out.load = self.held_load_position(&tips);
             let f = ContactForces::new(self.out.load_m, [self.x[8], self.x[9]], self.p.mu, self.p.g);

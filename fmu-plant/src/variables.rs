@@ -1,6 +1,6 @@
 //! The plant's variable table: every input, output and parameter, with its unit, start and range.
 
-use fmu_core::units::{KG, M, M_PER_S2, N, N_M, N_M_S, RAD, RAD_PER_S, S};
+use fmu_core::units::{KG, M, M_PER_S2, M_PER_S3, N, N_M, N_M_S, RAD, RAD_PER_S, RAD_PER_S2, S};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use fmu_core::{field, Table, Variable, VariableTable};
@@ -33,18 +33,30 @@ fn variables() -> Vec<Variable<Plant>> {
         field!(|m, i| m.input.w_ext[i]),
     );
 
-    t.real_outputs("theta", 4, "Angle of joint {j}", Some(&RAD), |m, i| m.x[i]);
+    // Model Exchange: each state output depends on itself, the others on the states and inputs
+    // named (`continuous_dependencies`); every row without one depends on neither.
+    t.real_outputs("theta", 4, "Angle of joint {j}", Some(&RAD), |m, i| m.x[i])
+        .continuous_dependencies(|i| vec![format!("theta[{}]", i + 1)]);
     t.real_outputs(
         "omega",
         4,
         "Angular velocity of joint {j}",
         Some(&RAD_PER_S),
         |m, i| m.x[4 + i],
-    );
-    t.real_output("tip1.x", "Tip of arm 1, x", Some(&M), |m, _| m.out.tips[0]);
-    t.real_output("tip1.y", "Tip of arm 1, y", Some(&M), |m, _| m.out.tips[1]);
-    t.real_output("tip2.x", "Tip of arm 2, x", Some(&M), |m, _| m.out.tips[2]);
-    t.real_output("tip2.y", "Tip of arm 2, y", Some(&M), |m, _| m.out.tips[3]);
+    )
+    .continuous_dependencies(|i| vec![format!("omega[{}]", i + 1)]);
+    let arm_1 = |_| ["theta[1]", "theta[2]"].to_vec();
+    let arm_2 = |_| ["theta[3]", "theta[4]"].to_vec();
+    t.real_output("tip1.x", "Tip of arm 1, x", Some(&M), |m, _| m.out.tips[0])
+        .continuous_dependencies(arm_1);
+    t.real_output("tip1.y", "Tip of arm 1, y", Some(&M), |m, _| m.out.tips[1])
+        .continuous_dependencies(arm_1);
+    t.real_output("tip2.x", "Tip of arm 2, x", Some(&M), |m, _| m.out.tips[2])
+        .continuous_dependencies(arm_2);
+    t.real_output("tip2.y", "Tip of arm 2, y", Some(&M), |m, _| m.out.tips[3])
+        .continuous_dependencies(arm_2);
+    let angles = |_| ["theta[1]", "theta[2]", "theta[3]", "theta[4]"].to_vec();
+    let accelerations = |_| ["load.ax", "load.ay"].to_vec();
     // Closing the grasp in initialization mode puts the load at the tips and squeezes it; the
     // filtered acceleration, and with it Fs_y, starts at 0 and the mass follows the time either
     // way (fmi2/tests/initial_dependencies.rs checks each claim).
@@ -54,26 +66,30 @@ fn variables() -> Vec<Variable<Plant>> {
         Some(&M),
         |m, _| m.out.load[0],
     )
-    .depends_on(&["grasp"]);
+    .depends_on(&["grasp"])
+    .continuous_dependencies(angles);
     t.real_output(
         "load.y",
         "Load centre, y (mean of Eq. (8)'s two estimates while grasped)",
         Some(&M),
         |m, _| m.out.load[1],
     )
-    .depends_on(&["grasp"]);
+    .depends_on(&["grasp"])
+    .continuous_dependencies(angles);
     t.real_output(
         "load.ax",
         "Filtered load acceleration along x used by the contact forces",
         Some(&M_PER_S2),
         |m, _| m.x[8],
-    );
+    )
+    .continuous_dependencies(|_| ["load.ax"].to_vec());
     t.real_output(
         "load.ay",
         "Filtered load acceleration along y used by the contact forces",
         Some(&M_PER_S2),
         |m, _| m.x[9],
-    );
+    )
+    .continuous_dependencies(|_| ["load.ay"].to_vec());
     t.real_output("load.m", "Load mass m(t)", Some(&KG), |m, _| m.out.load_m);
     t.real_output(
         "F1",
@@ -81,20 +97,23 @@ fn variables() -> Vec<Variable<Plant>> {
         Some(&N),
         |m, _| m.out.f1,
     )
-    .depends_on(&["grasp"]);
+    .depends_on(&["grasp"])
+    .continuous_dependencies(accelerations);
     t.real_output(
         "F2",
         "Squeeze force between tip 2 and the load, Eqs. (14), (16)",
         Some(&N),
         |m, _| m.out.f2,
     )
-    .depends_on(&["grasp"]);
+    .depends_on(&["grasp"])
+    .continuous_dependencies(accelerations);
     t.real_output(
         "Fs_y",
         "In-plane friction force of each tip on the load, Eq. (10)",
         Some(&N),
         |m, _| m.out.fs_y,
-    );
+    )
+    .continuous_dependencies(|_| ["load.ay"].to_vec());
     t.real_outputs(
         "w",
         4,
@@ -102,7 +121,8 @@ fn variables() -> Vec<Variable<Plant>> {
         Some(&N_M),
         |m, i| m.out.w[i],
     )
-    .depends_on_element_of("w_ext");
+    .depends_on_element_of("w_ext")
+    .continuous_dependencies(|i| vec![format!("w_ext[{}]", i + 1)]);
 
     link_parameters(&mut t, "");
     t.real_parameters(
@@ -227,5 +247,78 @@ fn variables() -> Vec<Variable<Plant>> {
         field!(|m| m.p.h_max),
     )
     .positive();
+    derivatives(&mut t);
     t.build()
+}
+
+/// The state derivatives, appended after every other variable: Model Exchange's view of the ten
+/// states, with their true dependencies between events and in initialization mode.
+fn derivatives(t: &mut Table<Plant>) {
+    let der = |m: &Plant, k: usize| m.state_derivative_element(k);
+    fn states(name: &'static str) -> impl Iterator<Item = String> {
+        (1..=4).map(move |j| format!("{name}[{j}]"))
+    }
+    let angles: Vec<String> = states("theta").collect();
+    let rates: Vec<String> = states("omega").collect();
+    t.state_derivatives(
+        &[
+            ("theta[1]", Some(&RAD_PER_S)),
+            ("theta[2]", Some(&RAD_PER_S)),
+            ("theta[3]", Some(&RAD_PER_S)),
+            ("theta[4]", Some(&RAD_PER_S)),
+        ],
+        "Derivative of {x}",
+        der,
+    )
+    .continuous_dependencies(|i| vec![rates[i].clone()]);
+    // Arm a's accelerations: its own angles, rates, torques and disturbances, and through the
+    // contact forces of Eqs. (13)-(16) the filtered load acceleration.
+    let arm = |i: usize| {
+        let a = i / 2;
+        let mut names = Vec::new();
+        for j in [2 * a + 1, 2 * a + 2] {
+            names.extend(["theta", "omega", "u", "w_ext"].map(|n| format!("{n}[{j}]")));
+        }
+        names.extend(["load.ax".to_string(), "load.ay".to_string()]);
+        names
+    };
+    let arm_inputs = |i: usize| {
+        let a = i / 2;
+        let mut names = vec!["grasp".to_string()];
+        for j in [2 * a + 1, 2 * a + 2] {
+            names.extend(["u", "w_ext"].map(|n| format!("{n}[{j}]")));
+        }
+        names
+    };
+    t.state_derivatives(
+        &[
+            ("omega[1]", Some(&RAD_PER_S2)),
+            ("omega[2]", Some(&RAD_PER_S2)),
+            ("omega[3]", Some(&RAD_PER_S2)),
+            ("omega[4]", Some(&RAD_PER_S2)),
+        ],
+        "Derivative of {x}",
+        der,
+    )
+    .continuous_dependencies(arm)
+    .initial_dependencies_on(arm_inputs);
+    // The filter on the mean tip acceleration: everything of both arms.
+    let everything = |_| {
+        let mut names: Vec<String> = angles.iter().chain(&rates).cloned().collect();
+        names.extend(states("u").chain(states("w_ext")));
+        names.extend(["load.ax".to_string(), "load.ay".to_string()]);
+        names
+    };
+    let all_inputs = |_| {
+        let mut names = vec!["grasp".to_string()];
+        names.extend(states("u").chain(states("w_ext")));
+        names
+    };
+    t.state_derivatives(
+        &[("load.ax", Some(&M_PER_S3)), ("load.ay", Some(&M_PER_S3))],
+        "Derivative of {x}",
+        der,
+    )
+    .continuous_dependencies(everything)
+    .initial_dependencies_on(all_inputs);
 }

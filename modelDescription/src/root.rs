@@ -80,6 +80,9 @@ macro_rules! root_element {
             )]
             pub variable_naming_convention: Option<String>,
             $($(#[$own_meta])* pub $own: $own_ty,)*
+            /// Before `<CoSimulation>`, as the XSD orders the interface types.
+            #[serde(rename = "ModelExchange", default, skip_serializing_if = "Option::is_none")]
+            pub model_exchange: Option<ModelExchange>,
             #[serde(rename = "CoSimulation", default, skip_serializing_if = "Option::is_none")]
             pub co_simulation: Option<CoSimulation>,
             /// The same `<Unit>` elements in both versions.
@@ -131,6 +134,7 @@ macro_rules! root_element {
                     generation_date_and_time,
                     variable_naming_convention,
                     $($own: Default::default(),)*
+                    model_exchange: None,
                     co_simulation: None,
                     unit_definitions: None,
                     type_definitions: None,

@@ -132,6 +132,7 @@ fn sample() -> ModelDescription {
                 value_reference: 3,
                 dependencies: Some(vec![1, 5]),
             }],
+            ..Default::default()
         },
         ..Default::default()
     }

@@ -1,6 +1,8 @@
-//! The Co-Simulation functions: steps, the fmi2Get*Status family, the derivative functions.
+//! The Co-Simulation functions: steps, the fmi2Get*Status family, the input and output
+//! derivative functions.
 //!
-//! This layer offers no derivatives: those functions refuse, as its modelDescription says.
+//! This layer offers no input or output derivatives: those functions refuse, as its
+//! modelDescription says.
 
 use libc::c_int;
 
@@ -11,17 +13,6 @@ use fmu_core::api::pointers::out;
 use fmu_core::logging::Category;
 use fmu_core::outcome::Failure;
 use fmu_core::Model;
-
-/// `fmi2GetDirectionalDerivative`: not offered (providesDirectionalDerivative="false").
-pub unsafe fn get_directional_derivative<M: Model>(c: Component) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetDirectionalDerivative, |_| {
-            unsupported(
-                "the FMU provides no directional derivatives (providesDirectionalDerivative=\"false\")",
-            )
-        })
-    }
-}
 
 /// `fmi2SetRealInputDerivatives`: not offered (canInterpolateInputs="false").
 pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> Status {

@@ -9,7 +9,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use fmu_core::api::guard::{guard, ok};
 use fmu_core::api::{check_identity, Call};
 use fmu_core::logging::Category;
-use fmu_core::{Fmu, Instance, Model};
+use fmu_core::{Fmu, Instance, Interface, Model};
 use libc::{c_int, size_t};
 
 use crate::ffi::{Boolean, CallbackFunctions, Component, FmiString, Status, CO_SIMULATION, MODEL_EXCHANGE};
@@ -67,17 +67,21 @@ pub unsafe fn instantiate<M: Model>(
         if log.instance_name().is_empty() {
             return fail("instanceName is NULL or empty".into());
         }
-        if fmu_type != CO_SIMULATION {
-            let requested = if fmu_type == MODEL_EXCHANGE {
-                "fmi2ModelExchange"
-            } else {
-                "an unknown fmuType"
-            };
-            return fail(format!(
-                "{} supports fmi2CoSimulation only; {requested} ({fmu_type}) was requested",
-                M::INFO.model_identifier
-            ));
-        }
+        let interface = match fmu_type {
+            CO_SIMULATION => Interface::CoSimulation,
+            MODEL_EXCHANGE if M::MODEL_EXCHANGE => Interface::ModelExchange,
+            MODEL_EXCHANGE => {
+                return fail(format!(
+                    "{} supports fmi2CoSimulation only; fmi2ModelExchange ({fmu_type}) was requested",
+                    M::INFO.model_identifier
+                ))
+            }
+            _ => {
+                return fail(format!(
+                    "an unknown fmuType ({fmu_type}) was requested: neither fmi2ModelExchange ({MODEL_EXCHANGE}) nor fmi2CoSimulation ({CO_SIMULATION})"
+                ))
+            }
+        };
         // SAFETY: NULL or a NUL-terminated string per the standard.
         let (fmu_use, expected) = match unsafe { check_identity(fmu, "GUID", guid) } {
             Ok(identity) => identity,
@@ -103,7 +107,11 @@ pub unsafe fn instantiate<M: Model>(
                 .as_ref()
                 .map_or("none".into(), |p| p.display().to_string())
         ));
-        let inst = Box::new(Instance::<M>::holding(expected, log, fmu_use));
+        let inst = Instance::<M>::holding(expected, log, fmu_use);
+        let inst = Box::new(match interface {
+            Interface::CoSimulation => inst,
+            Interface::ModelExchange => inst.for_model_exchange(),
+        });
         Box::into_raw(inst) as Component
     }));
     result.unwrap_or(std::ptr::null_mut())

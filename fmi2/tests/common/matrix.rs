@@ -158,7 +158,15 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
                 let s = inst.deserialize(&ctx.bytes, &mut slot);
                 created(s, slot)
             }
-            Function::GetDirectionalDerivative => plain(api::get_directional_derivative::<M>(c)),
+            Function::GetDirectionalDerivative => plain(api::get_directional_derivative::<M>(
+                c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                null_mut(),
+            )),
             Function::SetRealInputDerivatives => plain(api::set_real_input_derivatives::<M>(c)),
             Function::GetRealOutputDerivatives => plain(api::get_real_output_derivatives::<M>(c)),
             Function::DoStep => plain(api::do_step::<M>(c, ctx.time, M::H, TRUE)),
@@ -188,6 +196,18 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
                 wrote(s, v != marker)
             }
             Function::FreeInstance => unreachable!("not called through call_valid"),
+            Function::EnterEventMode
+            | Function::NewDiscreteStates
+            | Function::EnterContinuousTimeMode
+            | Function::CompletedIntegratorStep
+            | Function::SetTime
+            | Function::SetContinuousStates
+            | Function::GetDerivatives
+            | Function::GetEventIndicators
+            | Function::GetContinuousStates
+            | Function::GetNominalsOfContinuousStates => {
+                unreachable!("{}: Model Exchange, not in the Co-Simulation matrix", f.name())
+            }
         }
     }
 }

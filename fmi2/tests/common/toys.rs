@@ -14,6 +14,9 @@ macro_rules! toy_model {
         #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
         pub struct $name(pub ToyState);
 
+        /// Co-Simulation only.
+        impl fmu_core::ModelExchange for $name {}
+
         impl Model for $name {
             const INFO: ModelInfo = ModelInfo {
                 model_name: $id,

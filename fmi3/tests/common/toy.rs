@@ -24,6 +24,9 @@ pub struct Toy3 {
     pub x: f64,
 }
 
+/// Co-Simulation only.
+impl fmu_core::ModelExchange for Toy3 {}
+
 impl Model for Toy3 {
     const INFO: ModelInfo = ModelInfo {
         model_name: "Toy3",

@@ -31,6 +31,7 @@ pub unsafe fn set_fmu_state<M: Model>(f: impl Call, c: Component, state: FmuStat
     unsafe {
         guard::<M, _>(c, f, |inst| {
             let snap = snapshot::resolve::<M>(state, inst.guid())?;
+            inst.check_interface_of(&snap.core)?;
             inst.restore(&snap.core);
             Ok(Status::Ok)
         })

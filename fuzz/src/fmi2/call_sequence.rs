@@ -161,6 +161,18 @@ impl<M: Model> CallSequence<M> {
             | Function::GetStringStatus => {
                 unreachable!("{} is not an Op::Call of its own", function.name())
             }
+            Function::EnterEventMode
+            | Function::NewDiscreteStates
+            | Function::EnterContinuousTimeMode
+            | Function::CompletedIntegratorStep
+            | Function::SetTime
+            | Function::SetContinuousStates
+            | Function::GetDerivatives
+            | Function::GetEventIndicators
+            | Function::GetContinuousStates
+            | Function::GetNominalsOfContinuousStates => {
+                unreachable!("{}: Model Exchange, not an Op::Call yet", function.name())
+            }
         }
     }
 

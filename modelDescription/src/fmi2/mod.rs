@@ -7,6 +7,7 @@
 //! the enumeration items and the causality, variability and initial attributes.
 
 mod co_simulation;
+mod model_exchange;
 mod model_structure;
 mod root;
 mod type_definitions;
@@ -17,6 +18,7 @@ pub use crate::{
     UnitDefinitions, Variability, GUID_NAMESPACE,
 };
 pub use co_simulation::CoSimulation;
+pub use model_exchange::ModelExchange;
 pub use model_structure::{ModelStructure, Unknown, Unknowns};
 pub use root::ModelDescription;
 pub use type_definitions::{EnumerationType, SimpleType, TypeDefinitions};

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{CoSimulation, ModelStructure, ModelVariables, TypeDefinitions};
+use super::{CoSimulation, ModelExchange, ModelStructure, ModelVariables, TypeDefinitions};
 use crate::guid::fingerprint;
 use crate::{xml, DefaultExperiment, Error, LogCategories, UnitDefinitions};
 
@@ -34,7 +34,7 @@ impl ModelDescription {
     /// Reads a `modelDescription.xml`.
     ///
     /// Elements and attributes that this crate does not model (for example
-    /// `ModelExchange`, `VendorAnnotations`, `dependenciesKind`) are ignored, so files from other tools can be read.
+    /// `VendorAnnotations`, `dependenciesKind`) are ignored, so files from other tools can be read.
     pub fn from_xml(xml: &str) -> Result<Self, Error> {
         xml::read(xml)
     }

@@ -13,6 +13,7 @@
 //! Written from the FMI 3.0.2 schema (`schema/*.xsd` of the standard at tag v3.0.2).
 
 mod co_simulation;
+mod model_exchange;
 mod model_structure;
 mod root;
 mod type_definitions;
@@ -23,6 +24,7 @@ pub use crate::{
     UnitDefinitions, Variability,
 };
 pub use co_simulation::CoSimulation;
+pub use model_exchange::ModelExchange;
 pub use model_structure::{ModelStructure, Unknown};
 pub use root::ModelDescription;
 pub use type_definitions::{EnumerationType, Float64Type, TypeDefinition, TypeDefinitions};

@@ -1,24 +1,32 @@
-//! `<ModelStructure>` of FMI 3.0: outputs and initial unknowns, by value reference.
+//! `<ModelStructure>` of FMI 3.0: outputs, state derivatives, initial unknowns and event
+//! indicators, by value reference.
 
 use serde::{Deserialize, Serialize};
 
 use crate::values;
 
-/// `<ModelStructure>`: in FMI 3.0 a flat sequence of `<Output>`, then `<InitialUnknown>`
-/// elements (FMI 3.0.2, 2.4.8), each naming its variable by value reference rather than by
-/// position. `ContinuousStateDerivative`, `ClockedState` and `EventIndicator` (Model Exchange,
-/// clocks) are not modelled and are skipped on reading.
+/// `<ModelStructure>`: in FMI 3.0 a flat sequence of `<Output>`, `<ContinuousStateDerivative>`,
+/// `<InitialUnknown>`, then `<EventIndicator>` elements (FMI 3.0.2, 2.4.8), each naming its
+/// variable by value reference rather than by position. `ClockedState` (clocks) is not modelled
+/// and is skipped on reading.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct ModelStructure {
     /// Every output, in the order of the outputs' value references.
     #[serde(rename = "Output", default)]
     pub outputs: Vec<Unknown>,
+    /// The derivative of every continuous state, in the order of the state vector.
+    #[serde(rename = "ContinuousStateDerivative", default)]
+    pub continuous_state_derivatives: Vec<Unknown>,
     /// Every unknown of initialization mode.
     #[serde(rename = "InitialUnknown", default)]
     pub initial_unknowns: Vec<Unknown>,
+    /// Every event indicator, in the order of `fmi3GetEventIndicators`.
+    #[serde(rename = "EventIndicator", default)]
+    pub event_indicators: Vec<Unknown>,
 }
 
-/// `<Output>` or `<InitialUnknown>` (`fmi3Unknown`): one unknown and the knowns it depends on.
+/// `<Output>`, `<ContinuousStateDerivative>`, `<InitialUnknown>` or `<EventIndicator>`
+/// (`fmi3Unknown`): one unknown and the knowns it depends on.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Unknown {
     #[serde(rename = "@valueReference")]

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{CoSimulation, ModelStructure, ModelVariables, TypeDefinitions};
+use super::{CoSimulation, ModelExchange, ModelStructure, ModelVariables, TypeDefinitions};
 use crate::guid::fingerprint;
 use crate::{xml, DefaultExperiment, Error, LogCategories, UnitDefinitions};
 

@@ -69,7 +69,15 @@ impl<M: Model> CallSequence<M> {
     /// fmi2GetRealOutputDerivatives: none is offered, so each is refused.
     pub(crate) unsafe fn derivative(function: Function, on: &On) -> Checked {
         let status = match function {
-            Function::GetDirectionalDerivative => api::get_directional_derivative::<M>(on.c),
+            Function::GetDirectionalDerivative => api::get_directional_derivative::<M>(
+                on.c,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                0,
+                std::ptr::null(),
+                std::ptr::null_mut(),
+            ),
             Function::SetRealInputDerivatives => api::set_real_input_derivatives::<M>(on.c),
             Function::GetRealOutputDerivatives => api::get_real_output_derivatives::<M>(on.c),
             other => unreachable!("{} is not a derivative function", other.name()),

@@ -1,0 +1,327 @@
+//! The Model Exchange operations of an instance: time, continuous states, derivatives, event
+//! indicators, nominals and the event update, as both versions' ME functions call them.
+//!
+//! Each checks its arguments (counts, finite values) before it changes anything, so a refused
+//! call leaves the instance as it was; the state machine is the caller's table.
+
+use model_description::Causality;
+
+use crate::call::State;
+use crate::dialect::Dialect;
+use crate::instance::{Instance, Interface};
+use crate::instance_core::Core;
+use crate::model_exchange::EventInfo;
+use crate::outcome::{Failure, Outcome};
+use crate::Model;
+
+/// The number of continuous states of `M`: its `der(...)` variables.
+pub fn number_of_states<M: Model>() -> usize {
+    M::variables()
+        .iter()
+        .filter(|v| v.derivative_of.is_some())
+        .count()
+}
+
+impl<M: Model> Instance<M> {
+    /// Refuses a Model Exchange call on an instance made for Co-Simulation.
+    pub fn check_model_exchange(&self) -> Outcome {
+        if self.interface == Interface::ModelExchange {
+            Ok(())
+        } else {
+            Err(Failure::refused(
+                "the instance was made for Co-Simulation, not for Model Exchange",
+            ))
+        }
+    }
+
+    /// Refuses restoring `core` if its state belongs to the other interface type's state
+    /// machine.
+    pub(crate) fn check_interface_of(&self, core: &Core<M>) -> Outcome {
+        let (me_only, cs_only) = (
+            matches!(core.state, State::EventMode | State::ContinuousTimeMode),
+            matches!(
+                core.state,
+                State::StepComplete | State::StepFailed | State::StepCanceled | State::StepInProgress
+            ),
+        );
+        match self.interface {
+            Interface::CoSimulation if me_only => Err(Failure::refused(format!(
+                "the FMU state is one of a Model Exchange instance (state {}), this instance is Co-Simulation",
+                core.state.name()
+            ))),
+            Interface::ModelExchange if cs_only => Err(Failure::refused(format!(
+                "the FMU state is one of a Co-Simulation instance (state {}), this instance is Model Exchange",
+                core.state.name()
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// Refuses a count `n` of `what` that is not the model's `expected`.
+    fn check_count(n: usize, expected: usize, what: &str) -> Outcome {
+        if n == expected {
+            Ok(())
+        } else {
+            Err(Failure::refused(format!(
+                "{what}: {n} given, but the FMU has {expected}"
+            )))
+        }
+    }
+
+    /// In Event Mode and Continuous-Time Mode, brings the outputs up to date with the time,
+    /// the states and the inputs if any of them changed since.
+    pub(crate) fn refresh_model_exchange_outputs(&mut self) {
+        if matches!(self.core.state, State::EventMode | State::ContinuousTimeMode) && self.core.outputs_stale
+        {
+            self.core.outputs_stale = false;
+            let t = self.core.time;
+            self.core.model.update_outputs(t);
+        }
+    }
+
+    /// fmi2EnterEventMode, fmi3EnterEventMode.
+    pub fn enter_event_mode(&mut self) -> Outcome {
+        self.check_model_exchange()?;
+        self.core.state = State::EventMode;
+        Ok(())
+    }
+
+    /// fmi2EnterContinuousTimeMode, fmi3EnterContinuousTimeMode.
+    pub fn enter_continuous_time_mode(&mut self) -> Outcome {
+        self.check_model_exchange()?;
+        self.core.state = State::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// fmi2NewDiscreteStates, fmi3UpdateDiscreteStates: the event update at the current time.
+    /// A failed update leaves the instance as it was.
+    pub fn update_discrete_states(&mut self) -> Outcome<EventInfo> {
+        self.check_model_exchange()?;
+        let t = self.core.time;
+        let before = self.core.model.clone();
+        match self.core.model.update_discrete_states(t, &self.log) {
+            Ok(info) => {
+                self.core.outputs_stale = true;
+                self.core.last_successful_time = t;
+                Ok(info)
+            }
+            Err(e) => {
+                self.core.model = before;
+                Err(Failure::refused(format!("event update at t = {t} failed: {e}")))
+            }
+        }
+    }
+
+    /// fmi2CompletedIntegratorStep, fmi3CompletedIntegratorStep: the model has no step events,
+    /// so it never asks for Event Mode nor to terminate. Returns (enter event mode, terminate).
+    pub fn completed_integrator_step(&mut self) -> Outcome<(bool, bool)> {
+        self.check_model_exchange()?;
+        self.core.last_successful_time = self.core.time;
+        Ok((false, false))
+    }
+
+    /// fmi2SetTime, fmi3SetTime.
+    pub fn set_time(&mut self, t: f64) -> Outcome {
+        self.check_model_exchange()?;
+        if !t.is_finite() {
+            return Err(Failure::refused(format!("time = {t} is not a finite number")));
+        }
+        self.core.time = t;
+        self.core.outputs_stale = true;
+        Ok(())
+    }
+
+    /// fmi2SetContinuousStates, fmi3SetContinuousStates.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Outcome {
+        self.check_model_exchange()?;
+        Self::check_count(x.len(), number_of_states::<M>(), "continuous states")?;
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Failure::refused(format!(
+                "continuous state {} ({}) = {} is not a finite number; nothing set",
+                k + 1,
+                state_name::<M>(k),
+                x[k]
+            )));
+        }
+        self.core.model.set_continuous_states(x);
+        self.core.outputs_stale = true;
+        Ok(())
+    }
+
+    /// fmi2GetContinuousStates, fmi3GetContinuousStates.
+    pub fn continuous_states(&self, x: &mut [f64]) -> Outcome {
+        self.check_model_exchange()?;
+        Self::check_count(x.len(), number_of_states::<M>(), "continuous states")?;
+        self.core.model.continuous_states(x);
+        Ok(())
+    }
+
+    /// fmi2GetNominalsOfContinuousStates, fmi3GetNominalsOfContinuousStates.
+    pub fn nominals(&self, x: &mut [f64]) -> Outcome {
+        self.check_model_exchange()?;
+        Self::check_count(x.len(), number_of_states::<M>(), "nominals of continuous states")?;
+        self.core.model.nominals(x);
+        Ok(())
+    }
+
+    /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives.
+    pub fn derivatives(&self, dx: &mut [f64]) -> Outcome {
+        self.check_model_exchange()?;
+        Self::check_count(dx.len(), number_of_states::<M>(), "state derivatives")?;
+        let t = self.core.time;
+        self.core
+            .model
+            .derivatives(t, dx)
+            .map_err(|e| Failure::refused(format!("derivatives at t = {t} not computed: {e}")))
+    }
+
+    /// fmi2GetEventIndicators, fmi3GetEventIndicators.
+    pub fn event_indicators(&self, z: &mut [f64]) -> Outcome {
+        self.check_model_exchange()?;
+        Self::check_count(z.len(), M::EVENT_INDICATORS, "event indicators")?;
+        let t = self.core.time;
+        self.core
+            .model
+            .event_indicators(t, z)
+            .map_err(|e| Failure::refused(format!("event indicators at t = {t} not computed: {e}")))
+    }
+
+    /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative: `out = J seed` for the
+    /// unknowns and knowns at table positions `unknowns`, `knowns` (checked by the layer to be
+    /// positions of the table).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[usize],
+        knowns: &[usize],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Outcome {
+        Self::check_count(seed.len(), knowns.len(), "seed values (one per known)")?;
+        Self::check_count(out.len(), unknowns.len(), "sensitivity values (one per unknown)")?;
+        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(Failure::refused(format!(
+                "seed value {} (for {}) = {} is not a finite number",
+                k + 1,
+                knowns
+                    .get(k)
+                    .and_then(|&i| M::variables().get(i))
+                    .map_or("?", |v| v.name.as_str()),
+                seed[k]
+            )));
+        }
+        let t = self.core.time;
+        self.core
+            .model
+            .directional_derivative(t, unknowns, knowns, seed, out)
+            .map_err(Failure::refused)
+    }
+}
+
+/// Which side of a Jacobian a value reference is on.
+#[derive(Clone, Copy, PartialEq)]
+enum Side {
+    Unknown,
+    Known,
+}
+
+impl<M: Model> Instance<M> {
+    /// The table positions of the value references `vrs` (numbered as `d` says) of the Jacobian's
+    /// `side`: unknowns are outputs and state derivatives, knowns continuous states and inputs,
+    /// all Real.
+    fn jacobian_positions(d: &Dialect, vrs: &[u32], side: Side) -> Outcome<Vec<usize>> {
+        let vars = M::variables();
+        let states: Vec<usize> = vars.iter().filter_map(|v| v.derivative_of).collect();
+        vrs.iter()
+            .map(|&vr| {
+                let i = d.index(vr).filter(|&i| i < vars.len() && d.time != Some(vr));
+                let Some(i) = i else {
+                    return Err(Failure::refused(format!(
+                        "unknown value reference {vr} in the {}",
+                        if side == Side::Unknown {
+                            "unknowns"
+                        } else {
+                            "knowns"
+                        }
+                    )));
+                };
+                let v = &vars[i];
+                let real = matches!(v.kind, crate::Kind::Real { .. });
+                let fits = real
+                    && match side {
+                        Side::Unknown => v.causality == Causality::Output || v.derivative_of.is_some(),
+                        Side::Known => v.causality == Causality::Input || states.contains(&i),
+                    };
+                if fits {
+                    Ok(i)
+                } else {
+                    Err(Failure::refused(format!(
+                        "{} (value reference {vr}) cannot be {}",
+                        v.name,
+                        if side == Side::Unknown {
+                            "an unknown of a directional derivative (an output or a state derivative)"
+                        } else {
+                            "a known of a directional derivative (a continuous state or a Real input)"
+                        }
+                    )))
+                }
+            })
+            .collect()
+    }
+
+    /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative by value references of `d`:
+    /// `sensitivity = J seed`.
+    pub fn directional_derivative_in(
+        &mut self,
+        d: &Dialect,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome {
+        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
+        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        self.directional_derivative(&u, &k, seed, sensitivity)
+    }
+
+    /// fmi3GetAdjointDerivative: `sensitivity = J^T seed` (seed per unknown, sensitivity per
+    /// known), the transpose product of the Jacobian the directional derivatives give, taken
+    /// column by column.
+    pub fn adjoint_derivative_in(
+        &mut self,
+        d: &Dialect,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Outcome {
+        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
+        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        Self::check_count(seed.len(), u.len(), "seed values (one per unknown)")?;
+        Self::check_count(sensitivity.len(), k.len(), "sensitivity values (one per known)")?;
+        if let Some(j) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(Failure::refused(format!(
+                "seed value {} = {} is not a finite number",
+                j + 1,
+                seed[j]
+            )));
+        }
+        let mut column = vec![0.0; u.len()];
+        let mut out = vec![0.0; k.len()];
+        for j in 0..k.len() {
+            self.directional_derivative(&u, &k[j..=j], &[1.0], &mut column)?;
+            out[j] = column.iter().zip(seed).map(|(a, b)| a * b).sum();
+        }
+        sensitivity.copy_from_slice(&out);
+        Ok(())
+    }
+}
+
+/// The name of continuous state `k` (for messages).
+fn state_name<M: Model>(k: usize) -> &'static str {
+    let vars = M::variables();
+    vars.iter()
+        .filter_map(|v| v.derivative_of)
+        .nth(k)
+        .and_then(|i| vars.get(i))
+        .map_or("?", |v| v.name.as_str())
+}

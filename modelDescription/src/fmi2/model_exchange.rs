@@ -1,0 +1,58 @@
+//! `<ModelExchange>` of FMI 2.0: the Model Exchange interface and its capability flags.
+
+use serde::{Deserialize, Serialize};
+
+/// `<ModelExchange>`: the Model Exchange interface and its capability flags (FMI 2.0.4, 3.3.1).
+///
+/// Absent flags mean the XSD default (`false`). In an FMU that also has `<CoSimulation>` it comes
+/// first, as the XSD orders them.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ModelExchange {
+    /// Prefix of the exported C functions and name of the shared library.
+    #[serde(rename = "@modelIdentifier")]
+    pub model_identifier: String,
+    #[serde(
+        rename = "@needsExecutionTool",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub needs_execution_tool: Option<bool>,
+    #[serde(
+        rename = "@completedIntegratorStepNotNeeded",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub completed_integrator_step_not_needed: Option<bool>,
+    #[serde(
+        rename = "@canBeInstantiatedOnlyOncePerProcess",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub can_be_instantiated_only_once_per_process: Option<bool>,
+    #[serde(
+        rename = "@canNotUseMemoryManagementFunctions",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub can_not_use_memory_management_functions: Option<bool>,
+    /// `canGetAndSetFMUstate`.
+    #[serde(
+        rename = "@canGetAndSetFMUstate",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub can_get_and_set_fmu_state: Option<bool>,
+    /// `canSerializeFMUstate`.
+    #[serde(
+        rename = "@canSerializeFMUstate",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub can_serialize_fmu_state: Option<bool>,
+    #[serde(
+        rename = "@providesDirectionalDerivative",
+        default,
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub provides_directional_derivative: Option<bool>,
+}

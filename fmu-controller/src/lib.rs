@@ -15,11 +15,13 @@ use serde::{Deserialize, Serialize};
 
 mod doc;
 pub mod laws;
+mod model_exchange;
 pub mod trajectory;
 pub mod variables;
 
 use laws::filter_update;
 pub use laws::{filter_step, filter_weight, sign, torque, Law, CONTROL_LAW};
+use model_exchange::Samples;
 use trajectory::{arm_reference, joint_reference, Motion, Plan};
 
 /// Per-joint gains of the three laws (joints 1..4): the tunable parameters `Kp`, `tau_i`,
@@ -52,6 +54,8 @@ pub struct Parameters {
     pub nominal: Nominal,
     /// Trajectory points and grasp time.
     pub plan: Plan,
+    /// `sample.period`: the sampling period of the laws under Model Exchange, s.
+    pub sample_period: f64,
 }
 
 /// The measured joint state: the inputs `theta` and `omega`.
@@ -122,6 +126,8 @@ pub struct Controller {
     /// that a run of equal steps computes them once.
     #[serde(skip)]
     weights: Memo<5, [f64; 4]>,
+    /// Model Exchange: the sampling grid and the last sample taken on it.
+    samples: Samples,
 }
 
 impl WithLinks for Controller {
@@ -218,6 +224,16 @@ impl Controller {
         Ok(s)
     }
 
+    /// The sample at `t + h`, a step of `h` after the current one (the law code of both
+    /// interfaces: Co-Simulation's fmi2DoStep, Model Exchange's sample events).
+    fn sample_after(&mut self, t: f64, h: f64) -> Result<Sample, String> {
+        let tau = &self.p.gains.tau;
+        let weights = self.weights.get_or([h, tau[0], tau[1], tau[2], tau[3]], || {
+            std::array::from_fn(|j| filter_weight(h, tau[j]))
+        });
+        self.compute(t + h, Some((h, &weights)))
+    }
+
     /// Checks that nominal arm `arm` reaches `target` away from a singular pose; `names` and
     /// `point` are the parameters that place the target.
     fn check_reach(&self, checks: &mut Checks, names: &str, point: [f64; 2], arm: usize, target: [f64; 2]) {
@@ -236,9 +252,6 @@ impl Controller {
         }
     }
 }
-
-/// Co-Simulation only, for now.
-impl fmu_core::ModelExchange for Controller {}
 
 impl Model for Controller {
     const INFO: ModelInfo = ModelInfo {
@@ -284,6 +297,7 @@ impl Model for Controller {
                     load: zero,
                     t_grasp: 0.0,
                 },
+                sample_period: 0.0,
             },
             input: Inputs {
                 theta: zero,
@@ -292,6 +306,7 @@ impl Model for Controller {
             s: Sample::default(),
             arms: nominal.arms(),
             weights: Memo::default(),
+            samples: Samples::default(),
         }
     }
 
@@ -318,6 +333,7 @@ impl Model for Controller {
     fn initialize(&mut self, start_time: f64, log: &Log) -> Result<(), String> {
         self.arms = self.p.nominal.arms();
         self.s = self.compute(start_time, None)?;
+        self.samples = Samples::starting_at(start_time);
         let jump = self.p.plan.grasp_jump(self.p.nominal.d1);
         if jump > 1e-6 {
             log.warning(&format!(
@@ -331,11 +347,7 @@ impl Model for Controller {
     }
 
     fn do_step(&mut self, t: f64, h: f64, _log: &Log) -> Result<(), StepFailure> {
-        let tau = &self.p.gains.tau;
-        let weights = self.weights.get_or([h, tau[0], tau[1], tau[2], tau[3]], || {
-            std::array::from_fn(|j| filter_weight(h, tau[j]))
-        });
-        match self.compute(t + h, Some((h, &weights))) {
+        match self.sample_after(t, h) {
             Ok(s) => {
                 self.s = s;
                 Ok(())

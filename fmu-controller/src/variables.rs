@@ -313,5 +313,13 @@ fn variables() -> Vec<Variable<Controller>> {
         2.0,
         field!(|m| m.p.plan.t_grasp),
     );
+    t.real_parameter(
+        "sample.period",
+        "Sampling period of the laws under Model Exchange (a time event each); Co-Simulation samples at the communication points",
+        Some(&S),
+        facts::PAPER_STEP,
+        field!(|m| m.p.sample_period),
+    )
+    .positive();
     t.build()
 }

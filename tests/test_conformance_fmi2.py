@@ -111,9 +111,12 @@ def test_inputs_outputs_and_parameters_are_exactly_the_interface(fmu):
     assert sorted(by_causality("parameter")) == sorted([*spec.parameters, *spec.other_parameters])
 
 
-def test_model_structure_lists_exactly_the_outputs_without_dependencies(fmu):
+def test_model_structure_lists_exactly_the_outputs_with_their_dependencies(fmu):
     # Read the raw XML: fmpy turns a missing dependencies attribute and an empty one alike
-    # into "no dependencies", but for other tools a missing one means "all inputs".
+    # into "no dependencies", but for other tools a missing one means "all inputs". Every
+    # output carries the attribute; under Model Exchange it names the continuous states and
+    # inputs the output depends on between events, never a parameter (Co-Simulation outputs
+    # still change in fmi2DoStep only).
     with zipfile.ZipFile(fmu.path) as zf:
         root = ET.fromstring(zf.read("modelDescription.xml"))
     variables = root.find("ModelVariables").findall("ScalarVariable")
@@ -121,7 +124,12 @@ def test_model_structure_lists_exactly_the_outputs_without_dependencies(fmu):
                       if v.get("causality") == "output"]
     unknowns = root.find("ModelStructure").find("Outputs").findall("Unknown")
     assert [u.get("index") for u in unknowns] == output_indices
-    assert [u.get("dependencies") for u in unknowns] == [""] * len(output_indices)
+    assert all(u.get("dependencies") is not None for u in unknowns)
+    states = {v.find("Real").get("derivative") for v in variables
+              if v.find("Real") is not None and v.find("Real").get("derivative")}
+    inputs = {str(i) for i, v in enumerate(variables, start=1) if v.get("causality") == "input"}
+    for u in unknowns:
+        assert set(u.get("dependencies").split()) <= states | inputs, u.get("index")
 
 
 def perturbed(v) -> object:
@@ -142,16 +150,18 @@ def test_initial_unknowns_list_the_knowns_they_depend_on(make, fmu, known):
     # controller's initial torques from the measured inputs); it relies on
     # InitialUnknowns/dependencies to order that (FMI 2.0.4, 2.2.8). So every output whose
     # initial value changes with a known must list it.
+    # The state derivatives (Model Exchange) are initial unknowns too, and checked alike.
     md = fmu.md
     listed = {u.variable.name: {d.name for d in u.dependencies or []} for u in md.initialUnknowns}
-    assert sorted(listed) == sorted(fmu.spec.outputs)
+    derivatives = [u.variable.name for u in md.derivatives]
+    assert sorted(listed) == sorted([*fmu.spec.outputs, *derivatives])
     slave = make()
     if fmu.spec.initial_inputs:
         # Off the reference, so that the initial values depend on everything they can.
         H.set_values(slave, md, fmu.spec.initial_inputs)
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
-    outputs = [o for o in fmu.spec.outputs if H.variables(md)[o].type == "Real"]
+    outputs = [o for o in [*fmu.spec.outputs, *derivatives] if H.variables(md)[o].type == "Real"]
     refs_ = H.vr(md, *outputs)
     before = slave.getReal(refs_)
     H.set_values(slave, md, {known: perturbed(H.variables(md)[known])})
@@ -189,10 +199,10 @@ RIGHT_GUID = "the FMU's GUID"
     (b"p", 1, b"{00000000-0000-0000-0000-000000000000}", ["wrong GUID"]),
     (b"p", 1, b"", ["wrong GUID"]),
     (b"p", 1, None, ["wrong GUID", "NULL"]),
-    (b"p", 0, RIGHT_GUID, ["fmi2CoSimulation"]),
+    (b"p", 7, RIGHT_GUID, ["unknown fmuType", "(7)"]),
     (b"", 1, RIGHT_GUID, ["instanceName"]),
     (None, 1, RIGHT_GUID, ["instanceName"]),
-], ids=["other GUID", "empty GUID", "NULL GUID", "Model Exchange", "empty name", "NULL name"])
+], ids=["other GUID", "empty GUID", "NULL GUID", "unknown fmuType", "empty name", "NULL name"])
 def test_instantiate_refusals_return_null_and_say_why(make, fmu, name, fmu_type, guid, words):
     slave = make(instantiate=False)
     if guid == RIGHT_GUID:

@@ -23,8 +23,8 @@ from dualarm import facts
 
 FMUS = ["DualArmPlant", "DualArmController"]
 
-# The FMI 2.0 standard's functions of a Co-Simulation FMU (fmi2Functions.h): the 25 common ones
-# and the 9 of Co-Simulation.
+# The FMI 2.0 standard's functions of an FMU with both interfaces (fmi2Functions.h): the 25
+# common ones, the 9 of Co-Simulation and the 10 of Model Exchange.
 FMI2_FUNCTIONS = {
     "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
     "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
@@ -36,6 +36,9 @@ FMI2_FUNCTIONS = {
     "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep",
     "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep", "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives",
+    "fmi2GetEventIndicators", "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
 }
 
 # Every function FMI 3.0.2's fmi3Functions.h declares (FMI3_Export), in its order: an FMU exports

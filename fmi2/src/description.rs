@@ -36,9 +36,13 @@ pub fn model_description<M: Model>() -> md::ModelDescription {
         .collect();
     // Between events an output or a derivative depends on the states and inputs its row names.
     // A Co-Simulation-only model's outputs change only in fmi2DoStep: no direct feedthrough.
-    let continuous = |i: usize| md::Unknown {
-        index: index(i),
-        dependencies: Some(vars[i].dependencies.iter().filter_map(by_name).collect()),
+    let continuous = |i: usize| {
+        let mut dependencies: Vec<u32> = vars[i].dependencies.iter().filter_map(by_name).collect();
+        dependencies.sort_unstable();
+        md::Unknown {
+            index: index(i),
+            dependencies: Some(dependencies),
+        }
     };
     let initial_unknowns: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Output || vars[i].derivative_of.is_some())

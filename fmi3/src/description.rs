@@ -52,19 +52,30 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
     let outputs: Vec<usize> = (0..vars.len())
         .filter(|&i| vars[i].causality == Causality::Output)
         .collect();
+    let by_name = |name: &String| vars.iter().position(|v| &v.name == name).map(vr::of_index);
+    let derivatives: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].derivative_of.is_some())
+        .collect();
+    // Between events (Model Exchange) an output or a derivative depends on the states and inputs
+    // its row names, as in FMI 2.0; a Co-Simulation output changes in fmi3DoStep only.
+    let continuous = |i: usize| {
+        let mut dependencies: Vec<u32> = vars[i].dependencies.iter().filter_map(by_name).collect();
+        dependencies.sort_unstable();
+        v3::Unknown {
+            value_reference: vr::of_index(i),
+            dependencies: Some(dependencies),
+        }
+    };
+    let initial_unknowns: Vec<usize> = (0..vars.len())
+        .filter(|&i| vars[i].causality == Causality::Output || vars[i].derivative_of.is_some())
+        .collect();
     let model_structure = v3::ModelStructure {
-        // An output of this layer only changes in fmi3DoStep: no direct feedthrough.
-        outputs: outputs
-            .iter()
-            .map(|&i| v3::Unknown {
-                value_reference: vr::of_index(i),
-                dependencies: Some(vec![]),
-            })
-            .collect(),
-        continuous_state_derivatives: vec![],
+        outputs: outputs.iter().map(|&i| continuous(i)).collect(),
+        continuous_state_derivatives: derivatives.iter().map(|&i| continuous(i)).collect(),
         event_indicators: vec![],
-        // Every output is calculated (no start value), so every output is an initial unknown.
-        initial_unknowns: outputs
+        // Every output and every derivative is calculated (no start value), so each is an
+        // initial unknown.
+        initial_unknowns: initial_unknowns
             .iter()
             .map(|&i| v3::Unknown {
                 value_reference: vr::of_index(i),
@@ -151,6 +162,7 @@ fn variable<M>(position: usize, v: &Variable<M>) -> v3::Variable {
             display_unit: display_unit(*unit),
             min: real_min(v.rule),
             start: *start,
+            derivative: v.derivative_of.map(vr::of_index),
             ..Default::default()
         }),
         Kind::Integer { start, .. } => v3::Variable::Int32(v3::Int32 {

@@ -220,8 +220,30 @@ fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
         .map(|u| u.value_reference)
         .collect();
     assert_eq!(listed, outputs, "every output, once, in order");
-    for u in &md3.model_structure.outputs {
-        assert_eq!(u.dependencies, Some(vec![]), "output {}", u.value_reference);
+    // The dependencies between events (Model Exchange) are FMI 2.0's, index for value reference.
+    let outputs2 = md2.model_structure.outputs.unwrap().unknowns;
+    assert_eq!(md3.model_structure.outputs.len(), outputs2.len());
+    for (u3, u2) in md3.model_structure.outputs.iter().zip(&outputs2) {
+        assert_eq!(u3.value_reference, u2.index);
+        assert_eq!(u3.dependencies, u2.dependencies, "output {}", u3.value_reference);
+    }
+    let derivatives2 = md2.model_structure.derivatives.map_or(vec![], |d| d.unknowns);
+    assert_eq!(
+        md3.model_structure.continuous_state_derivatives.len(),
+        derivatives2.len()
+    );
+    for (u3, u2) in md3
+        .model_structure
+        .continuous_state_derivatives
+        .iter()
+        .zip(&derivatives2)
+    {
+        assert_eq!(u3.value_reference, u2.index);
+        assert_eq!(
+            u3.dependencies, u2.dependencies,
+            "derivative {}",
+            u3.value_reference
+        );
     }
     // The FMI 2.0 indices are 1-based positions, which are the FMI 3.0 value references.
     let unknowns2 = md2.model_structure.initial_unknowns.unwrap().unknowns;
@@ -234,14 +256,22 @@ fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
             u3.value_reference
         );
     }
-    // Every output is calculated, hence an initial unknown (2.4.8).
+    // Every output and every state derivative is calculated, hence an initial unknown (2.4.8).
     let initial: Vec<u32> = md3
         .model_structure
         .initial_unknowns
         .iter()
         .map(|u| u.value_reference)
         .collect();
-    assert_eq!(initial, outputs);
+    let mut expected = outputs.clone();
+    expected.extend(
+        md3.model_structure
+            .continuous_state_derivatives
+            .iter()
+            .map(|u| u.value_reference),
+    );
+    expected.sort_unstable();
+    assert_eq!(initial, expected);
     for v in &md3.model_variables.variables {
         if v.causality() == Some(Causality::Output) {
             assert_eq!(v.initial(), Some(Initial::Calculated), "{}", v.name());

@@ -1,0 +1,250 @@
+//! The plant as FMI 2.0 Model Exchange through the layer's functions: the event loop of a
+//! master (an explicit Euler of its own over fmi2GetDerivatives, checked against the plant's
+//! derivative function), and every bad argument refused with its reason logged and the
+//! instance unchanged: NaN states, wrong counts, NULL arrays, Model Exchange calls on a
+//! Co-Simulation instance and the other way round, FMU states across the two interfaces.
+
+// Test code: a failed unwrap or expect is a failed test.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+use common::*;
+use fmi2::api;
+use fmi2::ffi::{EventInfo, MODEL_EXCHANGE, TRUE};
+use fmi2::state::State;
+use fmi2::testing::vr;
+use fmi2::Status;
+use fmu_core::testing::white_box::encoded;
+use fmu_plant::Plant;
+
+const NX: usize = 10;
+
+/// A plant instantiated for Model Exchange and initialized at t = 0, in Event Mode.
+fn model_exchange() -> Inst<Plant> {
+    let host = HostLog::new();
+    let cb = host.callbacks();
+    let name = CString::new(INSTANCE_NAME).unwrap();
+    let g = guid::<Plant>();
+    // SAFETY: valid strings; the host log outlives the instance.
+    let c = unsafe { instantiate_raw::<Plant>(name.as_ptr(), MODEL_EXCHANGE, g.as_ptr(), null(), &cb, true) };
+    assert!(!c.is_null(), "{:?}", host.records());
+    // SAFETY: instantiated with callbacks into `host`, owned by nothing else.
+    let inst = unsafe { Inst::adopt(c, host) };
+    inst.init(0.0, None);
+    assert_eq!(inst.state(), State::EventMode);
+    inst
+}
+
+fn new_discrete_states(inst: &Inst<Plant>) -> (Status, EventInfo) {
+    let mut info = EventInfo::default();
+    // SAFETY: a live instance and a valid out-pointer.
+    (
+        unsafe { api::new_discrete_states::<Plant>(inst.c(), &mut info) },
+        info,
+    )
+}
+
+fn states(inst: &Inst<Plant>) -> [f64; NX] {
+    let mut x = [f64::NAN; NX];
+    // SAFETY: an array of NX.
+    assert_eq!(
+        unsafe { api::get_continuous_states::<Plant>(inst.c(), x.as_mut_ptr(), NX) },
+        Status::Ok
+    );
+    x
+}
+
+fn derivatives(inst: &Inst<Plant>) -> [f64; NX] {
+    let mut dx = [f64::NAN; NX];
+    // SAFETY: an array of NX.
+    assert_eq!(
+        unsafe { api::get_derivatives::<Plant>(inst.c(), dx.as_mut_ptr(), NX) },
+        Status::Ok
+    );
+    dx
+}
+
+#[test]
+fn an_event_loop_integrates_the_plant_between_its_time_events() {
+    let inst = model_exchange();
+    let (s, info) = new_discrete_states(&inst);
+    assert_eq!(s, Status::Ok);
+    // The first disturbance boundary (noise.period = 1 ms) is the next time event.
+    assert_eq!(info.next_event_time_defined, TRUE);
+    assert_eq!(info.next_event_time, 1e-3);
+    // SAFETY (here and below): a live instance, arrays of the sizes given.
+    assert_eq!(
+        unsafe { api::enter_continuous_time_mode::<Plant>(inst.c()) },
+        Status::Ok
+    );
+    let h = 1e-5;
+    let mut t = 0.0;
+    let mut x = states(&inst);
+    for _ in 0..50 {
+        let dx = derivatives(&inst);
+        // der(theta) is omega: the derivative function is that of the state it reads.
+        assert_eq!(&dx[..4], &x[4..8]);
+        x = std::array::from_fn(|i| x[i] + h * dx[i]);
+        t += h;
+        assert_eq!(unsafe { api::set_time::<Plant>(inst.c(), t) }, Status::Ok);
+        assert_eq!(
+            unsafe { api::set_continuous_states::<Plant>(inst.c(), x.as_ptr(), NX) },
+            Status::Ok
+        );
+        let (mut enter, mut terminate) = (7, 7);
+        let s =
+            unsafe { api::completed_integrator_step::<Plant>(inst.c(), TRUE, &mut enter, &mut terminate) };
+        assert_eq!((s, enter, terminate), (Status::Ok, 0, 0));
+    }
+    assert_eq!(states(&inst), x);
+    // The outputs follow the states set.
+    let (s, theta1) = inst.get_real(&[vr::<Plant>("theta[1]")]);
+    assert_eq!((s, theta1[0]), (Status::Ok, x[0]));
+    assert_eq!(unsafe { api::enter_event_mode::<Plant>(inst.c()) }, Status::Ok);
+    assert_eq!(new_discrete_states(&inst).0, Status::Ok);
+}
+
+/// `call` is refused with a logged message containing every word of `words`, and the
+/// instance's core is what it was.
+fn refused(inst: &Inst<Plant>, call: impl FnOnce() -> Status, words: &[&str]) {
+    // SAFETY: a live instance, no call running.
+    let before = unsafe { encoded::<Plant>(inst.c()) };
+    inst.take();
+    assert_eq!(call(), Status::Error);
+    let after = unsafe { encoded::<Plant>(inst.c()) };
+    assert!(before == after, "a refused call changed the instance");
+    let messages = inst.take();
+    assert!(
+        messages
+            .iter()
+            .any(|r| words.iter().all(|w| r.message.contains(w))),
+        "expected {words:?} in {messages:?}"
+    );
+}
+
+#[test]
+fn bad_states_and_counts_are_refused_and_change_nothing() {
+    let inst = model_exchange();
+    assert_eq!(new_discrete_states(&inst).0, Status::Ok);
+    let c = inst.c();
+    // SAFETY (all calls): a live instance; arrays at least as long as the counts given.
+    unsafe { api::enter_continuous_time_mode::<Plant>(c) };
+    let mut x = states(&inst);
+    x[5] = f64::NAN;
+    refused(
+        &inst,
+        || unsafe { api::set_continuous_states::<Plant>(c, x.as_ptr(), NX) },
+        &["omega[2]", "NaN"],
+    );
+    let good = states(&inst);
+    refused(
+        &inst,
+        || unsafe { api::set_continuous_states::<Plant>(c, good.as_ptr(), 9) },
+        &["9", "10"],
+    );
+    refused(
+        &inst,
+        || unsafe { api::set_continuous_states::<Plant>(c, null(), NX) },
+        &["x", "NULL"],
+    );
+    let mut out = [0.0; 11];
+    refused(
+        &inst,
+        || unsafe { api::get_derivatives::<Plant>(c, out.as_mut_ptr(), 11) },
+        &["11", "10"],
+    );
+    refused(
+        &inst,
+        || unsafe { api::get_event_indicators::<Plant>(c, out.as_mut_ptr(), 2) },
+        &["event indicators", "2", "1"],
+    );
+    refused(
+        &inst,
+        || unsafe { api::get_nominals_of_continuous_states::<Plant>(c, out.as_mut_ptr(), 3) },
+        &["3"],
+    );
+    refused(
+        &inst,
+        || unsafe { api::set_time::<Plant>(c, f64::INFINITY) },
+        &["time", "inf"],
+    );
+    // Discrete inputs change in Event Mode only.
+    refused(
+        &inst,
+        || inst.set_boolean(&[vr::<Plant>("grasp")], &[true]),
+        &["illegal call sequence", "ContinuousTimeMode"],
+    );
+    // Co-Simulation's step in Model Exchange.
+    refused(
+        &inst,
+        || inst.step(0.0, 1e-3),
+        &["fmi2DoStep", "illegal call sequence"],
+    );
+    // Directional derivatives: not provided (yet), refused with the reason.
+    let (u, k) = ([vr::<Plant>("der(omega[1])")], [vr::<Plant>("theta[1]")]);
+    let seed = [1.0];
+    refused(
+        &inst,
+        || unsafe {
+            api::get_directional_derivative::<Plant>(
+                c,
+                u.as_ptr(),
+                1,
+                k.as_ptr(),
+                1,
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        },
+        &["not provided"],
+    );
+    // A parameter is no known of a Jacobian.
+    let p = [vr::<Plant>("mu")];
+    refused(
+        &inst,
+        || unsafe {
+            api::get_directional_derivative::<Plant>(
+                c,
+                u.as_ptr(),
+                1,
+                p.as_ptr(),
+                1,
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        },
+        &["mu", "known"],
+    );
+}
+
+#[test]
+fn each_interface_refuses_the_other_ones_calls_and_states() {
+    let cs = Inst::<Plant>::new();
+    cs.init(0.0, None);
+    let me = model_exchange();
+    let mut x = [0.0; NX];
+    // SAFETY (all calls): live instances; arrays of NX.
+    refused(
+        &cs,
+        || unsafe { api::get_continuous_states::<Plant>(cs.c(), x.as_mut_ptr(), NX) },
+        &["illegal call sequence", "StepComplete"],
+    );
+    refused(
+        &cs,
+        || unsafe { api::enter_event_mode::<Plant>(cs.c()) },
+        &["illegal call sequence"],
+    );
+    // A Model Exchange state does not restore into a Co-Simulation instance, nor back.
+    let mut s = null_mut();
+    assert_eq!(me.get_state(&mut s), Status::Ok);
+    refused(&cs, || cs.set_state(s), &["Model Exchange", "Co-Simulation"]);
+    assert_eq!(me.free_state(&mut s), Status::Ok);
+    assert_eq!(cs.get_state(&mut s), Status::Ok);
+    refused(&me, || me.set_state(s), &["Co-Simulation", "Model Exchange"]);
+    assert_eq!(cs.free_state(&mut s), Status::Ok);
+    let _ = &mut x;
+}

@@ -60,6 +60,19 @@ ensure_cargo_about() {
     cargo install --locked --features cli "cargo-about@$CARGO_ABOUT_VERSION"
 }
 
+# cargo-cyclonedx writes the release's SBOMs (packaging --dist; packaging/src/dist/sbom.rs names
+# the same version). Installing it compiles it, once (about 4 min on a 2-core machine).
+CARGO_CYCLONEDX_VERSION=0.5.10
+ensure_cargo_cyclonedx() {
+    local tool
+    tool="$(command -v cargo-cyclonedx || echo "${CARGO_HOME:-$HOME/.cargo}/bin/cargo-cyclonedx")"
+    if [ -x "$tool" ] && [ "$("$tool" cyclonedx --version)" = "cargo-cyclonedx $CARGO_CYCLONEDX_VERSION" ]; then
+        return
+    fi
+    step "installing cargo-cyclonedx $CARGO_CYCLONEDX_VERSION (cargo install, compiles it: some minutes)"
+    cargo install --locked "cargo-cyclonedx@$CARGO_CYCLONEDX_VERSION"
+}
+
 # The Rust targets of every platform the FMUs carry, FMI 2.0 and FMI 3.0 (facts.toml's
 # [[targets]], as packaging prints them), through rustup.
 ensure_targets() {

@@ -3,7 +3,8 @@
 # memcheck (instance life cycles, library loads and unloads) and the 1000-instance check on both
 # FMUs of both FMI versions, a short fuzzing run, the Windows host's tests under Wine, the host
 # built for aarch64 Linux, `fmpy validate`, and the pytest suite (fmpy, the libraries of every
-# platform read back, the closed loop under Wine and under QEMU on aarch64).
+# platform read back, the closed loop under Wine and under QEMU on aarch64), after the release
+# (linux64) and its reproducibility check.
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$ROOT"
 ensure_libclang
@@ -57,5 +58,11 @@ for fmu in "$FMI2_FMU_DIR"/*.fmu "$FMI3_FMU_DIR"/*.fmu; do
     echo "$fmu"
     "$VENV/bin/fmpy" validate "$fmu"
 done
+step "the release, linux64 (packaging --dist), and the same built again from a clone at another path"
+# tests/test_release.py checks the release of this checkout.
+RELEASE_WORK="${CARGO_TARGET_DIR:-$ROOT/target}/reproducible"
+bash "$ROOT/packaging/reproducible.sh" "$RELEASE_WORK" linux64
+DUALARM_RELEASE_DIR="$(ls -d "$RELEASE_WORK"/a/dual-arm-fmus-*)"
+export DUALARM_RELEASE_DIR
 step "pytest"
 "$PY" -m pytest -q tests

@@ -150,7 +150,7 @@ impl Build<'_> {
         cmd.arg("--target-dir").arg(self.dir());
         for triple in triples {
             cmd.args(["--target", triple]);
-            let mut flags = remapped_paths();
+            let mut flags = remapped_paths(root, &self.dir());
             if triple.ends_with("-apple-darwin") {
                 flags.extend(["-C".into(), "linker-flavor=ld64.lld".into()]);
             }
@@ -185,14 +185,29 @@ impl Build<'_> {
     }
 }
 
-/// rustc's flags that write the folder of cargo's crate sources as `/cargo` in the libraries (in
-/// the file names of panic locations): no path of the build machine goes into an FMU.
-fn remapped_paths() -> Vec<String> {
+/// rustc's flags that write the folders of the build machine under fixed names in the libraries
+/// (in the file names of panic locations and any debug information): the workspace as
+/// `/dual-arm`, the target directory (build scripts' output) as `/target` and cargo's crate
+/// sources as `/cargo`, so that no path of the build machine goes into an FMU and a clone at
+/// another path builds the same bytes. rustc uses the last prefix that matches: the target
+/// directory, often inside the workspace, comes after it.
+fn remapped_paths(root: &Path, target: &Path) -> Vec<String> {
     let home = std::env::var_os("CARGO_HOME")
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
-    home.map(|h| vec![format!("--remap-path-prefix={}=/cargo", h.display())])
-        .unwrap_or_default()
+    let mut pairs = vec![(root.to_path_buf(), "/dual-arm")];
+    pairs.extend(home.map(|h| (h, "/cargo")));
+    pairs.push((target.to_path_buf(), "/target"));
+    let mut flags = Vec::new();
+    for (from, to) in pairs {
+        // As given and, when a symbolic link makes it another, as the canonical path.
+        let canonical = std::fs::canonicalize(&from).unwrap_or_else(|_| from.clone());
+        flags.push(format!("--remap-path-prefix={}={to}", from.display()));
+        if canonical != from {
+            flags.push(format!("--remap-path-prefix={}={to}", canonical.display()));
+        }
+    }
+    flags
 }
 
 /// `items` as a TOML array of strings.

@@ -31,7 +31,9 @@
 //! DIR`, never the normal FMU folder). Every library is checked for
 //! `fmu_core::instance::IDLE_MARKER` before it is packaged, so an idle library never becomes a normal
 //! FMU (say, after a build with `--all-features` and `--no-build`), nor the other way round.
-//! `--print-targets` prints the Rust targets of the chosen platforms, one per line (the scripts
+//! `--dist` writes the release folder `dual-arm-fmus-<version>/` (below `<target>/dist`, or
+//! `--out DIR`): the FMUs with reference results, SSPs, SBOMs, checksums and compatibility
+//! information (see [`dist`]). `--print-targets` prints the Rust targets of the chosen platforms, one per line (the scripts
 //! install them with rustup).
 //!
 //! The Linux libraries are linked against the symbol versions of glibc 2.17 (those of
@@ -51,13 +53,16 @@ use fmu_controller::Controller;
 use fmu_core::Model;
 use fmu_plant::Plant;
 use select::{Selection, Version};
+use stamp::Stamp;
 
 mod compile;
 mod darwin;
+mod dist;
 mod licenses;
 mod link;
 mod select;
 mod ssp;
+mod stamp;
 mod zig;
 
 /// One FMU to package: its FMI version, its export crate (name and folder), the name of the
@@ -72,8 +77,24 @@ pub struct Target {
     documentation: fn() -> String,
 }
 
-/// What writes a model's modelDescription.xml.
-type Xml = fn() -> Result<String, String>;
+/// What writes a model's modelDescription.xml, stamped with the build's version and commit.
+type Xml = fn(&Stamp) -> Result<String, String>;
+
+/// The FMI 2.0 modelDescription.xml of `M` with `stamp`'s `version` and `generationTool`.
+fn xml2<M: Model>(stamp: &Stamp) -> Result<String, String> {
+    let mut md = fmi2::description::model_description::<M>();
+    md.version = Some(stamp.model_version());
+    md.generation_tool = Some(stamp.generation_tool(fmi2::description::GENERATION_TOOL));
+    md.to_xml().map_err(|e| e.to_string())
+}
+
+/// The FMI 3.0 modelDescription.xml of `M` with `stamp`'s `version` and `generationTool`.
+fn xml3<M: Model>(stamp: &Stamp) -> Result<String, String> {
+    let mut md = fmi3::description::model_description::<M>();
+    md.version = Some(stamp.model_version());
+    md.generation_tool = Some(stamp.generation_tool(fmi3::description::GENERATION_TOOL));
+    md.to_xml().map_err(|e| e.to_string())
+}
 
 impl Target {
     fn new<M: Model>(
@@ -83,14 +104,8 @@ impl Target {
         library: &'static str,
     ) -> Self {
         let (xml, documentation): (Xml, fn() -> String) = match version {
-            Version::Fmi2 => (
-                fmi2::description::model_description_xml::<M>,
-                fmi2::description::documentation_html::<M>,
-            ),
-            Version::Fmi3 => (
-                fmi3::description::model_description_xml::<M>,
-                fmi3::description::documentation_html::<M>,
-            ),
+            Version::Fmi2 => (xml2::<M>, fmi2::description::documentation_html::<M>),
+            Version::Fmi3 => (xml3::<M>, fmi3::description::documentation_html::<M>),
         };
         Target {
             version,
@@ -155,6 +170,7 @@ fn run() -> Result<(), String> {
     let mut idle = false;
     let mut host_glibc = false;
     let mut print_targets = false;
+    let mut dist = false;
     let mut out = None;
     let mut named: Option<Selection> = None;
     let mut args = std::env::args().skip(1);
@@ -164,6 +180,7 @@ fn run() -> Result<(), String> {
             "--idle" => idle = true,
             "--host-glibc" => host_glibc = true,
             "--print-targets" => print_targets = true,
+            "--dist" => dist = true,
             "--out" => out = Some(args.next().map(PathBuf::from).ok_or("--out needs a directory")?),
             "--platforms" => named = Some(Selection::named(&args.next().ok_or("--platforms needs a list")?)?),
             "--write-licenses" => {
@@ -174,7 +191,8 @@ fn run() -> Result<(), String> {
                 println!(
                     "usage: packaging [--platforms LIST] [--no-build] [--idle] [--host-glibc] [--out DIR]\n       \
                      packaging [--platforms LIST] --print-targets   (the Rust targets, one per line)\n       \
-                     packaging --write-licenses   (the licence notices, with cargo-about)\n\
+                     packaging --write-licenses   (the licence notices, with cargo-about)\n       \
+                     packaging [--platforms LIST] [--no-build] [--out DIR] --dist   (the release folder)\n\
                      platforms: {}",
                     select::known()
                 );
@@ -195,9 +213,14 @@ fn run() -> Result<(), String> {
         }
         return Ok(());
     }
+    if dist && idle {
+        return Err("--dist packages the normal FMUs, not the idle ones".into());
+    }
     let normal_out = facts::fmu_root();
     let out = out.unwrap_or_else(|| {
-        if idle {
+        if dist {
+            facts::target_dir().join("dist")
+        } else if idle {
             facts::fmu_idle_root()
         } else {
             normal_out.clone()
@@ -222,8 +245,30 @@ fn run() -> Result<(), String> {
     if build_first {
         build.run(&root, &targets)?;
     }
+    if dist {
+        return dist::run(&root, &build, &out, &targets);
+    }
+    let stamp = Stamp::of(&root);
+    write_fmus(&root, &build, &targets, &out, &stamp, &|_, _| Ok(Vec::new()))?;
+    Ok(())
+}
+
+/// Files an FMU carries besides its own, (path in the archive, contents), for a target and the
+/// folder its FMU goes to.
+pub type Extra<'a> = dyn Fn(&Target, &Path) -> Result<Vec<(String, Vec<u8>)>, String> + 'a;
+
+/// Every FMU of `targets` for the chosen platforms, each version's in its folder below `out`,
+/// with `extra`'s files, and each version's SSP (but of the idle FMUs).
+pub fn write_fmus(
+    root: &Path,
+    build: &Build,
+    targets: &[Target],
+    out: &Path,
+    stamp: &Stamp,
+    extra: &Extra,
+) -> Result<(), String> {
     for version in Version::ALL {
-        if selection.platforms(version).is_empty() {
+        if build.selection.platforms(version).is_empty() {
             println!(
                 "no {} platform chosen: no {} FMUs written",
                 version.name(),
@@ -231,13 +276,14 @@ fn run() -> Result<(), String> {
             );
             continue;
         }
-        let folder = version.folder(&out);
+        let folder = version.folder(out);
         std::fs::create_dir_all(&folder).map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
         for t in targets.iter().filter(|t| t.version == version) {
-            write_fmu(&root, &build, t, &folder)?;
+            let files = extra(t, &folder)?;
+            write_fmu(root, build, t, &folder, stamp, &files)?;
         }
         // The idle FMUs are for timing a master only: no SSP archive of them.
-        if !idle {
+        if !build.idle {
             write_ssp(&folder)?;
         }
     }
@@ -245,8 +291,15 @@ fn run() -> Result<(), String> {
 }
 
 /// `<folder>/<modelIdentifier>.fmu` of `t`, with the libraries `build` made for its version's
-/// chosen platforms.
-fn write_fmu(root: &Path, build: &Build, t: &Target, folder: &Path) -> Result<(), String> {
+/// chosen platforms, stamped with `stamp`, and with the `extra` files.
+fn write_fmu(
+    root: &Path,
+    build: &Build,
+    t: &Target,
+    folder: &Path,
+    stamp: &Stamp,
+    extra: &[(String, Vec<u8>)],
+) -> Result<(), String> {
     let mut libraries = Vec::new();
     for platform in build.selection.platforms(t.version) {
         let library = build.library(t, platform)?;
@@ -257,7 +310,7 @@ fn write_fmu(root: &Path, build: &Build, t: &Target, folder: &Path) -> Result<()
         );
         libraries.push((name, library));
     }
-    let xml = (t.xml)()?;
+    let xml = (t.xml)(stamp)?;
     let fmu = folder.join(format!("{}.fmu", t.identifier));
     let documentation = (t.documentation)();
     let licenses = licenses::files(root, t.package)?;
@@ -268,6 +321,9 @@ fn write_fmu(root: &Path, build: &Build, t: &Target, folder: &Path) -> Result<()
     entries.push(("documentation/index.html".into(), documentation.as_bytes(), 0o644));
     for (name, text) in &licenses {
         entries.push((name.clone(), text.as_slice(), 0o644));
+    }
+    for (name, bytes) in extra {
+        entries.push((name.clone(), bytes.as_slice(), 0o644));
     }
     write_zip(&fmu, &entries)?;
     println!("wrote {}", fmu.display());

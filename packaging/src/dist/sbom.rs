@@ -1,0 +1,84 @@
+//! The release's `sbom/`: a CycloneDX SBOM (JSON) of every library, `<export crate>.<target>.cdx.json`,
+//! written by cargo-cyclonedx from Cargo.lock and the export crate's dependency tree for that
+//! target: every crate linked into the library, with version, licence and package URL.
+//!
+//! cargo-cyclonedx is the CycloneDX project's own generator for Cargo, kept up with cargo's
+//! metadata; `scripts/env.sh` installs the version named here. It writes its file next to the
+//! crate's Cargo.toml; the file is moved into the release at once.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use crate::compile::Build;
+use crate::Target;
+
+/// The cargo-cyclonedx release the scripts install; `scripts/env.sh` names the same one.
+pub const CARGO_CYCLONEDX_VERSION: &str = "0.5.10";
+
+/// The SBOM file name of `package` for `triple`.
+pub fn file_name(package: &str, triple: &str) -> String {
+    format!("{package}.{triple}.cdx.json")
+}
+
+/// `cargo-cyclonedx`, on PATH or in cargo's bin folder, as `cargo install` puts it.
+fn find() -> Result<PathBuf, String> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let home = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")));
+    std::env::split_paths(&path)
+        .chain(home.map(|h| h.join("bin")))
+        .map(|dir| dir.join("cargo-cyclonedx"))
+        .find(|c| c.is_file())
+        .ok_or_else(|| {
+            format!(
+                "cargo-cyclonedx not found (on PATH or in ~/.cargo/bin): it writes the SBOMs of the \
+                 release. Install it with `cargo install --locked cargo-cyclonedx@{CARGO_CYCLONEDX_VERSION}` \
+                 (scripts/env.sh's ensure_cargo_cyclonedx does)"
+            )
+        })
+}
+
+/// Writes the SBOM of every export crate of `targets` for every target `build` built it for.
+pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Result<(), String> {
+    let tool = find()?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    for t in targets {
+        for platform in build.selection.platforms(t.version) {
+            for target in platform.targets {
+                let name = file_name(t.package, target.triple);
+                let stem = name.trim_end_matches(".json");
+                let mut cmd = Command::new(&tool);
+                cmd.current_dir(root)
+                    .arg("cyclonedx")
+                    .arg("--manifest-path")
+                    .arg(root.join(t.dir).join("Cargo.toml"))
+                    .args([
+                        "--format",
+                        "json",
+                        "--spec-version",
+                        "1.5",
+                        "--target",
+                        target.triple,
+                    ])
+                    .args(["--override-filename", stem]);
+                let status = cmd
+                    .status()
+                    .map_err(|e| format!("cannot run {}: {e}", tool.display()))?;
+                let written = root.join(t.dir).join(&name);
+                if !status.success() {
+                    let _ = std::fs::remove_file(&written);
+                    return Err(format!(
+                        "cargo-cyclonedx failed on {} for {} ({status})",
+                        t.package, target.triple
+                    ));
+                }
+                let to = dir.join(&name);
+                std::fs::rename(&written, &to)
+                    .or_else(|_| std::fs::copy(&written, &to).and_then(|_| std::fs::remove_file(&written)))
+                    .map_err(|e| format!("cannot move {} to {}: {e}", written.display(), to.display()))?;
+            }
+        }
+    }
+    Ok(())
+}

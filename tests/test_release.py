@@ -1,0 +1,182 @@
+"""The release folder `packaging --dist` writes (`$DUALARM_RELEASE_DIR`, else
+`<target>/dist/dual-arm-fmus-<version>`): its checksums pass `sha256sum -c`, each SBOM lists exactly
+the crates `cargo tree` shows for that library, every FMU names the commit it was built from, every
+reference result inside an FMU (fmi-ls-ref) re-simulates through fmpy within its `_ref.opt`'s
+tolerance for every interface the FMU declares, and the compatibility tree has every case with a
+passing validator log. A missing release fails the tests, never skips them."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy.cross_check.validate_vendor_repo import validate_test_fmu
+from fmpy.util import validate_result
+
+from conftest import REPO
+from dualarm import facts
+from test_licenses import cargo
+
+# The release's own reading of the FMUs (interfaces, scenario, fmpy's run), so that a test
+# re-simulates exactly as the release computed.
+sys.path.insert(0, str(REPO / "packaging" / "release"))
+import fmus as release_fmus  # noqa: E402
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+VERSION = tomllib.loads((REPO / "Cargo.toml").read_text())["workspace"]["package"]["version"]
+RELEASE = Path(os.environ.get("DUALARM_RELEASE_DIR", facts.target_dir() / "dist" / f"dual-arm-fmus-{VERSION}"))
+# The export crate of each (FMI version folder, modelIdentifier).
+PACKAGES = {("fmi2", "DualArmPlant"): "fmu-plant-fmi2", ("fmi2", "DualArmController"): "fmu-controller-fmi2",
+            ("fmi3", "DualArmPlant"): "fmu-plant-fmi3", ("fmi3", "DualArmController"): "fmu-controller-fmi3"}
+
+
+@pytest.fixture(scope="module")
+def release() -> Path:
+    if not (RELEASE / "SHA256SUMS").is_file():
+        pytest.fail(f"no release at {RELEASE}: `cargo run --release -p packaging -- --dist` writes it",
+                    pytrace=False)
+    return RELEASE
+
+
+@pytest.fixture(scope="module")
+def fmus(release) -> list:
+    found = release_fmus.fmus(release)
+    assert {(f.path.parent.name, f.model) for f in found} == set(PACKAGES)
+    return found
+
+
+def test_sha256sum_checks_every_file(release):
+    proc = subprocess.run(["sha256sum", "--strict", "-c", "SHA256SUMS"], cwd=release, capture_output=True,
+                          text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    listed = {line.split("  ", 1)[1] for line in (release / "SHA256SUMS").read_text().splitlines()}
+    files = {p.relative_to(release).as_posix() for p in release.rglob("*") if p.is_file()} - {"SHA256SUMS"}
+    assert listed == files
+
+
+def test_a_changed_file_fails_the_check(release, tmp_path):
+    # The check above can fail: a copy with one byte changed does.
+    copy = tmp_path / "copy"
+    subprocess.run(["cp", "-r", str(release), str(copy)], check=True)
+    fmu = next(copy.glob("fmi2/*.fmu"))
+    data = bytearray(fmu.read_bytes())
+    data[len(data) // 2] ^= 1
+    fmu.write_bytes(bytes(data))
+    proc = subprocess.run(["sha256sum", "-c", "--quiet", "SHA256SUMS"], cwd=copy, capture_output=True, text=True)
+    assert proc.returncode != 0 and fmu.relative_to(copy).as_posix() in proc.stdout
+
+
+def tree(package: str, triple: str) -> set:
+    """(name, version) of every crate `cargo tree` shows linked into `package` built for `triple`."""
+    out = cargo("tree", "--locked", "-p", package, "-e", "normal", "--target", triple, "--prefix", "none",
+                "--format", "{p}")
+    return {tuple(m) for m in re.findall(r"^(\S+) v(\S+)", out, re.MULTILINE)}
+
+
+def sbom_crates(path: Path) -> set:
+    bom = json.loads(path.read_text())
+    assert bom["bomFormat"] == "CycloneDX"
+    top = bom["metadata"]["component"]
+    return {(c["name"], c["version"]) for c in bom.get("components", [])} | {(top["name"], top["version"])}
+
+
+def sbom_cases():
+    return [(p.name.split(".")[0], p.name.split(".")[1]) for p in sorted((RELEASE / "sbom").glob("*.cdx.json"))]
+
+
+def test_there_is_an_sbom_for_every_library(release, fmus):
+    libraries = set()
+    for fmu in fmus:
+        package = PACKAGES[(fmu.path.parent.name, fmu.model)]
+        for platform in fmu.platforms:
+            for target in release_fmus_targets(fmu.fmi_version, platform):
+                libraries.add((package, target))
+    assert set(sbom_cases()) == libraries
+
+
+def release_fmus_targets(fmi_version: str, platform: str) -> list:
+    """The Rust targets of the library in the folder `platform` (facts.toml)."""
+    return [t["triple"] for p in facts.platforms(int(fmi_version[0])) if p["folder"] == platform
+            for t in p["targets"]]
+
+
+@pytest.mark.parametrize("package, triple", sbom_cases() or [("missing", "missing")])
+def test_each_sbom_lists_exactly_the_crates_of_cargo_tree(release, package, triple):
+    path = release / "sbom" / f"{package}.{triple}.cdx.json"
+    assert path.is_file(), f"no SBOM {path.name}"
+    assert sbom_crates(path) == tree(package, triple)
+
+
+def test_each_fmu_names_the_commit_it_was_built_from(fmus):
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPO, capture_output=True, text=True).stdout.strip()
+    for fmu in fmus:
+        with zipfile.ZipFile(fmu.path) as z:
+            root = ET.fromstring(z.read("modelDescription.xml"))
+        assert f"commit {head}" in root.get("generationTool"), (fmu.path, root.get("generationTool"))
+        assert root.get("version").startswith(f"{VERSION}+g{head[:12]}"), (fmu.path, root.get("version"))
+
+
+def ls_ref(fmu) -> dict:
+    with zipfile.ZipFile(fmu.path) as z:
+        return {n[len(release_fmus.LS_REF) + 1:]: z.read(n) for n in z.namelist()
+                if n.startswith(release_fmus.LS_REF + "/")}
+
+
+def cases():
+    return [(f, i) for f in release_fmus.fmus(RELEASE) for i in f.interfaces] if RELEASE.is_dir() else []
+
+
+@pytest.mark.parametrize("fmu, interface", cases(), ids=lambda c: getattr(c, "model", c))
+def test_every_reference_result_resimulates_within_its_tolerance(fmu, interface, tmp_path):
+    files = ls_ref(fmu)
+    manifest = ET.fromstring(files["fmi-ls-manifest.xml"])
+    assert manifest.get("{http://fmi-standard.org/fmi-ls-manifest}fmi-ls-name") == "org.fmi-standard.fmi-ls-ref"
+    sources = {r.get("source") for r in manifest.iter("Related")}
+    assert {f"{interface}_ref.csv", f"{interface}_ref.opt", "reference.exp"} <= sources
+    for name in files.keys() - {"fmi-ls-manifest.xml"}:
+        assert name in sources, f"{name} is not in the manifest"
+    for name in sources:
+        (tmp_path / name).write_bytes(files[name])
+    opt = release_fmus.read_opt(tmp_path / f"{interface}_ref.opt")
+    reference = release_fmus.read_table(tmp_path / f"{interface}_ref.csv")
+    stimuli = tmp_path / f"{interface}_in.csv"
+    inputs = release_fmus.read_table(stimuli) if stimuli.is_file() else None
+    scenario = release_fmus.Fmu(**{**fmu.__dict__, "start": opt["StartTime"], "stop": opt["StopTime"],
+                                   "step": opt["StepSize"]})
+    result = release_fmus.simulate(scenario, interface, inputs=inputs)
+    assert validate_result(result, reference, t_start=opt["StartTime"], t_stop=opt["StopTime"]) is None
+    assert np.array_equal(result["time"], reference["time"])
+    for name in reference.dtype.names[1:]:
+        ref, res = reference[name], result[name]
+        scale = max(float(np.max(np.abs(ref))), 1e-12)
+        assert np.all(np.abs(res - ref) <= opt["RelTol"] * scale), name
+
+
+def test_the_compatibility_tree_has_every_case(release, fmus):
+    for fmu in fmus:
+        for interface in fmu.interfaces:
+            for platform in fmu.platforms:
+                case = (release / "compatibility" / fmu.fmi_version / interface / platform / "dual-arm-fmus"
+                        / VERSION / fmu.model)
+                m = fmu.model
+                for name in (f"{m}.fmu", f"{m}_ref.csv", f"{m}_ref.opt", "ReadMe.txt", f"{m}_cc.log"):
+                    assert (case / name).is_file(), case / name
+                assert (case / f"{m}.fmu").read_bytes() == fmu.path.read_bytes()
+                log = (case / f"{m}_cc.log").read_text()
+                assert "problem:" not in log, log
+                if fmu.fmi_version == "2.0":
+                    assert validate_test_fmu(str(case)) == []
+                if platform in ("linux64", "x86_64-linux"):
+                    assert "validate_result against" in log and log.rstrip().endswith("passed"), log

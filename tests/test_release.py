@@ -93,30 +93,30 @@ def sbom_crates(path: Path) -> set:
 
 
 def sbom_cases():
-    return [(p.name.split(".")[0], p.name.split(".")[1]) for p in sorted((RELEASE / "sbom").glob("*.cdx.json"))]
+    """(path, export crate, Rust target) of every SBOM: sbom/<fmi dir>/<model>/<platform>/<target>.cdx.json."""
+    found = []
+    for p in sorted((RELEASE / "sbom").rglob("*.cdx.json")):
+        fmi, model, _ = p.relative_to(RELEASE / "sbom").parts[:3]
+        found.append((p.relative_to(RELEASE).as_posix(), PACKAGES.get((fmi, model)), p.name[: -len(".cdx.json")]))
+    return found
 
 
-def test_there_is_an_sbom_for_every_library(release, fmus):
-    libraries = set()
-    for fmu in fmus:
-        package = PACKAGES[(fmu.path.parent.name, fmu.model)]
-        for platform in fmu.platforms:
-            for target in release_fmus_targets(fmu.fmi_version, platform):
-                libraries.add((package, target))
-    assert set(sbom_cases()) == libraries
-
-
-def release_fmus_targets(fmi_version: str, platform: str) -> list:
+def targets_of(fmi_version: str, platform: str) -> list:
     """The Rust targets of the library in the folder `platform` (facts.toml)."""
     return [t["triple"] for p in facts.platforms(int(fmi_version[0])) if p["folder"] == platform
             for t in p["targets"]]
 
 
-@pytest.mark.parametrize("package, triple", sbom_cases() or [("missing", "missing")])
-def test_each_sbom_lists_exactly_the_crates_of_cargo_tree(release, package, triple):
-    path = release / "sbom" / f"{package}.{triple}.cdx.json"
-    assert path.is_file(), f"no SBOM {path.name}"
-    assert sbom_crates(path) == tree(package, triple)
+def test_there_is_an_sbom_for_every_library(release, fmus):
+    libraries = {f"sbom/{f.path.parent.name}/{f.model}/{p}/{t}.cdx.json"
+                 for f in fmus for p in f.platforms for t in targets_of(f.fmi_version, p)}
+    assert {path for path, _, _ in sbom_cases()} == libraries
+
+
+@pytest.mark.parametrize("path, package, triple", sbom_cases() or [("sbom/missing", None, None)])
+def test_each_sbom_lists_exactly_the_crates_of_cargo_tree(release, path, package, triple):
+    assert (release / path).is_file() and package is not None, f"no SBOM at {path} of a known library"
+    assert sbom_crates(release / path) == tree(package, triple)
 
 
 def test_each_fmu_names_the_commit_it_was_built_from(fmus):
@@ -156,7 +156,7 @@ def test_every_reference_result_resimulates_within_its_tolerance(fmu, interface,
     scenario = release_fmus.Fmu(**{**fmu.__dict__, "start": opt["StartTime"], "stop": opt["StopTime"],
                                    "step": opt["StepSize"]})
     result = release_fmus.simulate(scenario, interface, inputs=inputs)
-    assert validate_result(result, reference, t_start=opt["StartTime"], t_stop=opt["StopTime"]) is None
+    assert validate_result(result, reference, stop_time=opt["StopTime"]) == 0
     assert np.array_equal(result["time"], reference["time"])
     for name in reference.dtype.names[1:]:
         ref, res = reference[name], result[name]
@@ -180,3 +180,13 @@ def test_the_compatibility_tree_has_every_case(release, fmus):
                     assert validate_test_fmu(str(case)) == []
                 if platform in ("linux64", "x86_64-linux"):
                     assert "validate_result against" in log and log.rstrip().endswith("passed"), log
+
+
+@pytest.mark.parametrize("check", ["sbom", "references"])
+def test_the_shipped_verify_script_passes(release, check):
+    # What the README tells a user to run in a downloaded release.
+    proc = subprocess.run([sys.executable, "verify.py", check], cwd=release, capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    if check == "references":
+        assert proc.stdout.count("passed") == len(cases())

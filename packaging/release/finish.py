@@ -8,6 +8,7 @@ reference results, the SBOMs and the licences into RELEASE:
   checker (`fmpy.cross_check`) for FMI 2.0, and on this machine's platform the case re-simulated with
   fmpy and checked against `_ref.csv` (`fmpy.util.validate_result`); a failure stops the release;
 - `RELEASE-NOTES.md`, generated from the FMUs: version and commit, interfaces, platforms, exports;
+- `verify.py` (a copy of this folder's), the user's check of the SBOMs and reference results;
 - `SHA256SUMS` of every file (the format `sha256sum -c` reads)."""
 
 from __future__ import annotations
@@ -55,12 +56,14 @@ def check(fmu: fmus.Fmu, interface: str, case: pathlib.Path, platform: str) -> l
     stimuli = case / f"{m}_in.csv"
     inputs = fmus.read_table(stimuli) if stimuli.is_file() else None
     result = fmus.simulate(fmu, interface, case / f"{m}.fmu", inputs)
-    problem = validate_result(result, reference, t_start=opt["StartTime"], t_stop=opt["StopTime"])
+    # The share of samples outside the band around the reference of the worst signal: 0 passes.
+    outliers = validate_result(result, reference, stop_time=opt["StopTime"])
     log.append(f"fmpy {fmus.fmpy.__version__} re-simulated {m}.fmu through {fmus.FMPY_TYPE[interface]} "
                f"from {opt['StartTime']} to {opt['StopTime']} s at {opt['StepSize']} s")
-    log.append(f"fmpy.util.validate_result against {m}_ref.csv: {problem or 'passed'}")
-    if problem:
-        log.append(f"problem: {problem}")
+    verdict = "passed" if outliers == 0 else f"{outliers:.3g} of the samples outside the band"
+    log.append(f"fmpy.util.validate_result against {m}_ref.csv: {verdict}")
+    if outliers != 0:
+        log.append(f"problem: {verdict}")
     return log
 
 
@@ -130,9 +133,13 @@ def note(release: pathlib.Path, found: list) -> str:
             if n != first:
                 lines.append(f"- exported functions on {p} ({len(n)}): {', '.join(n)}")
         lines.append("")
-    lines += ["## Verifying", "", "    sha256sum -c SHA256SUMS", "",
-              "`sbom/` holds a CycloneDX SBOM of every library; `compatibility/` the reference results in the "
-              "FMI vendor layout with the validator's logs.", ""]
+    lines += ["## Verifying", "", "In this folder, with Python and fmpy (`pip install fmpy`):", "",
+              "    sha256sum -c SHA256SUMS          # every file as released",
+              "    python verify.py sbom            # an SBOM of every library, its crates listed",
+              "    python verify.py references      # the reference results re-simulated with fmpy", "",
+              "`sbom/<fmi2|fmi3>/<model>/<platform>/<Rust target>.cdx.json` is the CycloneDX SBOM of each "
+              "library; `compatibility/` holds the reference results in the FMI vendor layout with the "
+              "validator's logs.", ""]
     return "\n".join(lines)
 
 
@@ -148,6 +155,7 @@ def main(release: pathlib.Path) -> None:
     if problems:
         raise SystemExit("the compatibility check failed:\n" + "\n".join(problems))
     (release / "RELEASE-NOTES.md").write_text(note(release, found))
+    shutil.copyfile(pathlib.Path(__file__).with_name("verify.py"), release / "verify.py")
     (release / "SHA256SUMS").write_text(checksums(release))
     print(f"wrote {release}/compatibility, RELEASE-NOTES.md and SHA256SUMS")
 

@@ -1,4 +1,6 @@
-//! The release's `sbom/`: a CycloneDX SBOM (JSON) of every library, `<export crate>.<target>.cdx.json`,
+//! The release's `sbom/`: a CycloneDX SBOM (JSON) of every library,
+//! `<fmi2|fmi3>/<modelIdentifier>/<platform folder>/<Rust target>.cdx.json` (FMI 2.0's darwin64
+//! library has two targets),
 //! written by cargo-cyclonedx from Cargo.lock and the export crate's dependency tree for that
 //! target: every crate linked into the library, with version, licence and package URL.
 //!
@@ -14,11 +16,6 @@ use crate::Target;
 
 /// The cargo-cyclonedx release the scripts install; `scripts/env.sh` names the same one.
 pub const CARGO_CYCLONEDX_VERSION: &str = "0.5.10";
-
-/// The SBOM file name of `package` for `triple`.
-pub fn file_name(package: &str, triple: &str) -> String {
-    format!("{package}.{triple}.cdx.json")
-}
 
 /// `cargo-cyclonedx`, on PATH or in cargo's bin folder, as `cargo install` puts it.
 fn find() -> Result<PathBuf, String> {
@@ -42,12 +39,11 @@ fn find() -> Result<PathBuf, String> {
 /// Writes the SBOM of every export crate of `targets` for every target `build` built it for.
 pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Result<(), String> {
     let tool = find()?;
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     for t in targets {
         for platform in build.selection.platforms(t.version) {
             for target in platform.targets {
-                let name = file_name(t.package, target.triple);
-                let stem = name.trim_end_matches(".json");
+                let stem = format!("sbom-{}", target.triple);
+                let name = format!("{stem}.json");
                 let mut cmd = Command::new(&tool);
                 cmd.current_dir(root)
                     .arg("cyclonedx")
@@ -61,7 +57,7 @@ pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Resu
                         "--target",
                         target.triple,
                     ])
-                    .args(["--override-filename", stem]);
+                    .args(["--override-filename", &stem]);
                 let status = cmd
                     .status()
                     .map_err(|e| format!("cannot run {}: {e}", tool.display()))?;
@@ -73,7 +69,10 @@ pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Resu
                         t.package, target.triple
                     ));
                 }
-                let to = dir.join(&name);
+                let folder = t.version.folder(dir).join(t.identifier).join(platform.folder);
+                std::fs::create_dir_all(&folder)
+                    .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
+                let to = folder.join(format!("{}.cdx.json", target.triple));
                 std::fs::rename(&written, &to)
                     .or_else(|_| std::fs::copy(&written, &to).and_then(|_| std::fs::remove_file(&written)))
                     .map_err(|e| format!("cannot move {} to {}: {e}", written.display(), to.display()))?;

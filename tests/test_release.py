@@ -138,7 +138,8 @@ def cases():
     return [(f, i) for f in release_fmus.fmus(RELEASE) for i in f.interfaces] if RELEASE.is_dir() else []
 
 
-@pytest.mark.parametrize("fmu, interface", cases(), ids=lambda c: getattr(c, "model", c))
+@pytest.mark.parametrize("fmu, interface", cases(),
+                         ids=lambda c: f"{c.fmi_version}-{c.model}" if isinstance(c, release_fmus.Fmu) else c)
 def test_every_reference_result_resimulates_within_its_tolerance(fmu, interface, tmp_path):
     files = ls_ref(fmu)
     manifest = ET.fromstring(files["fmi-ls-manifest.xml"])

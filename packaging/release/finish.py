@@ -79,6 +79,7 @@ def readme(fmu: fmus.Fmu, interface: str, platform: str) -> str:
 def compatibility(release: pathlib.Path, found: list) -> list:
     """Writes compatibility/ and returns every problem found."""
     root = release / "compatibility"
+    shutil.rmtree(root, ignore_errors=True)
     version = release.name.rsplit("-", 1)[-1]
     problems = []
     for fmu in found:

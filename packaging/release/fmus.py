@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import fmpy
 import numpy as np
-from fmpy.util import read_csv, read_ref_opt_file, write_csv
+from fmpy.util import read_csv, read_ref_opt_file
 
 # The fmi-ls-ref folder in an FMU (packaging/src/dist/mod.rs names the same).
 LS_REF = "extra/org.fmi-standard.fmi-ls-ref"
@@ -109,7 +109,20 @@ def ref_opt(fmu: Fmu) -> str:
 
 
 def write_table(path: pathlib.Path, table) -> None:
-    write_csv(str(path), table)
+    """`table` as a CSV file of the FMI cross-check rules: quoted names, the time first, Booleans as
+    0 and 1, every number written so that it reads back to the same bits."""
+    names = table.dtype.names
+
+    def literal(value) -> str:
+        if isinstance(value, (bool, np.bool_)):
+            return "1" if value else "0"
+        if isinstance(value, (int, np.integer)):
+            return str(int(value))
+        return repr(float(value))
+
+    lines = [",".join(f'"{n}"' for n in names)]
+    lines += [",".join(literal(row[n]) for n in names) for row in table]
+    path.write_text("\n".join(lines) + "\n")
 
 
 def read_table(path: pathlib.Path):

@@ -113,10 +113,33 @@ def test_there_is_an_sbom_for_every_library(release, fmus):
     assert {path for path, _, _ in sbom_cases()} == libraries
 
 
+def resolved(package: str, triple: str) -> set:
+    """(name, version) of every crate reachable from `package` through normal dependencies in cargo
+    metadata's resolve for `triple` (features unified over the whole workspace, as cargo-cyclonedx
+    reads them)."""
+    meta = json.loads(cargo("metadata", "--format-version", "1", "--locked", "--filter-platform", triple))
+    packages = {p["id"]: p for p in meta["packages"]}
+    nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
+    start = next(i for i, p in packages.items() if p["name"] == package)
+    seen, todo = set(), [start]
+    while todo:
+        node = todo.pop()
+        if node not in seen:
+            seen.add(node)
+            todo += [d["pkg"] for d in nodes[node]["deps"] if any(k["kind"] is None for k in d["dep_kinds"])]
+    return {(packages[i]["name"], packages[i]["version"]) for i in seen}
+
+
 @pytest.mark.parametrize("path, package, triple", sbom_cases() or [("sbom/missing", None, None)])
-def test_each_sbom_lists_exactly_the_crates_of_cargo_tree(release, path, package, triple):
+def test_each_sbom_lists_every_crate_of_cargo_tree(release, path, package, triple):
+    # Every crate cargo tree shows linked into the library is in its SBOM, and the SBOM holds
+    # exactly the crates of cargo metadata's resolve (its source): the difference, if any, is only
+    # optional dependencies turned on by other workspace members.
     assert (release / path).is_file() and package is not None, f"no SBOM at {path} of a known library"
-    assert sbom_crates(release / path) == tree(package, triple)
+    listed = sbom_crates(release / path)
+    linked = tree(package, triple)
+    assert linked <= listed, f"crates linked but not in the SBOM: {sorted(linked - listed)}"
+    assert listed == resolved(package, triple)
 
 
 def test_each_fmu_names_the_commit_it_was_built_from(fmus):

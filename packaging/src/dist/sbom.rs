@@ -2,7 +2,10 @@
 //! `<fmi2|fmi3>/<modelIdentifier>/<platform folder>/<Rust target>.cdx.json` (FMI 2.0's darwin64
 //! library has two targets),
 //! written by cargo-cyclonedx from Cargo.lock and the export crate's dependency tree for that
-//! target: every crate linked into the library, with version, licence and package URL.
+//! target: every crate linked into the library, with version, licence and package URL. Its
+//! features are those cargo metadata resolves for the whole workspace, so an SBOM can list a few
+//! crates more than `cargo tree` shows for the export crate alone (optional dependencies that
+//! another workspace member turns on); tests/test_release.py checks both relations.
 //!
 //! cargo-cyclonedx is the CycloneDX project's own generator for Cargo, kept up with cargo's
 //! metadata; `scripts/env.sh` installs the version named here. It writes its file next to the

@@ -14,6 +14,13 @@ step "cargo clippy --all-targets -- -D warnings"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 # The FMUs first: the Rust tests of the native hosts load the packaged FMUs.
 build_fmus
+# Right after the build, while the tree has nothing but what is committed (the FMUs name the
+# commit, and the clone has only that); tests/test_release.py checks the release of this checkout.
+step "the release, linux64 (packaging --dist), and the same built again from a clone at another path"
+RELEASE_WORK="${CARGO_TARGET_DIR:-$ROOT/target}/reproducible"
+bash "$ROOT/packaging/reproducible.sh" "$RELEASE_WORK" linux64
+DUALARM_RELEASE_DIR="$(ls -d "$RELEASE_WORK"/a/dual-arm-fmus-*)"
+export DUALARM_RELEASE_DIR
 step "cargo test"
 cargo test --workspace --release
 
@@ -58,11 +65,5 @@ for fmu in "$FMI2_FMU_DIR"/*.fmu "$FMI3_FMU_DIR"/*.fmu; do
     echo "$fmu"
     "$VENV/bin/fmpy" validate "$fmu"
 done
-step "the release, linux64 (packaging --dist), and the same built again from a clone at another path"
-# tests/test_release.py checks the release of this checkout.
-RELEASE_WORK="${CARGO_TARGET_DIR:-$ROOT/target}/reproducible"
-bash "$ROOT/packaging/reproducible.sh" "$RELEASE_WORK" linux64
-DUALARM_RELEASE_DIR="$(ls -d "$RELEASE_WORK"/a/dual-arm-fmus-*)"
-export DUALARM_RELEASE_DIR
 step "pytest"
 "$PY" -m pytest -q tests

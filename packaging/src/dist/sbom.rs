@@ -8,8 +8,9 @@
 //! another workspace member turns on); tests/test_release.py checks both relations.
 //!
 //! cargo-cyclonedx is the CycloneDX project's own generator for Cargo, kept up with cargo's
-//! metadata; `scripts/env.sh` installs the version named here. It writes its file next to the
-//! crate's Cargo.toml; the file is moved into the release at once.
+//! metadata; `scripts/env.sh` installs the version named here. It writes a file next to the
+//! Cargo.toml of every workspace member; the export crate's is moved into the release and the
+//! others are removed at once, so that the tree is left as it was.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -60,27 +61,54 @@ pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Resu
                         "--target",
                         target.triple,
                     ])
+                    // Build scripts and their dependencies run at build time; none is linked.
+                    .arg("--no-build-deps")
                     .args(["--override-filename", &stem]);
                 let status = cmd
                     .status()
                     .map_err(|e| format!("cannot run {}: {e}", tool.display()))?;
                 let written = root.join(t.dir).join(&name);
-                if !status.success() {
-                    let _ = std::fs::remove_file(&written);
-                    return Err(format!(
+                let moved = |to: &Path| {
+                    std::fs::rename(&written, to)
+                        .or_else(|_| std::fs::copy(&written, to).and_then(|_| std::fs::remove_file(&written)))
+                };
+                let result = if status.success() {
+                    let folder = t.version.folder(dir).join(t.identifier).join(platform.folder);
+                    std::fs::create_dir_all(&folder)
+                        .map_err(|e| format!("cannot create {}: {e}", folder.display()))
+                        .and_then(|()| {
+                            let to = folder.join(format!("{}.cdx.json", target.triple));
+                            moved(&to).map_err(|e| {
+                                format!("cannot move {} to {}: {e}", written.display(), to.display())
+                            })
+                        })
+                } else {
+                    Err(format!(
                         "cargo-cyclonedx failed on {} for {} ({status})",
                         t.package, target.triple
-                    ));
-                }
-                let folder = t.version.folder(dir).join(t.identifier).join(platform.folder);
-                std::fs::create_dir_all(&folder)
-                    .map_err(|e| format!("cannot create {}: {e}", folder.display()))?;
-                let to = folder.join(format!("{}.cdx.json", target.triple));
-                std::fs::rename(&written, &to)
-                    .or_else(|_| std::fs::copy(&written, &to).and_then(|_| std::fs::remove_file(&written)))
-                    .map_err(|e| format!("cannot move {} to {}: {e}", written.display(), to.display()))?;
+                    ))
+                };
+                remove_left(root, &name);
+                result?;
             }
         }
     }
     Ok(())
+}
+
+/// Removes the files `name` cargo-cyclonedx wrote next to the other members' Cargo.toml (every
+/// folder of the workspace with a Cargo.toml, but target directories and hidden folders).
+fn remove_left(folder: &Path, name: &str) {
+    let _ = std::fs::remove_file(folder.join(name));
+    let Ok(entries) = std::fs::read_dir(folder) else {
+        return;
+    };
+    for entry in entries.filter_map(Result::ok) {
+        let path = entry.path();
+        let file_name = entry.file_name();
+        let skip = file_name.to_string_lossy().starts_with('.') || file_name == "target";
+        if path.is_dir() && !skip {
+            remove_left(&path, name);
+        }
+    }
 }

@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use crate::logger::Environment;
-use crate::{fmi2, fmi3, Error, FmuState, Result, Type, Variable, Version};
+use crate::{fmi2, fmi3, Error, FmuState, Options, Result, Type, Variable, Version};
 
 /// A loaded FMU of either version.
 pub trait Fmu: Clone + Send + Sync + Sized + 'static {
@@ -30,6 +30,8 @@ pub trait Fmu: Clone + Send + Sync + Sized + 'static {
     fn variable_item(&self, variable: &str, item: &str) -> Result<i64>;
     /// A Co-Simulation instance, debug logging off.
     fn instantiate(&self, name: &str) -> Result<Self::Instance>;
+    /// A Co-Simulation instance with `options` (a callback for its messages, say).
+    fn instantiate_with(&self, name: &str, options: Options) -> Result<Self::Instance>;
 }
 
 /// An instance of either version.
@@ -56,6 +58,8 @@ pub trait Slave: Send {
     }
     /// `SetReal` / `SetFloat64`.
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()>;
+    /// `SetInteger` / `SetInt32`.
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()>;
     /// `GetInteger` / `GetInt32`.
     fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>>;
     /// Enumerations: `GetInteger` / `GetInt64`.
@@ -68,6 +72,9 @@ pub trait Slave: Send {
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<()>;
     /// `DoStep` from `t` by `h`, noSetFMUStatePriorToCurrentPoint true.
     fn do_step(&mut self, t: f64, h: f64) -> Result<()>;
+    /// `DoStep` as [`Slave::do_step`], and whether the FMU asked to terminate the simulation
+    /// (FMI 3.0's `terminateSimulation`; FMI 2.0 has no such flag: false).
+    fn do_step_asking(&mut self, t: f64, h: f64) -> Result<bool>;
     /// `Terminate`.
     fn terminate(&mut self) -> Result<()>;
     /// `Reset`.
@@ -167,6 +174,9 @@ impl Fmu for fmi2::Library {
     fn instantiate(&self, name: &str) -> Result<fmi2::Instance> {
         fmi2::Library::instantiate(self, name)
     }
+    fn instantiate_with(&self, name: &str, options: Options) -> Result<fmi2::Instance> {
+        fmi2::Library::instantiate_with(self, name, options)
+    }
 }
 
 impl Fmu for fmi3::Library {
@@ -188,6 +198,9 @@ impl Fmu for fmi3::Library {
     fn instantiate(&self, name: &str) -> Result<fmi3::Instance> {
         fmi3::Library::instantiate(self, name)
     }
+    fn instantiate_with(&self, name: &str, options: Options) -> Result<fmi3::Instance> {
+        fmi3::Library::instantiate_with(self, name, options)
+    }
 }
 
 impl Slave for fmi2::Instance {
@@ -200,6 +213,9 @@ impl Slave for fmi2::Instance {
     }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         fmi2::Instance::set_real(self, vrs, values)
+    }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        fmi2::Instance::set_integer(self, vrs, values)
     }
     fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>> {
         fmi2::Instance::get_integer(self, vrs)
@@ -220,6 +236,9 @@ impl Slave for fmi2::Instance {
     fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         fmi2::Instance::do_step(self, t, h)
     }
+    fn do_step_asking(&mut self, t: f64, h: f64) -> Result<bool> {
+        fmi2::Instance::do_step(self, t, h).map(|()| false)
+    }
     same_calls!(fmi2::Instance);
 }
 
@@ -233,6 +252,9 @@ impl Slave for fmi3::Instance {
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         self.set_float64(vrs, values)
     }
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        self.set_int32(vrs, values)
+    }
     fn get_integer(&mut self, vrs: &[u32]) -> Result<Vec<i32>> {
         self.get_int32(vrs)
     }
@@ -244,6 +266,9 @@ impl Slave for fmi3::Instance {
     }
     fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         fmi3::Instance::do_step(self, t, h).map(drop)
+    }
+    fn do_step_asking(&mut self, t: f64, h: f64) -> Result<bool> {
+        fmi3::Instance::do_step(self, t, h).map(|o| o.terminate_simulation)
     }
     same_calls!(fmi3::Instance);
 }

@@ -31,6 +31,7 @@ pub mod closed_loop;
 pub mod fmi2;
 pub mod fmi3;
 pub mod logger;
+pub mod run_plan;
 
 mod archive;
 mod cosim;

@@ -83,9 +83,10 @@ def start_value(variable: ModelVariable):
     return float(start) if variable.type in REALS else int(start)
 
 
-def set_values(slave, by_name: Mapping[str, ModelVariable], values: Mapping[str, object], api=None) -> None:
-    """Sets variables of any type by name on an FMU2Slave or FMU3Slave (`api`: its version's
-    adapter, default FMI 2.0), one typed call per type (in the order of first use)."""
+def set_calls(by_name: Mapping[str, ModelVariable], values: Mapping[str, object], api=None) -> list:
+    """The calls that set variables of any type by name (`api`: the FMI version's adapter,
+    default FMI 2.0): one (fmpy setter name, value references, typed values) per type, in the
+    order of first use. Both masters make these calls."""
     setters = (api or versions.Fmi2).setters
     groups: dict[str, tuple[list[int], list]] = {}
     for name, value in values.items():
@@ -93,10 +94,19 @@ def set_values(slave, by_name: Mapping[str, ModelVariable], values: Mapping[str,
         vrs, vals = groups.setdefault(v.type, ([], []))
         vrs.append(v.valueReference)
         vals.append(typed(v, value))
+    calls = []
     for kind, (vrs, vals) in groups.items():
         if kind not in setters:
             raise TypeError(f"cannot set {kind} variables")
-        getattr(slave, setters[kind])(vrs, vals)
+        calls.append((setters[kind], vrs, vals))
+    return calls
+
+
+def set_values(slave, by_name: Mapping[str, ModelVariable], values: Mapping[str, object], api=None) -> None:
+    """Sets variables of any type by name on an FMU2Slave or FMU3Slave (`api`: its version's
+    adapter, default FMI 2.0), one typed call per type (in the order of first use)."""
+    for setter, vrs, vals in set_calls(by_name, values, api):
+        getattr(slave, setter)(vrs, vals)
 
 
 class Unpacked:

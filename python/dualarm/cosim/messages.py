@@ -120,9 +120,14 @@ class Log:
         self.close()
 
 
+def failure_categories(md) -> list[str]:
+    """The failure categories that `md` (an instance's modelDescription) declares."""
+    return [c.name for c in md.logCategories if c.name in FAILURE_CATEGORIES]
+
+
 def report_failures(slave, md) -> None:
     """Switches on the failure categories that `md` (the instance's modelDescription) declares."""
-    declared = [c.name for c in md.logCategories if c.name in FAILURE_CATEGORIES]
+    declared = failure_categories(md)
     if declared:
         slave.setDebugLogging(True, declared)
 

@@ -68,8 +68,7 @@ class Wiring:
     @classmethod
     def build(cls, plant: Unpacked, controller: Unpacked, record_plant, record_controller,
               n_steps: int) -> "Wiring":
-        plant_outputs = MEASUREMENTS + [n for n in record_plant if n not in MEASUREMENTS]
-        controller_outputs = TORQUES + [n for n in record_controller if n not in TORQUES]
+        plant_outputs, controller_outputs = outputs(record_plant, record_controller)
         return cls(
             plant_outputs=plant_outputs,
             controller_outputs=controller_outputs,
@@ -85,9 +84,21 @@ class Wiring:
         )
 
     def recorded(self) -> dict:
-        """The recordings by variable name; a controller output that has a plant output's name
-        is called "ctrl." + name."""
-        values = {n: self.plant_record[:, i] for i, n in enumerate(self.plant_outputs)}
-        for i, n in enumerate(self.controller_outputs):
-            values["ctrl." + n if n in values else n] = self.controller_record[:, i]
-        return values
+        return recorded(self.plant_outputs, self.controller_outputs, self.plant_record, self.controller_record)
+
+
+def outputs(record_plant, record_controller) -> tuple[list, list]:
+    """The names of the plant's and the controller's recorded outputs: the measurements and the
+    torques first, then the other recorded ones."""
+    plant_outputs = MEASUREMENTS + [n for n in record_plant if n not in MEASUREMENTS]
+    controller_outputs = TORQUES + [n for n in record_controller if n not in TORQUES]
+    return plant_outputs, controller_outputs
+
+
+def recorded(plant_outputs, controller_outputs, plant_record, controller_record) -> dict:
+    """The recordings by variable name (a column each); a controller output that has a plant
+    output's name is called "ctrl." + name."""
+    values = {n: plant_record[:, i] for i, n in enumerate(plant_outputs)}
+    for i, n in enumerate(controller_outputs):
+        values["ctrl." + n if n in values else n] = controller_record[:, i]
+    return values

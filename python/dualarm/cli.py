@@ -11,6 +11,9 @@ Bad input (a malformed file, an unknown parameter, a value of the wrong type) is
 any run starts, with the file's line and key and the closest real names; a value the FMU refuses
 becomes that run's status. An interrupted sweep keeps every finished run; `--resume` runs the rest.
 `--fmi 3` runs the FMI 3.0 FMUs instead of the FMI 2.0 ones: the same model, the same results.
+`--master native|fmpy` chooses what steps the FMUs: the Rust host (the extension module
+dualarm_native, `cosim.native`) or fmpy (`cosim.master`), the same calls and the same results bit
+for bit; `sweep` defaults to native, `paper` and `run` to fmpy.
 """
 
 from __future__ import annotations
@@ -34,6 +37,14 @@ INTERRUPTED = 130  # the shell's status for SIGINT
 FMI_OPTION = click.option("--fmi", type=click.Choice(["2", "3"]), default="2", show_default=True,
                           callback=lambda _ctx, _param, value: int(value),
                           help="the FMI version of the FMUs to run")
+
+
+
+
+def master_option(default: str):
+    """`--master`: what steps the FMUs, the native host or fmpy (the same results)."""
+    return click.option("--master", type=click.Choice(["native", "fmpy"]), default=default, show_default=True,
+                        help="what steps the FMUs: the native host (dualarm_native) or fmpy; the same results")
 
 
 def _fmu_dir(_ctx, _param, value):
@@ -71,14 +82,15 @@ def cli():
 @click.option("--step", type=float, default=paper.STEP, show_default=True)
 @click.option("--no-csv", is_flag=True, help="skip the CSV files")
 @FMI_OPTION
+@master_option("fmpy")
 @FMU_DIR_OPTION
-def paper_command(out, jobs, stop_time, step, no_csv, fmi):
+def paper_command(out, jobs, stop_time, step, no_csv, fmi, master):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
     from .commands import paper as command
 
     with _answers():
         sys.exit(command.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
-                                               fmi=fmi)))
+                                               fmi=fmi, master=master)))
 
 
 @cli.command("run")
@@ -91,13 +103,14 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi):
 @click.option("--name", default=None, help="the run's label in the figures (default: its law)")
 @click.option("--no-animation", is_flag=True, help="skip the GIF")
 @FMI_OPTION
+@master_option("fmpy")
 @FMU_DIR_OPTION
-def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi):
+def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi, master):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
     from .commands import run
 
     with _answers():
-        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi))
+        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi, master))
 
 
 @cli.command("sweep")
@@ -109,8 +122,9 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, f
 @click.option("--resume", is_flag=True, help="run only the runs missing in --out")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @FMI_OPTION
+@master_option("native")
 @FMU_DIR_OPTION
-def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi):
+def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi, master):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from .commands import sweep
 
@@ -118,7 +132,7 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi)
         raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
 
     with _answers():
-        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi))
+        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi, master))
 
 
 class _answers:

@@ -5,7 +5,9 @@ as it finishes: in this process one after another (``jobs=0``), on a local pool 
 processes (the default: one per core), or on a dask cluster (``client``), which gets the package
 and the FMUs from here (``remote``). Each process extracts its own copy of the FMUs and builds its
 closed loop once. The paper job and the studies' engine both run through it; `work` must be a
-module-level function (it is pickled by reference) and a task plain data.
+module-level function (it is pickled by reference) and a task plain data. `master` is what
+steps the loops: "fmpy" (the default, `cosim.master`) or "native" (the Rust host,
+`cosim.native`), which give the same results.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from dataclasses import dataclass
 
 from . import facts, remote
 from .cosim.fmus import CONTROLLER, PLANT, fmu_folder, fmu_path
+from .cosim import native
 from .cosim.master import cleanup, load_pair
 
 
@@ -41,19 +44,29 @@ def check(fmi: int = 2) -> str:
     return folder
 
 
-def run(work, tasks: list, *, fmi: int = 2, jobs: int | None = None, client=None, keys=None):
+def open_loop(directory: str, fmi: int = 2, master: str = "fmpy", fmus: str | None = None):
+    """The pair of FMUs extracted into `directory`, as a closed loop on `master`."""
+    if master == "native":
+        native.require()
+    return native.of(load_pair(directory, fmus=fmus, fmi=fmi), master)
+
+
+def run(work, tasks: list, *, fmi: int = 2, jobs: int | None = None, client=None, keys=None,
+        master: str = "fmpy"):
     """Yields a `Finished` per task, as each finishes (see the module's docstring). `keys`: the
     tasks' names on a dask cluster."""
+    if master == "native":
+        native.require()
     if client is not None:
-        yield from _on_cluster(work, tasks, fmi, client, keys)
+        yield from _on_cluster(work, tasks, fmi, client, keys, master)
     elif jobs == 0:
-        yield from _serial(work, tasks, fmi)
+        yield from _serial(work, tasks, fmi, master)
     else:
-        yield from _on_pool(work, tasks, fmi, jobs or os.cpu_count() or 1)
+        yield from _on_pool(work, tasks, fmi, jobs or os.cpu_count() or 1, master)
 
 
-def _serial(work, tasks, fmi):
-    loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"), fmi=fmi)
+def _serial(work, tasks, fmi, master):
+    loop = open_loop(tempfile.mkdtemp(prefix="dualarm-"), fmi, master)
     try:
         for index, task in enumerate(tasks):
             yield Finished(index, work(loop, task))
@@ -64,20 +77,20 @@ def _serial(work, tasks, fmi):
 _loop = None  # a pool process's closed loop
 
 
-def _pool_init(scratch, fmi):
+def _pool_init(scratch, fmi, master):
     # Each process extracts its own copy; the parent removes the scratch folder at the end.
     global _loop
-    _loop = load_pair(tempfile.mkdtemp(dir=scratch), fmi=fmi)
+    _loop = open_loop(tempfile.mkdtemp(dir=scratch), fmi, master)
 
 
 def _pool_call(work, index, task):
     return Finished(index, work(_loop, task))
 
 
-def _on_pool(work, tasks, fmi, jobs):
+def _on_pool(work, tasks, fmi, jobs, master):
     scratch = tempfile.mkdtemp(prefix="dualarm-")
     try:
-        with ProcessPoolExecutor(max_workers=jobs, initializer=_pool_init, initargs=(scratch, fmi)) as pool:
+        with ProcessPoolExecutor(max_workers=jobs, initializer=_pool_init, initargs=(scratch, fmi, master)) as pool:
             futures = [pool.submit(_pool_call, work, i, task) for i, task in enumerate(tasks)]
             for future in as_completed(futures):
                 yield future.result()
@@ -100,24 +113,27 @@ def ship(client, fmi: int = 2) -> str:
     return payload.name
 
 
-def on_worker(index: int, task, work, plugin: str) -> Finished:
+def on_worker(index: int, task, work, plugin: str, master: str = "fmpy") -> Finished:
     """`work` on a dask worker, with the FMUs its Payload plugin unpacked there (the closed loop
-    is built once per worker process)."""
+    is built once per worker process and master)."""
     from distributed import get_worker
 
     worker = get_worker()
     shipped = worker.plugins[plugin]
     if shipped.loop is None:
         shipped.loop = load_pair(tempfile.mkdtemp(dir=shipped.root), shipped.fmu_dir)
-    return Finished(index, work(shipped.loop, task), worker.address)
+    loops = shipped.__dict__.setdefault("masters", {})
+    if master not in loops:
+        loops[master] = native.of(shipped.loop, master)
+    return Finished(index, work(loops[master], task), worker.address)
 
 
-def _on_cluster(work, tasks, fmi, client, keys):
+def _on_cluster(work, tasks, fmi, client, keys, master):
     from distributed import as_completed as completed
 
     plugin = ship(client, fmi)
-    futures = client.map(on_worker, range(len(tasks)), tasks, work=work, plugin=plugin, pure=False,
-                         key=keys)
+    futures = client.map(on_worker, range(len(tasks)), tasks, work=work, plugin=plugin, master=master,
+                         pure=False, key=keys)
     index = {future.key: i for i, future in enumerate(futures)}
     for future in completed(futures):
         try:

@@ -31,9 +31,10 @@ def main(args) -> int:
     started = time.perf_counter()
     results, measured = {}, {}
     print(f"{len(paper.RUNS)} runs of {args.stop_time} s at h = {args.step} s on {args.jobs} process(es), "
-          f"FMI {args.fmi} FMUs", flush=True)
+          f"FMI {args.fmi} FMUs, master {getattr(args, 'master', 'fmpy')}", flush=True)
     tasks = [(run, args.stop_time, args.step) for run in paper.RUNS]
-    for done, finished in enumerate(runner.run(simulate, tasks, fmi=args.fmi, jobs=args.jobs), 1):
+    for done, finished in enumerate(runner.run(simulate, tasks, fmi=args.fmi, jobs=args.jobs,
+                                                          master=getattr(args, "master", "fmpy")), 1):
         run, result, seconds = finished.value
         results[run.name] = result
         measured[run.name] = metrics.measure(result)

@@ -12,7 +12,8 @@ import pandas as pd
 
 from .. import metrics
 from ..cosim import fmus
-from ..cosim.master import cleanup, load_pair
+from ..cosim.master import cleanup
+from ..runner import open_loop
 from ..paper import animation, figures
 from ..studies import scenario
 from ..studies.params import Names
@@ -23,12 +24,12 @@ def outputs(md) -> list[str]:
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type in fmus.REALS]
 
 
-def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2) -> int:
+def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2, master: str = "fmpy") -> int:
     chosen = scenario.load(path) if path else scenario.Scenario()
     values = {**chosen.values, **scenario.parse_sets(sets)}
     chosen = dataclasses.replace(chosen, values=values, stop_time=stop_time or chosen.stop_time,
                                  step=step or chosen.step)
-    loop = load_pair(tempfile.mkdtemp(prefix="dualarm-"), fmi=fmi)
+    loop = open_loop(tempfile.mkdtemp(prefix="dualarm-"), fmi, master)
     try:
         names = Names.of(loop.plant.md, loop.controller.md)
         plant, controller = scenario.checked(chosen, names, path)

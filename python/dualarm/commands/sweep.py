@@ -11,13 +11,20 @@ import os
 from tqdm import tqdm
 
 from .. import metrics
+from ..cosim import native
 from ..studies import engine, report, study
 from ..studies import figures as study_figures
 from ..studies.params import Names
 from ..studies.store import Store
 
 
-def main(path, out, scheduler, workers, resume, progress, fmi: int = 2) -> int:
+# The progress bar redraws at most this often (s), however fast the runs finish.
+PROGRESS_INTERVAL = 0.5
+
+
+def main(path, out, scheduler, workers, resume, progress, fmi: int = 2, master: str = "native") -> int:
+    if master == "native":
+        native.require()
     s = study.load(path)
     names = Names.packaged(fmi)
     s.check(names)
@@ -30,15 +37,17 @@ def main(path, out, scheduler, workers, resume, progress, fmi: int = 2) -> int:
     where = ("in this process" if workers == 0 else scheduler
              or f"{workers or os.cpu_count()} local worker process(es)")
     print(f"{s.name}: {len(specs)} runs of {s.stop_time} s at h = {s.step} s; {len(finished)} on disk, "
-          f"{len(todo)} to run {where}; results in {out}", flush=True)
+          f"{len(todo)} to run {where} on the {master} master; results in {out}", flush=True)
     todo_payloads = [payloads[spec.run_id] for spec in todo]
     lost = []
-    with tqdm(total=len(todo), disable=not progress or not todo, unit="run", smoothing=0.1) as bar:
+    with tqdm(total=len(todo), disable=not progress or not todo, unit="run", smoothing=0.1,
+              mininterval=PROGRESS_INTERVAL) as bar:
         if workers == 0:
-            engine.run(todo, todo_payloads, store, progress=bar, fmi=fmi)
+            engine.run(todo, todo_payloads, store, progress=bar, fmi=fmi, master=master)
         elif todo:
             with engine.connect(scheduler, workers) as client:
-                lost = engine.run(todo, todo_payloads, store, client=client, progress=bar, fmi=fmi)
+                lost = engine.run(todo, todo_payloads, store, client=client, progress=bar, fmi=fmi,
+                                  master=master)
     table = store.table(specs, store.read())
     written = store.save(table)
     text = report.text(table, s)

@@ -5,6 +5,12 @@ CPU-bound Python and C), so nothing has to be started; with a scheduler address 
 to an existing cluster, which gets the package and the FMUs from the client (``runner.ship``).
 Every run is a pure function of its payload, so a run lost with its worker is simply run again,
 and a run's numbers do not depend on where or when it ran.
+
+A run on the native master (``master="native"``, the `sweep` command's default) takes a few tens
+of milliseconds, where a task's own cost on dask (scheduling, the round trips, the result's
+transfer) is a few milliseconds: so its runs go in batches of `BATCH` per task, and a batch lost
+with its worker is run again whole (its records are written only when it returns, so each run is
+still written exactly once). An fmpy run is ten times longer: one run per task.
 """
 
 from __future__ import annotations
@@ -19,6 +25,10 @@ from . import scenario
 from .store import Store
 
 
+# Runs per task, by master.
+BATCH = {"native": 8, "fmpy": 1}
+
+
 def run_payload(loop, payload: dict) -> dict:
     """One run: its record (metrics row, or the status of a failure) and its timing: wall
     seconds, the CPU seconds of the process (all its threads) and of the thread that ran it."""
@@ -28,6 +38,11 @@ def run_payload(loop, payload: dict) -> dict:
     row = metrics.row(outcome.result) if outcome.result is not None else metrics.failed(outcome.status)
     return {"run_id": payload["run_id"], "row": row, "seconds": time.perf_counter() - started,
             "cpu": time.process_time() - cpu, "thread_cpu": time.thread_time() - own}
+
+
+def run_batch(loop, payloads: list) -> list[dict]:
+    """`run_payload` of each payload, in order."""
+    return [run_payload(loop, p) for p in payloads]
 
 
 @contextmanager
@@ -55,25 +70,37 @@ def connect(scheduler: str | None = None, workers: int | None = None):
 
 
 def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=None,
-        fmi: int = 2) -> list[str]:
-    """Runs `payloads` (of `specs`) on the FMUs of FMI version `fmi` and writes each record as it
-    arrives; on `client`, else serially in this process. Returns the problems of runs that
-    produced no record (a run lost more often than dask allows), which stay missing for a later
-    --resume."""
+        fmi: int = 2, master: str = "fmpy", batch: int | None = None) -> list[str]:
+    """Runs `payloads` (of `specs`) on the FMUs of FMI version `fmi` through `master`, `batch`
+    runs per task (default: `BATCH` of the master), and writes each record as it arrives; on
+    `client`, else serially in this process. Returns the problems of runs that produced no
+    record (a run lost more often than dask allows), which stay missing for a later --resume."""
     keys = {s.run_id: s.key() for s in specs}
     names = [f"{p['run_id']}-{keys[p['run_id']]}" for p in payloads]
+    size = batch or BATCH[master]
+    if size < 1:
+        raise ValueError(f"batch = {size}: must be at least 1")
+    starts = range(0, len(payloads), size)
+    batches = [payloads[i:i + size] for i in starts]
+    # A batch's task is named after its first run (and how many follow), so names stay unique.
+    batch_names = [names[i] if len(b) == 1 else f"{names[i]}+{len(b) - 1}" for i, b in zip(starts, batches)]
     lost = []
-    for done in runner.run(run_payload, payloads, fmi=fmi, jobs=0, client=client, keys=names):
+    for done in runner.run(run_batch, batches, fmi=fmi, jobs=0, client=client, keys=batch_names,
+                           master=master):
         if done.error is not None:
             lost.append(done.error)
             continue
-        record = done.value
-        if done.worker is not None:
-            record["worker"] = done.worker
-        record["key"] = keys[record["run_id"]]
-        store.write(record)
-        if progress is not None:
-            progress.update(1)
-        if on_record is not None:
-            on_record(record)
+        for record in done.value:
+            _write(record, done.worker, keys, store, progress, on_record)
     return lost
+
+
+def _write(record: dict, worker, keys: dict, store: Store, progress, on_record):
+    if worker is not None:
+        record["worker"] = worker
+    record["key"] = keys[record["run_id"]]
+    store.write(record)
+    if progress is not None:
+        progress.update(1)
+    if on_record is not None:
+        on_record(record)

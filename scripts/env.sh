@@ -29,6 +29,24 @@ setup_python() {
         "$PY" -m pip install --quiet --no-deps -e "$ROOT"
         echo "$want" > "$stamp"
     fi
+    setup_native
+}
+
+# The extension module dualarm_native (host/python: the native master of the studies), built by
+# maturin (pinned in requirements.txt) with the workspace's light `extension` profile and
+# installed into the environment; cargo rebuilds only what changed, and the wheel is reinstalled
+# only when it did.
+setup_native() {
+    local wheels="${CARGO_TARGET_DIR:-$ROOT/target}/wheels"
+    step "building the extension dualarm_native (host/python, maturin)"
+    rm -f "$wheels"/dualarm_native-*.whl
+    (cd "$ROOT" && "$VENV/bin/maturin" build --quiet -m host/python/Cargo.toml -o "$wheels" >/dev/null)
+    local wheel stamp="$VENV/.dualarm_native.sha256"
+    wheel="$(ls "$wheels"/dualarm_native-*.whl)"
+    if [ ! -f "$stamp" ] || [ "$(sha256sum "$wheel" | cut -d' ' -f1)" != "$(cat "$stamp")" ]; then
+        "$PY" -m pip install --quiet --no-deps --force-reinstall "$wheel"
+        sha256sum "$wheel" | cut -d' ' -f1 > "$stamp"
+    fi
 }
 
 # The fmi crate (the second, independent FMI master of the tests) generates its C bindings with

@@ -11,9 +11,10 @@ cluster of one worker process, then of two, in turn for some rounds: the engine'
 run's CPU time inside the study against alone, and the one-worker wall time against the serial
 one; the speed-up the one-worker wall time against the two-worker one. `growth` times whole studies of several sizes on two workers, cluster start included.
 `native` times, in turn for some rounds, the host's own closed loop of the same scenario (Rust
-end to end, `fmu_host::closed_loop`), a study's run on the native master and one on the fmpy
+end to end, `fmu_host::closed_loop`, which records every Real output of both FMUs), the run's plan
+alone (`fmu_host::run_plan` called from Python: the native loop without the Python around it), a study's run on the native master and one on the fmpy
 master (each `engine.run_payload`: the run and its metrics). `study` runs a real study of that
-many runs on two workers per master, then on one worker on the native master: wall times, runs
+many runs on the native master on two workers and on one, then on fmpy on two: wall times, runs
 per second, the client process's CPU time (what writing the results and the progress cost).
 """
 
@@ -95,8 +96,10 @@ def growth(sizes):
 
 def native_run(rounds: int, fmi: int):
     """The host's closed loop, a native study run and an fmpy study run, `rounds` times in turn."""
+    from .. import metrics
     from ..cosim import native
     from ..cosim.master import cleanup, load_pair
+    from ..cosim.wiring import Grid, outputs
 
     names = Names.packaged(fmi)
     with tempfile.TemporaryDirectory() as tmp:
@@ -104,34 +107,44 @@ def native_run(rounds: int, fmi: int):
         loop = load_pair(os.path.join(tmp, "fmus"), fmi=fmi)
         nat = native.NativeLoop(loop)
         steps = round(payload["stop_time"] / payload["step"])
-        times = {"host": [], "native": [], "fmpy": []}
+        grid = Grid.of(0.0, payload["stop_time"], payload["step"])
+        plan = nat.plan(grid, payload["stop_time"], payload["plant"], payload["controller"],
+                        *outputs(metrics.NEEDS_PLANT, metrics.NEEDS_CONTROLLER), True)
+        times = {"host": [], "plan": [], "native": [], "fmpy": []}
         try:
             for r in range(rounds):
                 times["host"].append(nat.pair.closed_loop("SMC", steps, payload["step"]))
+                started = time.perf_counter()
+                nat.pair.run(plan)
+                times["plan"].append(time.perf_counter() - started)
                 for master, m in (("native", nat), ("fmpy", loop)):
                     started = time.perf_counter()
                     record = engine.run_payload(m, payload)
                     times[master].append(time.perf_counter() - started)
                     assert record["row"]["status"] == "ok", record["row"]["status"]
-                print(f"round {r + 1}: host loop {times['host'][-1]:.4f} s, native run {times['native'][-1]:.4f} s, "
+                print(f"round {r + 1}: host loop {times['host'][-1]:.4f} s, the run's plan alone "
+                      f"{times['plan'][-1]:.4f} s, native run {times['native'][-1]:.4f} s, "
                       f"fmpy run {times['fmpy'][-1]:.4f} s", flush=True)
         finally:
             cleanup(loop)
     med = {k: statistics.median(v) for k, v in times.items()}
     print(f"FMI {fmi}, SMC {payload['stop_time']} s at h = {payload['step']} s ({steps} steps), medians of {rounds}: "
-          f"host loop {med['host']:.4f} s ({1e9 * med['host'] / steps:.0f} ns/step), native study run "
+          f"host loop {med['host']:.4f} s ({1e9 * med['host'] / steps:.0f} ns/step), the plan alone "
+          f"{med['plan']:.4f} s ({1e9 * med['plan'] / steps:.0f} ns/step), native study run "
           f"{med['native']:.4f} s, fmpy study run {med['fmpy']:.4f} s")
-    print(f"native study run against the host's loop: {med['native'] / med['host']:.3f}x; "
+    print(f"native study run against the host's loop: {med['native'] / med['host']:.3f}x, against its plan "
+          f"alone: {med['native'] / med['plan']:.3f}x; "
           f"fmpy study run against the native one: {med['fmpy'] / med['native']:.1f}x")
 
 
 def whole_study(n: int, masters):
-    """A study of `n` runs on two workers per master, then on one worker on the native master."""
+    """A study of `n` runs on the native master on two workers and on one, then on the other
+masters on two."""
     names = Names.packaged()
     walls = {}
     with tempfile.TemporaryDirectory() as tmp:
         runs = specs(n, tmp)
-        plan = [(m, 2) for m in masters] + ([("native", 1)] if "native" in masters else [])
+        plan = ([("native", 2), ("native", 1)] if "native" in masters else []) + [(m, 2) for m in masters if m != "native"]
         for master, workers in plan:
             with engine.connect(workers=workers) as client:
                 client.wait_for_workers(workers)
@@ -180,7 +193,7 @@ def native_command(rounds, fmi):
 @click.option("--runs", default=1000, show_default=True)
 @click.option("--masters", default="native,fmpy", show_default=True)
 def study_command(runs, masters):
-    """A whole study on two workers per master, and on one on the native master."""
+    """A whole study on the native master on two workers and one, and on fmpy on two."""
     whole_study(runs, masters.split(","))
 
 

@@ -59,11 +59,11 @@ class NativeLoop:
         self.pair = require().Pair(loop.plant.dir, loop.controller.dir)
         self.fmi = self.pair.fmi
 
-    def plan(self, grid: Grid, plant_parameters, controller_parameters, plant_outputs,
+    def plan(self, grid: Grid, stop_time: float, plant_parameters, controller_parameters, plant_outputs,
              controller_outputs, logging: bool) -> dict:
         """The plan of one run (see `fmu_host::run_plan::Plan`)."""
         p, c = self.plant, self.controller
-        plan = {"start_time": grid.start_time, "stop_time": grid.start_time + grid.n_steps * grid.step,
+        plan = {"start_time": grid.start_time, "stop_time": stop_time,
                 "step": grid.step, "n_steps": grid.n_steps,
                 "plant_out": [p.vr(n) for n in plant_outputs],
                 "controller_in": [c.vr(n) for n in MEASUREMENTS],
@@ -92,9 +92,8 @@ class NativeLoop:
         """`ClosedLoop.run` (`calls` is accepted and ignored: the host makes the raw calls)."""
         grid = Grid.of(start_time, stop_time, step)
         plant_outputs, controller_outputs = outputs(record_plant, record_controller)
-        plan = self.plan(grid, plant_parameters, controller_parameters, plant_outputs, controller_outputs,
-                         logger is not None)
-        plan["stop_time"] = stop_time
+        plan = self.plan(grid, stop_time, plant_parameters, controller_parameters, plant_outputs,
+                         controller_outputs, logger is not None)
         rec_p, rec_c, said, failure = self.pair.run(plan)
         for instance, status, category, text in said:
             if logger is not None:

@@ -8,7 +8,8 @@ and a run's numbers do not depend on where or when it ran.
 
 A run on the native master (``master="native"``, the `sweep` command's default) takes a few tens
 of milliseconds, where a task's own cost on dask (scheduling, the round trips, the result's
-transfer) is a few milliseconds: so its runs go in batches of `BATCH` per task, and a batch lost
+transfer) is a few milliseconds: so its runs go in batches of up to `BATCH` per task (fewer in a
+study too short to give every worker four batches), and a batch lost
 with its worker is run again whole (its records are written only when it returns, so each run is
 still written exactly once). An fmpy run is ten times longer: one run per task.
 """
@@ -38,6 +39,13 @@ def run_payload(loop, payload: dict) -> dict:
     row = metrics.row(outcome.result) if outcome.result is not None else metrics.failed(outcome.status)
     return {"run_id": payload["run_id"], "row": row, "seconds": time.perf_counter() - started,
             "cpu": time.process_time() - cpu, "thread_cpu": time.thread_time() - own}
+
+
+def batch_size(master: str, runs: int, client=None) -> int:
+    """`BATCH` of `master`, but small enough that every worker of `client` gets at least four
+    tasks (a short study would otherwise leave workers idle while one runs a whole batch)."""
+    workers = len(client.scheduler_info()["workers"]) if client is not None else 1
+    return max(1, min(BATCH[master], runs // (4 * max(workers, 1))))
 
 
 def run_batch(loop, payloads: list) -> list[dict]:
@@ -77,7 +85,7 @@ def run(specs, payloads, store: Store, *, client=None, progress=None, on_record=
     record (a run lost more often than dask allows), which stay missing for a later --resume."""
     keys = {s.run_id: s.key() for s in specs}
     names = [f"{p['run_id']}-{keys[p['run_id']]}" for p in payloads]
-    size = batch or BATCH[master]
+    size = batch or batch_size(master, len(payloads), client)
     if size < 1:
         raise ValueError(f"batch = {size}: must be at least 1")
     starts = range(0, len(payloads), size)

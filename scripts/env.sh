@@ -40,7 +40,7 @@ setup_native() {
     local wheels="${CARGO_TARGET_DIR:-$ROOT/target}/wheels"
     step "building the extension dualarm_native (host/python, maturin)"
     rm -f "$wheels"/dualarm_native-*.whl
-    (cd "$ROOT" && "$VENV/bin/maturin" build --quiet -m host/python/Cargo.toml -o "$wheels" >/dev/null)
+    (cd "$ROOT" && "$VENV/bin/maturin" build --quiet -i "$PY" -m host/python/Cargo.toml -o "$wheels" >/dev/null)
     local wheel stamp="$VENV/.dualarm_native.sha256"
     wheel="$(ls "$wheels"/dualarm_native-*.whl)"
     if [ ! -f "$stamp" ] || [ "$(sha256sum "$wheel" | cut -d' ' -f1)" != "$(cat "$stamp")" ]; then

@@ -6,12 +6,12 @@
 use std::path::Path;
 
 use crate::logger::Environment;
-use crate::{fmi2, fmi3, Error, FmuState, Result, Type, Variable, Version};
+use crate::{fmi2, fmi3, Error, FmuState, ModelExchange, Result, Type, Variable, Version};
 
 /// A loaded FMU of either version.
 pub trait Fmu: Clone + Send + Sync + Sized + 'static {
-    /// Its instances.
-    type Instance: Slave;
+    /// Its instances (of either interface: an ME instance is the same type).
+    type Instance: ModelExchange;
     /// Its FMI version.
     const VERSION: Version;
     /// Loads a `.fmu` or an extracted FMU directory.
@@ -30,6 +30,10 @@ pub trait Fmu: Clone + Send + Sync + Sized + 'static {
     fn variable_item(&self, variable: &str, item: &str) -> Result<i64>;
     /// A Co-Simulation instance, debug logging off.
     fn instantiate(&self, name: &str) -> Result<Self::Instance>;
+    /// Whether the FMU declares Model Exchange.
+    fn has_model_exchange(&self) -> bool;
+    /// A Model Exchange instance, debug logging off.
+    fn instantiate_model_exchange(&self, name: &str) -> Result<Self::Instance>;
 }
 
 /// An instance of either version.
@@ -144,6 +148,12 @@ macro_rules! same_lookups {
         }
         fn outputs(&self, ty: Type) -> Vec<u32> {
             <$ty>::outputs(self, ty)
+        }
+        fn has_model_exchange(&self) -> bool {
+            <$ty>::has_model_exchange(self)
+        }
+        fn instantiate_model_exchange(&self, name: &str) -> Result<Self::Instance> {
+            <$ty>::instantiate_model_exchange(self, name)
         }
     };
 }

@@ -39,7 +39,7 @@ macro_rules! instance_methods {
             }
 
             /// Runs a call and turns its status into a result with the messages it logged.
-            fn call(
+            pub(crate) fn call(
                 &mut self,
                 function: &'static str,
                 call: impl FnOnce(&Functions, $handle) -> RawStatus,

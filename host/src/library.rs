@@ -1,6 +1,7 @@
 //! What a loaded FMU is alike in both FMI versions: opening it (its root, a modelDescription.xml
 //! of the right version read by the version's reader, the shared library of this platform with
-//! every function resolved and the version it reports checked), what its instances share with
+//! every function resolved and the version it reports checked; the Model Exchange functions too
+//! when it declares that interface), what its instances share with
 //! it, the instantiation options, and the accessors, written once as `library_methods!` over
 //! each version's types.
 
@@ -29,6 +30,8 @@ pub struct Options {
 pub(crate) trait Import {
     /// The version's function table.
     type Functions;
+    /// The version's Model Exchange functions.
+    type MeFunctions;
     /// What the version's reader takes from modelDescription.xml.
     type Description;
     /// The version.
@@ -39,6 +42,8 @@ pub(crate) trait Import {
     fn read(xml: &str) -> std::result::Result<Self::Description, String>;
     /// The CoSimulation `modelIdentifier`, if the FMU has a CoSimulation element.
     fn identifier(description: &Self::Description) -> Option<&str>;
+    /// The ModelExchange `modelIdentifier`, if the FMU has a ModelExchange element.
+    fn me_identifier(description: &Self::Description) -> Option<&str>;
     /// The fingerprint.
     fn token(description: &Self::Description) -> &str;
     /// Every variable, in the order of ModelVariables.
@@ -50,6 +55,11 @@ pub(crate) trait Import {
     /// # Safety
     /// The library's symbols must have the types of the version's headers.
     unsafe fn resolve(library: &libloading::Library) -> std::result::Result<Self::Functions, String>;
+    /// Resolves the Model Exchange functions.
+    ///
+    /// # Safety
+    /// The library's symbols must have the types of the version's headers.
+    unsafe fn resolve_me(library: &libloading::Library) -> std::result::Result<Self::MeFunctions, String>;
     /// Checks the version the library's GetVersion reports.
     fn check_version(functions: &Self::Functions) -> std::result::Result<(), String>;
     /// The resources location passed to the instantiate call for the absolute `resources` folder.
@@ -60,6 +70,8 @@ pub(crate) trait Import {
 /// closed before the directory it was extracted to is removed.
 pub(crate) struct Shared<I: Import> {
     pub(crate) functions: I::Functions,
+    /// The Model Exchange functions, if the FMU declares that interface.
+    pub(crate) me: Option<I::MeFunctions>,
     _library: libloading::Library,
     pub(crate) description: I::Description,
     pub(crate) interface: Interface,
@@ -95,8 +107,21 @@ impl<I: Import> Shared<I> {
             }
         }
         let description = I::read(&xml).map_err(load)?;
-        let identifier = I::identifier(&description)
-            .ok_or_else(|| load("modelDescription.xml has no <CoSimulation> element".into()))?;
+        // One library serves both interfaces: this host loads one shared library per FMU.
+        let identifier = match (I::identifier(&description), I::me_identifier(&description)) {
+            (Some(cs), Some(me)) if cs != me => {
+                return Err(load(format!(
+                    "the modelIdentifiers of <CoSimulation> ({cs:?}) and <ModelExchange> ({me:?}) \
+                     differ: this host loads one library per FMU"
+                )))
+            }
+            (Some(id), _) | (None, Some(id)) => id,
+            (None, None) => {
+                return Err(load(
+                    "modelDescription.xml has neither a <CoSimulation> nor a <ModelExchange> element".into(),
+                ))
+            }
+        };
         let so = I::binary_path(&root, identifier);
         let library =
             dynlib::open(&so, resident).map_err(|e| load(format!("cannot load {}: {e}", so.display())))?;
@@ -104,6 +129,13 @@ impl<I: Import> Shared<I> {
         let functions =
             unsafe { I::resolve(&library) }.map_err(|e| load(format!("{}: {e}", so.display())))?;
         I::check_version(&functions).map_err(load)?;
+        let me = match I::me_identifier(&description) {
+            // SAFETY: as above.
+            Some(_) => {
+                Some(unsafe { I::resolve_me(&library) }.map_err(|e| load(format!("{}: {e}", so.display())))?)
+            }
+            None => None,
+        };
         let interface = Interface::new(I::variables(&description));
         let absolute = std::path::absolute(&root).unwrap_or_else(|_| root.clone());
         let resources = CString::new(I::resources(&absolute.join("resources")))
@@ -112,6 +144,7 @@ impl<I: Import> Shared<I> {
             .map_err(|_| load(format!("the {} contains a NUL byte", I::TOKEN)))?;
         Ok(Shared {
             functions,
+            me,
             _library: library,
             description,
             interface,
@@ -195,6 +228,21 @@ macro_rules! library_methods {
             /// The resolved C functions, for tests that call the API directly.
             pub fn functions(&self) -> &Functions {
                 &self.shared.functions
+            }
+
+            /// The resolved Model Exchange functions, if the FMU declares that interface.
+            pub fn me_functions(&self) -> Option<&MeFunctions> {
+                self.shared.me.as_ref()
+            }
+
+            /// Whether the FMU declares Model Exchange (its `<ModelExchange>` element).
+            pub fn has_model_exchange(&self) -> bool {
+                self.shared.me.is_some()
+            }
+
+            /// Whether the FMU declares Co-Simulation (its `<CoSimulation>` element).
+            pub fn has_co_simulation(&self) -> bool {
+                self.shared.description.co_simulation.is_some()
             }
 
             #[doc = concat!("`", $get_version, "`.")]

@@ -41,6 +41,13 @@ pub struct Description {
     pub guid: String,
     /// `CoSimulation` `modelIdentifier`, if there is a CoSimulation element.
     pub co_simulation: Option<String>,
+    /// `ModelExchange` `modelIdentifier`, if there is a ModelExchange element.
+    pub model_exchange: Option<String>,
+    /// `numberOfEventIndicators` (0 when absent).
+    pub number_of_event_indicators: usize,
+    /// The number of continuous states: the `<Unknown>`s of ModelStructure's `<Derivatives>`
+    /// (2.2.8).
+    pub number_of_continuous_states: usize,
     /// Every variable, in the order of ModelVariables.
     pub variables: Vec<Variable>,
     /// The `declaredType` of each variable that has one, by the variable's name.
@@ -68,6 +75,9 @@ impl Description {
             model_name: String::new(),
             guid: String::new(),
             co_simulation: None,
+            model_exchange: None,
+            number_of_event_indicators: 0,
+            number_of_continuous_states: 0,
             variables: Vec::new(),
             declared_types: HashMap::new(),
             enumeration_types: Vec::new(),
@@ -81,10 +91,19 @@ impl Description {
                     d.fmi_version = e.required("fmiVersion")?.into();
                     d.model_name = e.required("modelName")?.into();
                     d.guid = e.required("guid")?.into();
+                    if e.get("numberOfEventIndicators").is_some() {
+                        d.number_of_event_indicators = xml::number(e, "numberOfEventIndicators")?;
+                    }
                 }
                 ([], other) => return Err(format!("the root element is <{other}>, not <{ROOT}>")),
                 ([ROOT], "CoSimulation") => {
                     d.co_simulation = Some(e.required("modelIdentifier")?.into());
+                }
+                ([ROOT], "ModelExchange") => {
+                    d.model_exchange = Some(e.required("modelIdentifier")?.into());
+                }
+                ([ROOT, "ModelStructure", "Derivatives"], "Unknown") => {
+                    d.number_of_continuous_states += 1;
                 }
                 ([ROOT, "TypeDefinitions"], "SimpleType") => {
                     simple_type = Some(e.required("name")?.into());
@@ -211,6 +230,41 @@ mod tests {
                 items: vec![item("A", 1), item("B", 7)]
             }]
         );
+    }
+
+    #[test]
+    fn model_exchange_and_its_counts_are_read() {
+        let d = Description::from_xml(XML).unwrap();
+        assert_eq!(
+            (
+                d.model_exchange.as_deref(),
+                d.number_of_event_indicators,
+                d.number_of_continuous_states
+            ),
+            (None, 0, 0)
+        );
+        let me = XML
+            .replace(r#"numberOfEventIndicators="0""#, r#"numberOfEventIndicators="3""#)
+            .replace("<CoSimulation ", r#"<ModelExchange modelIdentifier="M_me"/><CoSimulation "#)
+            .replace(
+                "<ModelStructure>",
+                r#"<ModelStructure><Derivatives><Unknown index="2"/><Unknown index="2" dependencies=""/></Derivatives>"#,
+            );
+        let d = Description::from_xml(&me).unwrap();
+        assert_eq!(
+            (d.model_exchange.as_deref(), d.co_simulation.as_deref()),
+            (Some("M_me"), Some("M_id"))
+        );
+        assert_eq!(
+            (d.number_of_event_indicators, d.number_of_continuous_states),
+            (3, 2)
+        );
+        let e = Description::from_xml(&me.replace(
+            r#"numberOfEventIndicators="3""#,
+            r#"numberOfEventIndicators="-1""#,
+        ))
+        .unwrap_err();
+        assert!(e.contains("numberOfEventIndicators"), "{e}");
     }
 
     #[test]

@@ -19,6 +19,8 @@ pub type FmiString = *const c_char;
 /// returns can be represented.
 pub type RawStatus = c_int;
 
+/// `fmi2Type` value `fmi2ModelExchange`.
+pub const MODEL_EXCHANGE: c_int = 0;
 /// `fmi2Type` value `fmi2CoSimulation`.
 pub const CO_SIMULATION: c_int = 1;
 /// `fmi2StatusKind` value `fmi2LastSuccessfulTime`.
@@ -40,6 +42,24 @@ pub struct CallbackFunctions {
     pub step_finished: Option<unsafe extern "C" fn(*mut c_void, RawStatus)>,
     /// `componentEnvironment`.
     pub component_environment: *mut c_void,
+}
+
+/// `fmi2EventInfo` (FMI 2.0.4, 3.2.2), which `fmi2NewDiscreteStates` fills in.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct EventInfo {
+    /// `newDiscreteStatesNeeded`.
+    pub new_discrete_states_needed: Boolean,
+    /// `terminateSimulation`.
+    pub terminate_simulation: Boolean,
+    /// `nominalsOfContinuousStatesChanged`.
+    pub nominals_of_continuous_states_changed: Boolean,
+    /// `valuesOfContinuousStatesChanged`.
+    pub values_of_continuous_states_changed: Boolean,
+    /// `nextEventTimeDefined`.
+    pub next_event_time_defined: Boolean,
+    /// `nextEventTime`.
+    pub next_event_time: f64,
 }
 
 type Vr = *const ValueReference;
@@ -100,4 +120,25 @@ crate::symbols::functions! {
         unsafe extern "C" fn(Component, c_int, *mut Boolean) -> RawStatus,
     get_string_status: "fmi2GetStringStatus" =>
         unsafe extern "C" fn(Component, c_int, *mut FmiString) -> RawStatus,
+}
+
+crate::symbols::functions! {
+    MeFunctions, "FMI 2.0 Model Exchange";
+    enter_event_mode: "fmi2EnterEventMode" => unsafe extern "C" fn(Component) -> RawStatus,
+    new_discrete_states: "fmi2NewDiscreteStates" =>
+        unsafe extern "C" fn(Component, *mut EventInfo) -> RawStatus,
+    enter_continuous_time_mode: "fmi2EnterContinuousTimeMode" =>
+        unsafe extern "C" fn(Component) -> RawStatus,
+    completed_integrator_step: "fmi2CompletedIntegratorStep" =>
+        unsafe extern "C" fn(Component, Boolean, *mut Boolean, *mut Boolean) -> RawStatus,
+    set_time: "fmi2SetTime" => unsafe extern "C" fn(Component, f64) -> RawStatus,
+    set_continuous_states: "fmi2SetContinuousStates" =>
+        unsafe extern "C" fn(Component, *const f64, usize) -> RawStatus,
+    get_derivatives: "fmi2GetDerivatives" => unsafe extern "C" fn(Component, *mut f64, usize) -> RawStatus,
+    get_event_indicators: "fmi2GetEventIndicators" =>
+        unsafe extern "C" fn(Component, *mut f64, usize) -> RawStatus,
+    get_continuous_states: "fmi2GetContinuousStates" =>
+        unsafe extern "C" fn(Component, *mut f64, usize) -> RawStatus,
+    get_nominals_of_continuous_states: "fmi2GetNominalsOfContinuousStates" =>
+        unsafe extern "C" fn(Component, *mut f64, usize) -> RawStatus,
 }

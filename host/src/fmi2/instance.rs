@@ -12,8 +12,8 @@ use crate::{Error, Result, Status};
 
 /// One FMU instance. Dropping it frees its FMU states and the instance.
 pub struct Instance {
-    shared: Arc<Shared>,
-    c: Component,
+    pub(crate) shared: Arc<Shared>,
+    pub(crate) c: Component,
     env: Box<Environment>,
     states: States,
 }

@@ -1,6 +1,6 @@
 //! A loaded FMI 2.0 FMU: its modelDescription.xml read by the host's own reader, the library
 //! of `binaries/<platform>/` opened with every `fmi2*` function resolved, its variables and
-//! enumeration items by name, and `fmi2Instantiate`.
+//! enumeration items by name, and `fmi2Instantiate` (Co-Simulation or Model Exchange).
 
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use crate::dynlib::cstr;
 use crate::fmi2::description::{Description, EnumerationType};
-use crate::fmi2::ffi::{self, Boolean, CallbackFunctions, Functions};
+use crate::fmi2::ffi::{self, Boolean, CallbackFunctions, Functions, MeFunctions};
 use crate::fmi2::{logger, Instance};
 use crate::library::{library_methods, Import};
 use crate::logger::Environment;
@@ -19,6 +19,7 @@ pub(crate) struct Fmi2;
 
 impl Import for Fmi2 {
     type Functions = Functions;
+    type MeFunctions = MeFunctions;
     type Description = Description;
     const VERSION: Version = Version::Fmi2;
     const TOKEN: &'static str = "GUID";
@@ -29,6 +30,10 @@ impl Import for Fmi2 {
 
     fn identifier(description: &Description) -> Option<&str> {
         description.co_simulation.as_deref()
+    }
+
+    fn me_identifier(description: &Description) -> Option<&str> {
+        description.model_exchange.as_deref()
     }
 
     fn token(description: &Description) -> &str {
@@ -46,6 +51,11 @@ impl Import for Fmi2 {
     unsafe fn resolve(library: &libloading::Library) -> std::result::Result<Functions, String> {
         // SAFETY: the caller vouches for the symbols' types.
         unsafe { Functions::resolve(library) }
+    }
+
+    unsafe fn resolve_me(library: &libloading::Library) -> std::result::Result<MeFunctions, String> {
+        // SAFETY: the caller vouches for the symbols' types.
+        unsafe { MeFunctions::resolve(library) }
     }
 
     fn check_version(functions: &Functions) -> std::result::Result<(), String> {
@@ -131,6 +141,27 @@ impl Library {
 
     /// `fmi2Instantiate` with `options`.
     pub fn instantiate_with(&self, name: &str, options: Options) -> Result<Instance> {
+        self.instantiate_as(name, options, ffi::CO_SIMULATION)
+    }
+
+    /// `fmi2Instantiate` as a Model Exchange instance, debug logging off.
+    pub fn instantiate_model_exchange(&self, name: &str) -> Result<Instance> {
+        self.instantiate_model_exchange_with(name, Options::default())
+    }
+
+    /// `fmi2Instantiate` as a Model Exchange instance with `options`; a usage error if the FMU
+    /// declares no `<ModelExchange>`.
+    pub fn instantiate_model_exchange_with(&self, name: &str, options: Options) -> Result<Instance> {
+        if self.shared.me.is_none() {
+            return Err(crate::model_exchange::not_declared(
+                "fmi2Instantiate(fmi2ModelExchange)",
+            ));
+        }
+        self.instantiate_as(name, options, ffi::MODEL_EXCHANGE)
+    }
+
+    /// `fmi2Instantiate` of the `fmi2Type` `kind`.
+    fn instantiate_as(&self, name: &str, options: Options, kind: std::ffi::c_int) -> Result<Instance> {
         let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
         let env = Environment::new(name, options.echo, options.callback);
         let callbacks = CallbackFunctions {
@@ -146,7 +177,7 @@ impl Library {
         let c = unsafe {
             (f.instantiate)(
                 c_name.as_ptr(),
-                ffi::CO_SIMULATION,
+                kind,
                 self.shared.token.as_ptr(),
                 self.shared.resources.as_ptr(),
                 &callbacks,

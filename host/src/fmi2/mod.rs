@@ -27,7 +27,9 @@ pub mod logger;
 
 mod instance;
 mod library;
+mod model_exchange;
 
 pub use description::{Description, EnumerationType, Item};
+pub use ffi::MeFunctions;
 pub use instance::Instance;
 pub use library::{binary_path, Library, PLATFORM};

@@ -31,6 +31,12 @@ pub struct Description {
     pub instantiation_token: String,
     /// `CoSimulation` `modelIdentifier`, if there is a CoSimulation element.
     pub co_simulation: Option<String>,
+    /// `ModelExchange` `modelIdentifier`, if there is a ModelExchange element.
+    pub model_exchange: Option<String>,
+    /// The number of event indicators: ModelStructure's `<EventIndicator>`s (2.4.8).
+    pub number_of_event_indicators: usize,
+    /// The number of continuous states: ModelStructure's `<ContinuousStateDerivative>`s.
+    pub number_of_continuous_states: usize,
     /// Every variable, in the order of ModelVariables.
     pub variables: Vec<Variable>,
     /// The `declaredType` of each variable that has one, by the variable's name.
@@ -49,6 +55,9 @@ impl Description {
             model_name: String::new(),
             instantiation_token: String::new(),
             co_simulation: None,
+            model_exchange: None,
+            number_of_event_indicators: 0,
+            number_of_continuous_states: 0,
             variables: Vec::new(),
             declared_types: HashMap::new(),
             enumeration_types: Vec::new(),
@@ -64,6 +73,15 @@ impl Description {
                 ([], other) => return Err(format!("the root element is <{other}>, not <{ROOT}>")),
                 ([ROOT], "CoSimulation") => {
                     d.co_simulation = Some(e.required("modelIdentifier")?.into());
+                }
+                ([ROOT], "ModelExchange") => {
+                    d.model_exchange = Some(e.required("modelIdentifier")?.into());
+                }
+                ([ROOT, "ModelStructure"], "ContinuousStateDerivative") => {
+                    d.number_of_continuous_states += 1;
+                }
+                ([ROOT, "ModelStructure"], "EventIndicator") => {
+                    d.number_of_event_indicators += 1;
                 }
                 ([ROOT, "TypeDefinitions"], "EnumerationType") => {
                     d.enumeration_types.push(EnumerationType {
@@ -143,6 +161,34 @@ mod tests {
   </ModelVariables>
   <ModelStructure><Output valueReference="1"/></ModelStructure>
 </fmiModelDescription>"#;
+
+    #[test]
+    fn model_exchange_and_its_counts_are_read() {
+        let d = Description::from_xml(XML).unwrap();
+        assert_eq!(
+            (
+                d.model_exchange.as_deref(),
+                d.number_of_event_indicators,
+                d.number_of_continuous_states
+            ),
+            (None, 0, 0)
+        );
+        let me = XML
+            .replace("<CoSimulation ", r#"<ModelExchange modelIdentifier="M_me"/><CoSimulation "#)
+            .replace(
+                "<ModelStructure>",
+                r#"<ModelStructure><ContinuousStateDerivative valueReference="1"/><ContinuousStateDerivative valueReference="1"/><InitialUnknown valueReference="1"/><EventIndicator valueReference="1"/>"#,
+            );
+        let d = Description::from_xml(&me).unwrap();
+        assert_eq!(
+            (d.model_exchange.as_deref(), d.co_simulation.as_deref()),
+            (Some("M_me"), Some("M_id"))
+        );
+        assert_eq!(
+            (d.number_of_event_indicators, d.number_of_continuous_states),
+            (1, 2)
+        );
+    }
 
     #[test]
     fn names_variables_and_items_are_read() {

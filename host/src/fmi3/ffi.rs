@@ -85,3 +85,34 @@ crate::symbols::functions! {
         Instance, f64, f64, Boolean, *mut Boolean, *mut Boolean, *mut Boolean, *mut f64,
     ) -> RawStatus,
 }
+
+crate::symbols::functions! {
+    MeFunctions, "FMI 3.0 Model Exchange";
+    instantiate_model_exchange: "fmi3InstantiateModelExchange" => unsafe extern "C" fn(
+        FmiString, FmiString, FmiString, Boolean, Boolean, InstanceEnvironment,
+        Option<LogMessageCallback>,
+    ) -> Instance,
+    enter_event_mode: "fmi3EnterEventMode" => unsafe extern "C" fn(Instance) -> RawStatus,
+    update_discrete_states: "fmi3UpdateDiscreteStates" => unsafe extern "C" fn(
+        Instance, *mut Boolean, *mut Boolean, *mut Boolean, *mut Boolean, *mut Boolean, *mut f64,
+    ) -> RawStatus,
+    enter_continuous_time_mode: "fmi3EnterContinuousTimeMode" =>
+        unsafe extern "C" fn(Instance) -> RawStatus,
+    completed_integrator_step: "fmi3CompletedIntegratorStep" =>
+        unsafe extern "C" fn(Instance, Boolean, *mut Boolean, *mut Boolean) -> RawStatus,
+    set_time: "fmi3SetTime" => unsafe extern "C" fn(Instance, f64) -> RawStatus,
+    set_continuous_states: "fmi3SetContinuousStates" =>
+        unsafe extern "C" fn(Instance, *const f64, usize) -> RawStatus,
+    get_continuous_state_derivatives: "fmi3GetContinuousStateDerivatives" =>
+        unsafe extern "C" fn(Instance, *mut f64, usize) -> RawStatus,
+    get_event_indicators: "fmi3GetEventIndicators" =>
+        unsafe extern "C" fn(Instance, *mut f64, usize) -> RawStatus,
+    get_continuous_states: "fmi3GetContinuousStates" =>
+        unsafe extern "C" fn(Instance, *mut f64, usize) -> RawStatus,
+    get_nominals_of_continuous_states: "fmi3GetNominalsOfContinuousStates" =>
+        unsafe extern "C" fn(Instance, *mut f64, usize) -> RawStatus,
+    get_number_of_event_indicators: "fmi3GetNumberOfEventIndicators" =>
+        unsafe extern "C" fn(Instance, *mut usize) -> RawStatus,
+    get_number_of_continuous_states: "fmi3GetNumberOfContinuousStates" =>
+        unsafe extern "C" fn(Instance, *mut usize) -> RawStatus,
+}

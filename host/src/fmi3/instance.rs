@@ -24,8 +24,8 @@ pub struct StepOutcome {
 
 /// One FMI 3.0 instance. Dropping it frees its FMU states and the instance.
 pub struct Instance {
-    shared: Arc<Shared>,
-    c: ffi::Instance,
+    pub(crate) shared: Arc<Shared>,
+    pub(crate) c: ffi::Instance,
     env: Box<Environment>,
     states: States,
 }

@@ -1,6 +1,7 @@
 //! A loaded FMI 3.0 FMU: its modelDescription.xml read, the library of
 //! `binaries/<platform tuple>/` opened with every fmi3 function the host calls resolved, its
-//! variables and enumeration items by name, and `fmi3InstantiateCoSimulation`.
+//! variables and enumeration items by name, `fmi3InstantiateCoSimulation` and
+//! `fmi3InstantiateModelExchange`.
 
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
@@ -8,7 +9,7 @@ use std::sync::Arc;
 
 use crate::dynlib::cstr;
 use crate::fmi3::description::{Description, EnumerationType};
-use crate::fmi3::ffi::{Boolean, Functions};
+use crate::fmi3::ffi::{Boolean, Functions, MeFunctions};
 use crate::fmi3::{logger, Instance};
 use crate::library::{library_methods, Import};
 use crate::logger::Environment;
@@ -19,6 +20,7 @@ pub(crate) struct Fmi3;
 
 impl Import for Fmi3 {
     type Functions = Functions;
+    type MeFunctions = MeFunctions;
     type Description = Description;
     const VERSION: Version = Version::Fmi3;
     const TOKEN: &'static str = "instantiationToken";
@@ -29,6 +31,10 @@ impl Import for Fmi3 {
 
     fn identifier(description: &Description) -> Option<&str> {
         description.co_simulation.as_deref()
+    }
+
+    fn me_identifier(description: &Description) -> Option<&str> {
+        description.model_exchange.as_deref()
     }
 
     fn token(description: &Description) -> &str {
@@ -46,6 +52,11 @@ impl Import for Fmi3 {
     unsafe fn resolve(library: &libloading::Library) -> std::result::Result<Functions, String> {
         // SAFETY: the caller vouches for the symbols' types.
         unsafe { Functions::resolve(library) }
+    }
+
+    unsafe fn resolve_me(library: &libloading::Library) -> std::result::Result<MeFunctions, String> {
+        // SAFETY: the caller vouches for the symbols' types.
+        unsafe { MeFunctions::resolve(library) }
     }
 
     fn check_version(functions: &Functions) -> std::result::Result<(), String> {
@@ -164,6 +175,45 @@ impl Library {
         if c.is_null() {
             return Err(Error::Call {
                 function: "fmi3InstantiateCoSimulation",
+                status: Status::Error,
+                messages: env.texts_since(0),
+            });
+        }
+        Ok(Instance::new(self.shared.clone(), c, env))
+    }
+
+    /// `fmi3InstantiateModelExchange`, debug logging off.
+    pub fn instantiate_model_exchange(&self, name: &str) -> Result<Instance> {
+        self.instantiate_model_exchange_with(name, Options::default())
+    }
+
+    /// `fmi3InstantiateModelExchange` with `options`; a usage error if the FMU declares no
+    /// `<ModelExchange>`.
+    pub fn instantiate_model_exchange_with(&self, name: &str, options: Options) -> Result<Instance> {
+        const FUNCTION: &str = "fmi3InstantiateModelExchange";
+        let me = self
+            .shared
+            .me
+            .as_ref()
+            .ok_or_else(|| crate::model_exchange::not_declared(FUNCTION))?;
+        let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
+        let env = Environment::new(name, options.echo, options.callback);
+        // SAFETY: valid strings and callback; the environment outlives the instance (both are
+        // owned by the returned Instance, which frees the instance first).
+        let c = unsafe {
+            (me.instantiate_model_exchange)(
+                c_name.as_ptr(),
+                self.shared.token.as_ptr(),
+                self.shared.resources.as_ptr(),
+                Boolean::from(options.visible),
+                Boolean::from(options.logging_on),
+                env.as_ptr(),
+                Some(logger::callback()),
+            )
+        };
+        if c.is_null() {
+            return Err(Error::Call {
+                function: FUNCTION,
                 status: Status::Error,
                 messages: env.texts_since(0),
             });

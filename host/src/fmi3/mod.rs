@@ -30,7 +30,9 @@ pub mod logger;
 
 mod instance;
 mod library;
+mod model_exchange;
 
 pub use description::{Description, EnumerationType};
+pub use ffi::MeFunctions;
 pub use instance::{Instance, StepOutcome};
 pub use library::{binary_path, Library, PLATFORM};

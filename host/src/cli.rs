@@ -1,4 +1,36 @@
-//! The command line of the host's programs: `PROGRAM FMU [--OPTION N]... [--FLAG]...`.
+//! The command line of the host's programs: `PROGRAM FMU [--OPTION N]... [--FLAG]...`, with
+//! options that take a word (`--out FILE`, `--interface cs|me`) taken out first.
+
+/// Which interface of an FMU a program runs (`--interface cs`, the default, or `me`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    /// Co-Simulation.
+    CoSimulation,
+    /// Model Exchange.
+    ModelExchange,
+}
+
+/// Takes `name VALUE` out of `args`: the value, or None when `name` is absent.
+pub fn take_option(args: &mut Vec<String>, name: &str, usage: &str) -> Result<Option<String>, String> {
+    match args.iter().position(|a| a == name) {
+        Some(i) if i + 1 < args.len() => {
+            let value = args.remove(i + 1);
+            args.remove(i);
+            Ok(Some(value))
+        }
+        Some(_) => Err(format!("{name} needs a value; {usage}")),
+        None => Ok(None),
+    }
+}
+
+/// Takes `--interface cs|me` out of `args` (Co-Simulation when absent).
+pub fn take_interface(args: &mut Vec<String>, usage: &str) -> Result<Interface, String> {
+    match take_option(args, "--interface", usage)?.as_deref() {
+        None | Some("cs") => Ok(Interface::CoSimulation),
+        Some("me") => Ok(Interface::ModelExchange),
+        Some(other) => Err(format!("--interface is cs or me, not {other:?}; {usage}")),
+    }
+}
 
 /// Parses `args` (without the program's name) as one FMU path, the numeric options in `numbers`
 /// (each with its default, replaced by the value given) and the flags in `flags` (set when
@@ -57,6 +89,28 @@ mod tests {
         assert_eq!(
             run(&["--count", "0", "--again", "a.fmu"], false),
             Ok(("a.fmu".into(), 0, true))
+        );
+    }
+
+    #[test]
+    fn word_options_are_taken_out() {
+        let mut args: Vec<String> = ["a.fmu", "--interface", "me", "--out", "f"]
+            .iter()
+            .map(|a| a.to_string())
+            .collect();
+        assert_eq!(take_interface(&mut args, "u"), Ok(Interface::ModelExchange));
+        assert_eq!(take_option(&mut args, "--out", "u"), Ok(Some("f".into())));
+        assert_eq!(args, ["a.fmu"]);
+        assert_eq!(take_interface(&mut args, "u"), Ok(Interface::CoSimulation));
+        let mut bad = vec!["--interface".to_string(), "xx".to_string()];
+        assert_eq!(
+            take_interface(&mut bad, "u"),
+            Err("--interface is cs or me, not \"xx\"; u".into())
+        );
+        let mut bare = vec!["--out".to_string()];
+        assert_eq!(
+            take_option(&mut bare, "--out", "u"),
+            Err("--out needs a value; u".into())
         );
     }
 

@@ -28,6 +28,7 @@
 
 pub mod cli;
 pub mod closed_loop;
+pub mod euler;
 pub mod fmi2;
 pub mod fmi3;
 pub mod logger;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # All tests: formatting and lints, the FMUs built for every platform, the Rust tests, valgrind
 # memcheck (instance life cycles, library loads and unloads) and the 1000-instance check on both
-# FMUs of both FMI versions, a short fuzzing run, the Windows host's tests under Wine, the host
+# FMUs of both FMI versions (as Co-Simulation, and as Model Exchange where an FMU declares it), a short fuzzing run, the Windows host's tests under Wine, the host
 # built for aarch64 Linux, `fmpy validate`, and the pytest suite (fmpy, the libraries of every
 # platform read back, the closed loop under Wine and under QEMU on aarch64).
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
@@ -34,6 +34,15 @@ for fmu in "$FMI2_FMU_DIR"/DualArmPlant.fmu "$FMI2_FMU_DIR"/DualArmController.fm
     memcheck "$HOST_BIN/fmu-cycles" "$fmu" --cycles 20 --reload
     step "1000 instances of ${fmu#"$DUALARM_FMU_DIR"/} alive in one process"
     "$HOST_BIN/fmu-instances" "$fmu"
+    # The same as Model Exchange, for an FMU that declares it.
+    if "$PY" -c 'import sys, zipfile; sys.exit(b"<ModelExchange" not in zipfile.ZipFile(sys.argv[1]).read("modelDescription.xml"))' "$fmu"; then
+        step "valgrind memcheck: 1000 Model Exchange life cycles of ${fmu#"$DUALARM_FMU_DIR"/}"
+        memcheck "$HOST_BIN/fmu-cycles" "$fmu" --interface me
+        step "1000 Model Exchange instances of ${fmu#"$DUALARM_FMU_DIR"/} alive in one process"
+        "$HOST_BIN/fmu-instances" "$fmu" --interface me
+    else
+        echo "${fmu#"$DUALARM_FMU_DIR"/} declares no <ModelExchange>: no Model Exchange runs"
+    fi
 done
 
 step "fuzzing (cargo-fuzz, strict, ${DUALARM_FUZZ_SECONDS:-60} s per target)"

@@ -2,7 +2,9 @@
 aarch64 (`cargo zigbuild --target aarch64-unknown-linux-gnu -p fmu-host --bins`) runs the paper's
 closed loop for every law (50,000 steps) under QEMU's user-mode emulator on the aarch64-linux
 libraries of the FMI 3.0 FMUs, and its every output at every step must equal, bit for bit, the
-x86_64 host's run of the x86_64-linux libraries.
+x86_64 host's run of the x86_64-linux libraries. Each FMU alone as Model Exchange (`fmu-me-run`,
+the host's Euler with the FMU's events) must do the same; an FMU whose modelDescription declares
+no <ModelExchange> skips that test, saying so.
 
 `scripts/test.sh` builds both hosts and installs QEMU with the aarch64 C library
 (`scripts/env.sh ensure_qemu`, which exports QEMU_LD_PREFIX); the test fails where one is
@@ -95,4 +97,24 @@ def test_the_closed_loop_under_qemu_gives_the_x86_64_outputs_bit_for_bit(law, pa
     differing = int(np.count_nonzero(expected != got))
     print(f"{law}: {expected.size} values ({steps} steps), {differing} differ between aarch64-linux "
           f"under QEMU ({qemu_seconds:.1f} s) and x86_64-linux ({native_seconds:.1f} s)")
+    assert differing == 0
+
+
+@pytest.mark.parametrize("index", range(len(FMUS)), ids=FMUS)
+def test_model_exchange_under_qemu_gives_the_x86_64_states_and_outputs_bit_for_bit(index, pair,
+                                                                                    tmp_path):
+    fmu = pair[index]
+    with zipfile.ZipFile(fmu) as z:
+        if b"<ModelExchange" not in z.read("modelDescription.xml"):
+            pytest.skip(f"{fmu} declares no <ModelExchange>")
+    x86, arm = tmp_path / "x86_64.bin", tmp_path / "aarch64.bin"
+    native(program(facts.target_dir() / "release" / "fmu-me-run"), fmu, "--out", x86)
+    qemu(program(facts.target_dir() / AARCH64 / "debug" / "fmu-me-run"), fmu, "--out", arm)
+    expected, got = np.fromfile(x86, dtype="<u8"), np.fromfile(arm, dtype="<u8")
+    values = expected.view("<f8")
+    assert expected.size > 0 and np.isfinite(values).all() and np.ptp(values) > 0
+    assert got.size == expected.size, f"{got.size} values under QEMU, {expected.size} natively"
+    differing = int(np.count_nonzero(expected != got))
+    print(f"{FMUS[index]} as Model Exchange: {expected.size} values, {differing} differ between "
+          f"aarch64-linux under QEMU and x86_64-linux")
     assert differing == 0

@@ -2,7 +2,9 @@
 FMU's win64 DLL out of the .fmu as a Windows master does, and runs the paper's closed loop for
 every law (its every output at every step equal, bit for bit, to the Linux host's run of the
 linux64 libraries), 1000 instance life cycles with refused calls among them, and 1000 instances
-alive at once.
+alive at once; and each FMU alone as Model Exchange (`fmu-me-run`: the host's Euler with the
+FMU's events), its states and outputs at every step equal, bit for bit, to the Linux run's. An
+FMU whose modelDescription declares no <ModelExchange> skips that test, saying so.
 
 `scripts/test.sh` builds the Windows host (`cargo zigbuild --target x86_64-pc-windows-gnu -p
 fmu-host --bins`) and the Linux one, and prepares the Wine prefix (`DUALARM_WINEPREFIX`, with the
@@ -16,6 +18,7 @@ import os
 import re
 import shutil
 import subprocess
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -86,3 +89,27 @@ def test_1000_life_cycles_and_1000_instances_under_wine(model_identifier):
     assert re.search(r": 1000 cycles of \d+ \+ \d+ steps, \d+ messages logged", out), out
     out = wine(windows_host("fmu-instances"), locate(model_identifier))
     assert "1000 instances alive" in out and "all equal to a lone instance" in out, out
+
+
+def declares_model_exchange(fmu: Path) -> bool:
+    """Whether the modelDescription.xml of the .fmu `fmu` has a <ModelExchange> element."""
+    with zipfile.ZipFile(fmu) as z:
+        return b"<ModelExchange" in z.read("modelDescription.xml")
+
+
+@pytest.mark.parametrize("model_identifier", ["DualArmPlant", "DualArmController"])
+def test_model_exchange_under_wine_gives_the_linux_states_and_outputs_bit_for_bit(model_identifier,
+                                                                                   tmp_path):
+    fmu = locate(model_identifier)
+    if not declares_model_exchange(fmu):
+        pytest.skip(f"{fmu} declares no <ModelExchange>")
+    linux_bin, win_bin = tmp_path / "linux.bin", tmp_path / "windows.bin"
+    subprocess.run([linux_host("fmu-me-run"), fmu, "--out", linux_bin], check=True, capture_output=True)
+    out = wine(windows_host("fmu-me-run"), fmu, "--out", win_bin)
+    linux, win = np.fromfile(linux_bin, dtype="<u8"), np.fromfile(win_bin, dtype="<u8")
+    values = linux.view("<f8")
+    assert linux.size > 0 and np.isfinite(values).all() and np.ptp(values) > 0, out
+    differing = int(np.count_nonzero(linux != win)) if linux.size == win.size else -1
+    print(f"{model_identifier} as Model Exchange: {linux.size} values, {differing} differ between "
+          f"win64 under Wine and linux64 ({out.strip()})")
+    assert differing == 0

@@ -1,6 +1,7 @@
 //! The state machine of FMI 2.0.4 section 4.2.4 (Co-Simulation), checked call by call: every
 //! instance function in every state an instance can reach, for the toy, the plant and the
-//! controller. The real FMUs reach neither Error nor Fatal (see `REAL_REACHABLE`): the toy
+//! controller; and the layer's table against the standard's Model Exchange table of section
+//! 3.2.3. The real FMUs reach neither Error nor Fatal (see `REAL_REACHABLE`): the toy
 //! covers those states.
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
@@ -100,6 +101,157 @@ fn layer_table_matches_the_standard() {
             s.name()
         );
     }
+}
+
+/// The standard's table for Model Exchange (FMI 2.0.4 section 3.2.3, "The allowed function
+/// calls in the respective states"), one row per function it lists that takes an instance, one
+/// column per state in the order of [`ME_COLUMNS`] (instantiated, Initialization Mode, Event
+/// Mode, Continuous-Time Mode, terminated, error, fatal). `x`: allowed. The table's conditions
+/// count as allowed in the state (they restrict the variables, which the core checks): 1 to 5
+/// for get and set, 7 ("always, but retrieved values are usable for debugging only") in error,
+/// and 8, fmi2SetTime in Event Mode "only for a Pure Discrete-Time FMU" (the sampled-data
+/// controller is one; the plant refuses it for its continuous states).
+const ME_TABLE: [(Function, &str); 40] = [
+    (Function::SetDebugLogging, "x x x x x x ."),
+    (Function::SetupExperiment, "x . . . . . ."),
+    (Function::EnterInitializationMode, "x . . . . . ."),
+    (Function::ExitInitializationMode, ". x . . . . ."),
+    (Function::Terminate, ". . x x . . ."),
+    (Function::Reset, "x x x x x x ."),
+    (Function::GetReal, ". x x x x x ."),
+    (Function::GetInteger, ". x x x x x ."),
+    (Function::GetBoolean, ". x x x x x ."),
+    (Function::GetString, ". x x x x x ."),
+    (Function::SetReal, "x x x x . . ."),
+    (Function::SetInteger, "x x x . . . ."),
+    (Function::SetBoolean, "x x x . . . ."),
+    (Function::SetString, "x x x . . . ."),
+    (Function::GetFmuState, "x x x x x x ."),
+    (Function::SetFmuState, "x x x x x x ."),
+    (Function::FreeFmuState, "x x x x x x ."),
+    (Function::SerializedFmuStateSize, "x x x x x x ."),
+    (Function::SerializeFmuState, "x x x x x x ."),
+    (Function::DeSerializeFmuState, "x x x x x x ."),
+    (Function::GetDirectionalDerivative, ". x x x x x ."),
+    (Function::EnterEventMode, ". . x x . . ."),
+    (Function::NewDiscreteStates, ". . x . . . ."),
+    (Function::EnterContinuousTimeMode, ". . x . . . ."),
+    (Function::CompletedIntegratorStep, ". . . x . . ."),
+    (Function::SetTime, ". . x x . . ."),
+    (Function::SetContinuousStates, ". . . x . . ."),
+    (Function::GetEventIndicators, ". x x x x x ."),
+    (Function::GetContinuousStates, ". x x x x x ."),
+    (Function::GetDerivatives, ". x x x x x ."),
+    (Function::GetNominalsOfContinuousStates, "x x x x x x ."),
+    // Not in the table: functions of Co-Simulation only, which an ME instance reaches in none
+    // of its states (the layer refuses them for the interface).
+    (Function::DoStep, ". . . . . . ."),
+    (Function::CancelStep, ". . . . . . ."),
+    (Function::SetRealInputDerivatives, ". . . . . . ."),
+    (Function::GetRealOutputDerivatives, ". . . . . . ."),
+    (Function::GetStatus, ". . . . . . ."),
+    (Function::GetRealStatus, ". . . . . . ."),
+    (Function::GetIntegerStatus, ". . . . . . ."),
+    (Function::GetBooleanStatus, ". . . . . . ."),
+    (Function::GetStringStatus, ". . . . . . ."),
+];
+
+const ME_COLUMNS: [State; 7] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::EventMode,
+    State::ContinuousTimeMode,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+/// The Co-Simulation functions: in no state of an ME instance (the layer refuses them for the
+/// interface in the shared states; the table must refuse them in the two ME modes).
+const CS_ONLY: [Function; 9] = [
+    Function::DoStep,
+    Function::CancelStep,
+    Function::SetRealInputDerivatives,
+    Function::GetRealOutputDerivatives,
+    Function::GetStatus,
+    Function::GetRealStatus,
+    Function::GetIntegerStatus,
+    Function::GetBooleanStatus,
+    Function::GetStringStatus,
+];
+
+fn me_allowed(f: Function, s: State) -> bool {
+    let (_, row) = ME_TABLE
+        .iter()
+        .find(|(g, _)| *g == f)
+        .expect("function in the ME table");
+    let marks: Vec<char> = row.chars().filter(|c| !c.is_whitespace()).collect();
+    assert_eq!(marks.len(), ME_COLUMNS.len(), "ME row of {}", f.name());
+    let i = ME_COLUMNS
+        .iter()
+        .position(|&c| c == s)
+        .expect("state in the ME table");
+    marks[i] == 'x'
+}
+
+/// Every instance function has one row in the ME table (the Co-Simulation ones among them).
+#[test]
+fn the_me_table_has_every_instance_function_once() {
+    for f in INSTANCE_FUNCTIONS.iter().chain(&ME_FUNCTIONS) {
+        assert_eq!(ME_TABLE.iter().filter(|(g, _)| g == f).count(), 1, "{}", f.name());
+    }
+    assert_eq!(ME_TABLE.len(), INSTANCE_FUNCTIONS.len() + ME_FUNCTIONS.len());
+}
+
+/// Where the layer's table departs from the standard's ME table today, each written out so that
+/// neither a new departure nor the fix of one goes unnoticed: the standard allows
+/// fmi2GetDerivatives and fmi2GetNominalsOfContinuousStates in Initialization Mode (the table of
+/// 3.2.3; for fmi2GetDerivatives also the "Bugfix in FMI 2.0.1" note above it), the layer refuses
+/// both there. The fix belongs in `fmi2/src/state.rs`; this list then goes.
+const ME_DEPARTURES: [&str; 2] = [
+    "fmi2GetDerivatives in InitializationMode: layer false, standard true",
+    "fmi2GetNominalsOfContinuousStates in InitializationMode: layer false, standard true",
+];
+
+/// The layer's table agrees with the standard's Model Exchange table in every state an ME
+/// instance has (for the Co-Simulation functions, in Event and Continuous-Time Mode, the two
+/// states only ME reaches), and refuses the ME functions in the states only Co-Simulation
+/// reaches.
+#[test]
+fn layer_table_matches_the_standard_for_model_exchange() {
+    let mut mismatches = Vec::new();
+    for (f, _) in ME_TABLE {
+        for s in ME_COLUMNS {
+            let me_only = matches!(s, State::EventMode | State::ContinuousTimeMode);
+            if CS_ONLY.contains(&f) && !me_only {
+                continue;
+            }
+            if f.allowed_in(s) != me_allowed(f, s) {
+                mismatches.push(format!(
+                    "{} in {}: layer {}, standard {}",
+                    f.name(),
+                    s.name(),
+                    f.allowed_in(s),
+                    me_allowed(f, s)
+                ));
+            }
+        }
+    }
+    for f in ME_FUNCTIONS {
+        for s in COLUMNS {
+            if !ME_COLUMNS.contains(&s) && f.allowed_in(s) {
+                mismatches.push(format!(
+                    "{} allowed in the Co-Simulation state {}",
+                    f.name(),
+                    s.name()
+                ));
+            }
+        }
+    }
+    assert_eq!(
+        mismatches, ME_DEPARTURES,
+        "the layer's ME table against the standard's"
+    );
 }
 
 for_each_subject!(

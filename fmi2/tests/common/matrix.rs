@@ -44,6 +44,20 @@ pub const INSTANCE_FUNCTIONS: [Function; 30] = [
     fmi2::state::Function::GetStringStatus,
 ];
 
+/// The ten functions of Model Exchange only (FMI 2.0.4 3.2), in the order of the header.
+pub const ME_FUNCTIONS: [Function; 10] = [
+    Function::EnterEventMode,
+    Function::NewDiscreteStates,
+    Function::EnterContinuousTimeMode,
+    Function::CompletedIntegratorStep,
+    Function::SetTime,
+    Function::SetContinuousStates,
+    Function::GetDerivatives,
+    Function::GetEventIndicators,
+    Function::GetContinuousStates,
+    Function::GetNominalsOfContinuousStates,
+];
+
 /// What a valid call needs: an FMU state saved from this instance and its serialized bytes,
 /// and the FMU's time for fmi2DoStep.
 pub struct CallContext {

@@ -39,6 +39,9 @@ pub struct CallSequence<M: Model> {
     pub(crate) expected: [Option<Vec<u8>>; 4],
     /// Serialized states seen, for fmi2DeSerializeFMUstate.
     pub(crate) serialized: Vec<Vec<u8>>,
+    /// Whether `M`'s modelDescription declares Model Exchange: then fmi2Instantiate makes ME
+    /// instances too.
+    pub(crate) model_exchange: bool,
 }
 
 impl<M: Model> CallSequence<M> {
@@ -50,6 +53,8 @@ impl<M: Model> CallSequence<M> {
             states: [null_mut(); 4],
             expected: [None, None, None, None],
             serialized: Vec::new(),
+            model_exchange: fmi2::description::model_description_xml::<M>()
+                .is_ok_and(|xml| xml.contains("<ModelExchange")),
         }
     }
 

@@ -209,7 +209,7 @@ impl<M: Model> CallSequence<M> {
         drop(c_name);
         let should = !functions.is_null()
             && name.as_ref().is_some_and(|n| !n.is_empty())
-            && args.fmu_type == 1
+            && (args.fmu_type == 1 || (args.fmu_type == 0 && self.model_exchange))
             && guid == self.guid.as_ptr();
         assert_eq!(!c.is_null(), should, "fmi2Instantiate gave {c:?}");
         let messages = env.messages_since(0);

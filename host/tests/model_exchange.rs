@@ -131,12 +131,15 @@ fn me_life_cycle<L: Fmu>(lib: &L) {
     }
     let mut inst = lib.instantiate_model_exchange("me").unwrap();
     let mut euler = Euler::initialize(&mut inst, 0.0, Some(1.0)).unwrap();
-    for _ in 0..200 {
+    // To 0.02 s in steps of 1e-4 s, cut short at the FMU's time events.
+    let mut steps = 0;
+    while euler.time < 0.02 && steps < 1000 {
         euler.step(&mut inst, 1e-4).unwrap();
+        steps += 1;
     }
     assert!(
-        euler.time > 0.0199 && euler.x.iter().all(|x| x.is_finite()),
-        "{euler:?}"
+        euler.time >= 0.02 && euler.x.iter().all(|x| x.is_finite()),
+        "{steps} steps: {euler:?}"
     );
     let outs = lib.outputs(fmu_host::Type::Real);
     let before = (euler.x.clone(), inst.get_real(&outs).unwrap());

@@ -28,6 +28,7 @@
 
 pub mod cli;
 pub mod closed_loop;
+pub mod euler;
 pub mod fmi2;
 pub mod fmi3;
 pub mod logger;
@@ -42,6 +43,7 @@ mod interface;
 mod items;
 mod library;
 mod locate;
+mod model_exchange;
 mod states;
 mod symbols;
 mod variable;
@@ -54,6 +56,7 @@ pub use cosim::{Fmu, Slave};
 pub use error::{Error, Result, Status};
 pub use library::Options;
 pub use locate::{fmu_dir, packaged};
+pub use model_exchange::{EventUpdate, ModelExchange, StepEnd};
 pub use states::FmuState;
 pub use variable::{array_names, Type, Value, Variable};
 pub use version::{fmi_version, Version};

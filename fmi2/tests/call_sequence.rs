@@ -283,7 +283,7 @@ fn every_function_in_every_reachable_state<S: Subject>() {
                         .any(|r| r.message.contains("illegal call sequence")),
                     "{what}: refused for its call sequence: {records:?}"
                 );
-                if succeeds_when_allowed(f) {
+                if succeeds_when_allowed::<S>(f) {
                     assert_eq!(result.status, Status::Ok, "{what}: {records:?}");
                     assert_ne!(result.wrote, Some(false), "{what}: output not written");
                 } else {

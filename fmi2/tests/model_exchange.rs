@@ -184,24 +184,7 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         || inst.step(0.0, 1e-3),
         &["fmi2DoStep", "illegal call sequence"],
     );
-    // Directional derivatives: not provided (yet), refused with the reason.
-    let (u, k) = ([vr::<Plant>("der(omega[1])")], [vr::<Plant>("theta[1]")]);
-    let seed = [1.0];
-    refused(
-        &inst,
-        || unsafe {
-            api::get_directional_derivative::<Plant>(
-                c,
-                u.as_ptr(),
-                1,
-                k.as_ptr(),
-                1,
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        },
-        &["not provided"],
-    );
+    let (u, seed) = ([vr::<Plant>("der(omega[1])")], [1.0]);
     // A parameter is no known of a Jacobian.
     let p = [vr::<Plant>("mu")];
     refused(
@@ -219,6 +202,87 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         },
         &["mu", "known"],
     );
+}
+
+/// `J seed` by fmi2GetDirectionalDerivative for the unknowns `u` and the knowns `k`.
+fn directional(inst: &Inst<Plant>, u: &[u32], k: &[u32], seed: &[f64]) -> Vec<f64> {
+    let mut out = vec![f64::NAN; u.len()];
+    // SAFETY: arrays of the lengths passed.
+    let status = unsafe {
+        api::get_directional_derivative::<Plant>(
+            inst.c(),
+            u.as_ptr(),
+            u.len(),
+            k.as_ptr(),
+            k.len(),
+            seed.as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    assert_eq!(status, Status::Ok, "{:?}", inst.take());
+    out
+}
+
+#[test]
+fn directional_derivatives_equal_central_differences_of_the_derivatives() {
+    let inst = model_exchange();
+    assert_eq!(new_discrete_states(&inst).0, Status::Ok);
+    // SAFETY: a live instance in Event Mode.
+    assert_eq!(
+        unsafe { api::enter_continuous_time_mode::<Plant>(inst.c()) },
+        Status::Ok
+    );
+    // A state away from rest, so that every coupling term is at work.
+    let x: [f64; NX] = std::array::from_fn(|i| states(&inst)[i] + 0.1 * (i as f64 + 1.0).sin());
+    // SAFETY: an array of NX.
+    assert_eq!(
+        unsafe { api::set_continuous_states::<Plant>(inst.c(), x.as_ptr(), NX) },
+        Status::Ok
+    );
+    let ders: Vec<u32> = ["theta", "omega"]
+        .iter()
+        .flat_map(|n| (1..=4).map(move |j| vr::<Plant>(&format!("der({n}[{j}])"))))
+        .collect();
+    let knowns: Vec<u32> = ["theta", "omega"]
+        .iter()
+        .flat_map(|n| (1..=4).map(move |j| vr::<Plant>(&format!("{n}[{j}]"))))
+        .collect();
+    let h = 1e-6;
+    for (col, &k) in knowns.iter().enumerate() {
+        let exact = directional(&inst, &ders, &[k], &[1.0]);
+        let shifted = |d: f64| {
+            let mut xs = x;
+            xs[col] += d;
+            // SAFETY: an array of NX.
+            assert_eq!(
+                unsafe { api::set_continuous_states::<Plant>(inst.c(), xs.as_ptr(), NX) },
+                Status::Ok
+            );
+            derivatives(&inst)
+        };
+        let (up, down) = (shifted(h), shifted(-h));
+        // SAFETY: an array of NX.
+        assert_eq!(
+            unsafe { api::set_continuous_states::<Plant>(inst.c(), x.as_ptr(), NX) },
+            Status::Ok
+        );
+        for (row, e) in exact.iter().enumerate() {
+            let fd = (up[row] - down[row]) / (2.0 * h);
+            assert!(
+                (e - fd).abs() <= 1e-5 * (1.0 + fd.abs()),
+                "d der({row}) / d x[{col}]: directional {e}, central difference {fd}"
+            );
+        }
+    }
+    // Two knowns with their seeds give the sum of the two columns.
+    let both = directional(&inst, &ders, &knowns[..2], &[2.0, -1.0]);
+    let (a, b) = (
+        directional(&inst, &ders, &knowns[..1], &[1.0]),
+        directional(&inst, &ders, &knowns[1..2], &[1.0]),
+    );
+    for i in 0..ders.len() {
+        assert!((both[i] - (2.0 * a[i] - b[i])).abs() <= 1e-12 * (1.0 + both[i].abs()));
+    }
 }
 
 #[test]

@@ -20,6 +20,7 @@
 use fmu_core::{EventInfo, Log, ModelExchange};
 
 use crate::dynamics::{poses_at, Segment};
+use crate::sensitivity::{Known, Unknown, KNOWNS};
 use crate::{same_time_tolerance, Plant, STATES};
 
 impl Plant {
@@ -70,6 +71,7 @@ impl Plant {
 impl ModelExchange for Plant {
     const MODEL_EXCHANGE: bool = true;
     const EVENT_INDICATORS: usize = 1;
+    const DIRECTIONAL_DERIVATIVES: bool = true;
 
     fn continuous_states(&self, x: &mut [f64]) {
         x.copy_from_slice(&self.x[..x.len()]);
@@ -124,5 +126,47 @@ impl ModelExchange for Plant {
             next_event_time: self.next_time_event(t),
             ..EventInfo::default()
         })
+    }
+
+    /// Exact, by dual numbers over the derivative function itself ([`crate::sensitivity`]): the
+    /// knowns' seeds gathered into one seed over every state and Real input, one evaluation,
+    /// and the unknowns' rows picked out. `load.m`, the one Real output that is not a row,
+    /// depends on time alone, so its derivatives are 0.
+    fn directional_derivative(
+        &mut self,
+        _t: f64,
+        unknowns: &[usize],
+        knowns: &[usize],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        let vars = <Plant as fmu_core::Model>::variables();
+        let name = |i: usize| vars.get(i).map_or("?", |v| v.name.as_str());
+        let mut full = [0.0; KNOWNS];
+        for (&k, &s) in knowns.iter().zip(seed) {
+            let column = Known::from_name(name(k))
+                .and_then(Known::index)
+                .ok_or_else(|| format!("{} is not a known of the plant's Jacobian", name(k)))?;
+            full[column] += s;
+        }
+        let d = self.directional_derivative_now(&full);
+        for (o, &u) in out.iter_mut().zip(unknowns) {
+            *o = match Unknown::from_name(name(u)).and_then(Unknown::index) {
+                Some(row) => d[row],
+                None if name(u) == "load.m" => 0.0,
+                None => return Err(format!("{} is not an unknown of the plant's Jacobian", name(u))),
+            };
+        }
+        // Parameters not yet valid (in Initialization Mode) or a state out of the model's domain.
+        if let Some(i) = out.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "the derivative of {} is {} at theta = {:?}, omega = {:?}",
+                name(unknowns[i]),
+                out[i],
+                &self.x[..4],
+                &self.x[4..8]
+            ));
+        }
+        Ok(())
     }
 }

@@ -201,15 +201,40 @@ pub fn depends_structurally(unknown: Unknown, known: Known) -> bool {
     depends(unknown, known, true) || depends(unknown, known, false)
 }
 
+/// What the unknowns hold constant between two events: the disturbance sample and the load mass.
+#[derive(Debug, Clone, Copy)]
+struct Held {
+    noise: [f64; 4],
+    load_m: f64,
+}
+
 impl Plant {
-    /// The unknowns at time `t` for the knowns `knowns` (the grasp and everything else as the
+    /// The disturbance sample and the load mass at time `t`.
+    fn held_at(&self, t: f64) -> Held {
+        Held {
+            noise: self.noise_at(t),
+            load_m: self.load_mass(t),
+        }
+    }
+
+    /// The disturbance sample and the load mass the plant's outputs were last computed with: at
+    /// an instant of either interface, what its derivatives and outputs take (Model Exchange holds
+    /// them from the last event update, which a time `t` within rounding of an event could not
+    /// tell).
+    fn held_now(&self) -> Held {
+        Held {
+            noise: self.noise,
+            load_m: self.out.load_m,
+        }
+    }
+
+    /// The unknowns for the knowns `knowns` (the grasp and everything else as the
     /// plant has them), in any scalar: the model code the integrator runs, once.
-    fn unknowns<T: Real>(&self, t: f64, knowns: &[T; KNOWNS]) -> [T; UNKNOWNS] {
+    fn unknowns<T: Real>(&self, held: Held, knowns: &[T; KNOWNS]) -> [T; UNKNOWNS] {
         let x: [T; STATES] = std::array::from_fn(|i| knowns[i]);
         let u: [T; 4] = std::array::from_fn(|i| knowns[STATES + i]);
         let w_ext: [T; 4] = std::array::from_fn(|i| knowns[STATES + 4 + i]);
-        let noise = self.noise_at(t);
-        let load_m = self.load_mass(t);
+        let Held { noise, load_m } = held;
         let seg = Segment::new(load_m, &u, &noise, &w_ext, self.p.load_t_f);
         let dx = self.derivatives_at(&x, &poses_at(&x), &seg);
         let tips = self.tips(&x);
@@ -243,21 +268,31 @@ impl Plant {
 
     /// The unknowns' values at time `t` (the values whose derivatives [`Plant::jacobian`] gives).
     pub fn unknown_values(&self, t: f64) -> [f64; UNKNOWNS] {
-        self.unknowns(t, &self.known_values())
+        self.unknowns(self.held_at(t), &self.known_values())
     }
 
     /// The unknowns' values at time `t` for other values `knowns` of the knowns, the rest of the
     /// plant as it is (for finite differences, or an evaluation at a state not taken).
     pub fn unknowns_at(&self, t: f64, knowns: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
-        self.unknowns(t, knowns)
+        self.unknowns(self.held_at(t), knowns)
     }
 
     /// The directional derivative J `seed` at time `t` (`seed` by [`Known::index`], the result by
     /// [`Unknown::index`]), in one evaluation on dual numbers, without forming J.
     pub fn directional_derivative(&self, t: f64, seed: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
+        self.directional_derivative_with(self.held_at(t), seed)
+    }
+
+    /// [`Plant::directional_derivative`] at the plant's instant, with the disturbance sample and
+    /// load mass its outputs were computed with: what the FMI functions give.
+    pub fn directional_derivative_now(&self, seed: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
+        self.directional_derivative_with(self.held_now(), seed)
+    }
+
+    fn directional_derivative_with(&self, held: Held, seed: &[f64; KNOWNS]) -> [f64; UNKNOWNS] {
         let k = self.known_values();
         let duals: [Dual<1>; KNOWNS] = std::array::from_fn(|i| Dual::new(k[i], [seed[i]]));
-        self.unknowns(t, &duals).map(|d| d.eps[0])
+        self.unknowns(held, &duals).map(|d| d.eps[0])
     }
 
     /// The dense Jacobian d(unknowns)/d(knowns) at time `t`, in one evaluation on dual numbers
@@ -269,7 +304,7 @@ impl Plant {
             e[i] = 1.0;
             Dual::new(k[i], e)
         });
-        self.unknowns(t, &duals).map(|d| d.eps)
+        self.unknowns(self.held_at(t), &duals).map(|d| d.eps)
     }
 
     /// The adjoint (transpose) product J^T `v` at time `t` (`v` by [`Unknown::index`], the result

@@ -226,14 +226,17 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
     }
 }
 
-/// Whether a valid call of `f`, where allowed, succeeds. The others are optional features the
-/// FMU declares it does not offer (or status kinds that only exist for asynchronous steps):
-/// they return fmi2Error with a reason.
-pub fn succeeds_when_allowed(f: Function) -> bool {
+/// Whether a valid call of `f` on an instance of `M`, where allowed, succeeds. The others are
+/// optional features the FMU declares it does not offer (the directional derivatives where `M`
+/// has none, input and output derivatives, and status kinds that only exist for asynchronous
+/// steps): they return fmi2Error with a reason.
+pub fn succeeds_when_allowed<M: fmu_core::ModelExchange>(f: Function) -> bool {
+    if f == Function::GetDirectionalDerivative {
+        return M::DIRECTIONAL_DERIVATIVES;
+    }
     !matches!(
         f,
-        Function::GetDirectionalDerivative
-            | Function::SetRealInputDerivatives
+        Function::SetRealInputDerivatives
             | Function::GetRealOutputDerivatives
             | Function::CancelStep
             | Function::GetStatus

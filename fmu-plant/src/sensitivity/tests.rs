@@ -53,7 +53,10 @@ fn central_difference(plant: &Plant, t: f64, seed: &[f64; KNOWNS], h: f64) -> [f
     let k = plant.known_values();
     let plus: [f64; KNOWNS] = std::array::from_fn(|i| k[i] + h * seed[i]);
     let minus: [f64; KNOWNS] = std::array::from_fn(|i| k[i] - h * seed[i]);
-    let (fp, fm) = (plant.unknowns(t, &plus), plant.unknowns(t, &minus));
+    let (fp, fm) = (
+        plant.unknowns(plant.held_at(t), &plus),
+        plant.unknowns(plant.held_at(t), &minus),
+    );
     std::array::from_fn(|r| (fp[r] - fm[r]) / (2.0 * h))
 }
 
@@ -248,7 +251,7 @@ fn unknown_values_are_the_fmus_outputs_and_the_integrators_derivatives() {
         // The dual evaluation computes the same values beside its derivatives.
         let k = p.known_values();
         let duals: [Dual<2>; KNOWNS] = std::array::from_fn(|i| Dual::new(k[i], [1.0, -0.5]));
-        for (d, v) in p.unknowns(t, &duals).iter().zip(values) {
+        for (d, v) in p.unknowns(p.held_at(t), &duals).iter().zip(values) {
             assert_eq!(d.re.to_bits(), v.to_bits());
         }
     }
@@ -301,7 +304,7 @@ fn state_jacobian_eigenvalues_at_the_grasped_pose_at_rest_are_those_of_finite_di
     let at = |c: usize, d: f64| {
         let mut kk = k;
         kk[c] += d;
-        p.unknowns(t, &kk)
+        p.unknowns(p.held_at(t), &kk)
     };
     let mut fd = SMatrix::<f64, STATES, STATES>::zeros();
     for c in 0..STATES {

@@ -65,8 +65,10 @@ impl Encode for Step {
 }
 
 impl<M: Model> CallSequence<M> {
-    /// fmi2GetDirectionalDerivative, fmi2SetRealInputDerivatives or
-    /// fmi2GetRealOutputDerivatives: none is offered, so each is refused.
+    /// fmi2GetDirectionalDerivative (with no unknowns and no knowns), fmi2SetRealInputDerivatives
+    /// or fmi2GetRealOutputDerivatives: the input and output derivatives are not offered, nor the
+    /// directional derivatives of a model without them, so those are refused; the harness checks
+    /// that a call in a state that forbids it is refused.
     pub(crate) unsafe fn derivative(function: Function, on: &On) -> Checked {
         let status = match function {
             Function::GetDirectionalDerivative => api::get_directional_derivative::<M>(
@@ -82,7 +84,9 @@ impl<M: Model> CallSequence<M> {
             Function::GetRealOutputDerivatives => api::get_real_output_derivatives::<M>(on.c),
             other => unreachable!("{} is not a derivative function", other.name()),
         };
-        assert_eq!(status, Status::Error);
+        if !(function == Function::GetDirectionalDerivative && M::DIRECTIONAL_DERIVATIVES) {
+            assert_eq!(status, Status::Error);
+        }
         Checked::new(function, status, Effect::None)
     }
 

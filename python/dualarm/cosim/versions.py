@@ -1,4 +1,4 @@
-"""What differs between FMI 2.0 and FMI 3.0 for the master, as one small adapter per version over fmpy.
+"""What differs between FMI 2.0 and FMI 3.0 for the masters, as one small adapter per version over fmpy.
 
 The loops and the runs are one code path for both; an FMU's modelDescription (its fmiVersion)
 picks the adapter. The differences, from the FMI 3.0.2 text and headers:
@@ -10,13 +10,20 @@ picks the adapter. The differences, from the FMI 3.0.2 text and headers:
 - every fmi3 get/set function takes the number of values after the values;
 - fmi3DoStep reports eventHandlingNeeded, terminateSimulation, earlyReturn and
   lastSuccessfulTime through pointers ("State: Step Mode").
+Model Exchange (fmpy's FMU2Model or FMU3Model, ``model_exchange``):
+- fmi2NewDiscreteStates fills an fmi2EventInfo, fmi3UpdateDiscreteStates six pointers (the same
+  facts: discrete states need an update, terminate, nominals and values of the states changed,
+  the next time event);
+- fmi2GetDerivatives is fmi3GetContinuousStateDerivatives;
+- fmi3GetDirectionalDerivative takes the seed's and the sensitivity's lengths too.
 """
 
 from __future__ import annotations
 
 import ctypes
-from fmpy.fmi2 import FMU2Slave, fmi2True
-from fmpy.fmi3 import FMU3Slave
+from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2True
+from fmpy.fmi3 import FMU3Model, FMU3Slave
+
 
 class Fmi2:
     """FMI 2.0 through fmpy's FMU2Slave."""
@@ -56,6 +63,27 @@ class Fmi2:
         """The arguments of the loop's doStep (t, h: c_double updated in place), and the flag
         that says the FMU asked to stop there (FMI 2.0 has none: always false)."""
         return (instance, t, h, ctypes.c_int(fmi2True)), ctypes.c_bool(False)
+
+    # Model Exchange.
+    model_class = FMU2Model
+
+    @staticmethod
+    def instantiate_model(model: FMU2Model, name: str, logging_on: bool = False, log=None) -> None:
+        model.instantiate(loggingOn=logging_on, callbacks=None if log is None else log.callbacks)
+
+    @staticmethod
+    def update_discrete_states(model: FMU2Model) -> tuple[bool, bool, bool, float | None]:
+        """One step of the event iteration: (again, terminate, states changed, next time event or None)."""
+        again, terminate, _, changed, defined, next_time = model.newDiscreteStates()
+        return again, terminate, changed, next_time if defined else None
+
+    @staticmethod
+    def get_derivatives(model: FMU2Model, dx, nx: int) -> None:
+        model.fmi2GetDerivatives(model.component, dx, nx)
+
+    @staticmethod
+    def directional_derivative(model: FMU2Model, unknowns, knowns, seed) -> list:
+        return model.getDirectionalDerivative(list(unknowns), list(knowns), list(seed))
 
 
 class Fmi3:
@@ -97,6 +125,26 @@ class Fmi3:
         args = (instance, t, h, ctypes.c_bool(True), ctypes.byref(event), ctypes.byref(terminate),
                 ctypes.byref(early), ctypes.byref(last))
         return args, terminate
+
+    # Model Exchange.
+    model_class = FMU3Model
+
+    @staticmethod
+    def instantiate_model(model: FMU3Model, name: str, logging_on: bool = False, log=None) -> None:
+        model.instantiate(loggingOn=logging_on, logMessage=None if log is None else log.log_message(name))
+
+    @staticmethod
+    def update_discrete_states(model: FMU3Model) -> tuple[bool, bool, bool, float | None]:
+        again, terminate, _, changed, defined, next_time = model.updateDiscreteStates()
+        return again, terminate, changed, next_time if defined else None
+
+    @staticmethod
+    def get_derivatives(model: FMU3Model, dx, nx: int) -> None:
+        model.fmi3GetContinuousStateDerivatives(model.component, dx, nx)
+
+    @staticmethod
+    def directional_derivative(model: FMU3Model, unknowns, knowns, seed) -> list:
+        return model.getDirectionalDerivative(list(unknowns), list(knowns), list(seed))
 
 
 VERSIONS = {api.version: api for api in (Fmi2, Fmi3)}

@@ -1,8 +1,9 @@
 """The command line `dualarm` (or `python -m dualarm`): `paper` (the default), `run` (one scenario), `sweep` (a study).
 
-    dualarm [paper] [--out results] [--jobs N] [--fmi 2|3]
+    dualarm [paper] [--out results] [--jobs N] [--fmi 2|3] [--interface cs|me]
     dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR] [--fmi 2|3]
     dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume] [--fmi 2|3]
+    dualarm linearize [--time T] [--state NAME=VALUE ...] [--input NAME=VALUE ...] [--out DIR] [--fmi 2|3]
 
 Each module of `commands` is the command of its name. Every command takes `--fmu-dir DIR`, the
 folder of the packaged FMUs (default: $DUALARM_FMU_DIR, else target/fmu of the checkout).
@@ -11,6 +12,9 @@ Bad input (a malformed file, an unknown parameter, a value of the wrong type) is
 any run starts, with the file's line and key and the closest real names; a value the FMU refuses
 becomes that run's status. An interrupted sweep keeps every finished run; `--resume` runs the rest.
 `--fmi 3` runs the FMI 3.0 FMUs instead of the FMI 2.0 ones: the same model, the same results.
+`--interface me` (paper, run, sweep) runs them as Model Exchange: the plant integrated by CVODE
+(`--solver cvode`, `--rtol`) or fixed-step RK4 / Euler (`--solver rk4|euler`, `--solver-step`)
+between the sampled controller's events.
 """
 
 from __future__ import annotations
@@ -34,6 +38,30 @@ INTERRUPTED = 130  # the shell's status for SIGINT
 FMI_OPTION = click.option("--fmi", type=click.Choice(["2", "3"]), default="2", show_default=True,
                           callback=lambda _ctx, _param, value: int(value),
                           help="the FMI version of the FMUs to run")
+
+
+def interface_options(command):
+    """--interface cs|me and the Model Exchange solver's options, passed on as `interface` and
+    `solver` (a dict of ModelExchangeLoop's keywords)."""
+    from .cosim import model_exchange, solvers
+
+    options = [
+        click.option("--interface", type=click.Choice(list(model_exchange.INTERFACES)), default="cs",
+                     show_default=True, help="run the FMUs as Co-Simulation or as Model Exchange"),
+        click.option("--solver", type=click.Choice(list(solvers.SOLVERS)), default="cvode", show_default=True,
+                     help="--interface me: the plant's integrator"),
+        click.option("--rtol", type=float, default=1e-10, show_default=True,
+                     help="--interface me, CVODE: relative tolerance (absolute: rtol x each state's nominal)"),
+        click.option("--solver-step", type=float, default=1e-4, show_default=True,
+                     help="--interface me, rk4 or euler: the largest step, s"),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+def solver_options(solver, rtol, solver_step) -> dict:
+    return {"solver": solver, "rtol": rtol, "solver_step": solver_step}
 
 
 def _fmu_dir(_ctx, _param, value):
@@ -71,14 +99,16 @@ def cli():
 @click.option("--step", type=float, default=paper.STEP, show_default=True)
 @click.option("--no-csv", is_flag=True, help="skip the CSV files")
 @FMI_OPTION
+@interface_options
 @FMU_DIR_OPTION
-def paper_command(out, jobs, stop_time, step, no_csv, fmi):
+def paper_command(out, jobs, stop_time, step, no_csv, fmi, interface, solver, rtol, solver_step):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
     from .commands import paper as command
 
     with _answers():
         sys.exit(command.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
-                                               fmi=fmi)))
+                                               fmi=fmi, interface=interface,
+                                               solver=solver_options(solver, rtol, solver_step))))
 
 
 @cli.command("run")
@@ -91,13 +121,16 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi):
 @click.option("--name", default=None, help="the run's label in the figures (default: its law)")
 @click.option("--no-animation", is_flag=True, help="skip the GIF")
 @FMI_OPTION
+@interface_options
 @FMU_DIR_OPTION
-def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi):
+def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi, interface, solver, rtol,
+                solver_step):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
     from .commands import run
 
     with _answers():
-        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi))
+        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi, interface,
+                          solver_options(solver, rtol, solver_step)))
 
 
 @cli.command("sweep")
@@ -109,8 +142,10 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, f
 @click.option("--resume", is_flag=True, help="run only the runs missing in --out")
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @FMI_OPTION
+@interface_options
 @FMU_DIR_OPTION
-def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi):
+def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi, interface, solver, rtol,
+                  solver_step):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from .commands import sweep
 
@@ -118,7 +153,26 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi)
         raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
 
     with _answers():
-        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi))
+        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi, interface,
+                            solver_options(solver, rtol, solver_step)))
+
+
+@cli.command("linearize")
+@click.option("--time", "time_", type=float, default=5.0, show_default=True, help="s: the operating point's time")
+@click.option("--state", "states", multiple=True, metavar="NAME=VALUE",
+              help="a continuous state of the plant by name (default: the grasped pose at rest); repeatable")
+@click.option("--input", "inputs", multiple=True, metavar="NAME=VALUE",
+              help="a plant input by name (default: grasp true, the torques that hold the rest); repeatable")
+@click.option("--set", "sets", multiple=True, metavar="NAME=VALUE", help="a plant parameter by name; repeatable")
+@click.option("--out", default="results/linearize", show_default=True, help="folder for the matrices and the figure")
+@FMI_OPTION
+@FMU_DIR_OPTION
+def linearize_command(time_, states, inputs, sets, out, fmi):
+    """A, B, C, D of the plant from its directional derivatives, A's eigenvalues, a Bode plot."""
+    from .commands import linearize
+
+    with _answers():
+        sys.exit(linearize.main(time_, states, inputs, sets, out, fmi))
 
 
 class _answers:

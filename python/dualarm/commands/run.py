@@ -11,7 +11,7 @@ import tempfile
 import pandas as pd
 
 from .. import metrics
-from ..cosim import fmus
+from ..cosim import fmus, model_exchange
 from ..cosim.master import cleanup, load_pair
 from ..paper import animation, figures
 from ..studies import scenario
@@ -23,7 +23,9 @@ def outputs(md) -> list[str]:
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type in fmus.REALS]
 
 
-def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2) -> int:
+def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2, interface: str = "cs",
+         solver: dict | None = None) -> int:
+    """`solver`: ModelExchangeLoop's keywords for `interface` "me"."""
     chosen = scenario.load(path) if path else scenario.Scenario()
     values = {**chosen.values, **scenario.parse_sets(sets)}
     chosen = dataclasses.replace(chosen, values=values, stop_time=stop_time or chosen.stop_time,
@@ -34,9 +36,10 @@ def main(path, sets, stop_time, step, out, name, animate, fmi: int = 2) -> int:
         plant, controller = scenario.checked(chosen, names, path)
         laws = {v: k for k, v in loop.laws.items()}
         label = name or laws[controller.get("law", loop.controller.parameters()["law"])]
-        print(f"{label}: {chosen.stop_time} s at h = {chosen.step} s, "
+        print(f"{label} ({interface.upper()}): {chosen.stop_time} s at h = {chosen.step} s, "
               + (", ".join(f"{k} = {v}" for k, v in values.items()) or "the FMUs' defaults"), flush=True)
-        outcome = scenario.simulate(loop, plant, controller, chosen.stop_time, chosen.step,
+        chosen_loop = model_exchange.load(loop, interface, **(solver or {}))
+        outcome = scenario.simulate(chosen_loop, plant, controller, chosen.stop_time, chosen.step,
                                     outputs(loop.plant.md), outputs(loop.controller.md))
     finally:
         cleanup(loop)

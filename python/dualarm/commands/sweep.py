@@ -17,12 +17,18 @@ from ..studies.params import Names
 from ..studies.store import Store
 
 
-def main(path, out, scheduler, workers, resume, progress, fmi: int = 2) -> int:
+def main(path, out, scheduler, workers, resume, progress, fmi: int = 2, interface: str = "cs",
+         solver: dict | None = None) -> int:
+    """`interface` "me": every run through the Model Exchange master with `solver`'s options
+    (carried in each run's payload)."""
     s = study.load(path)
     names = Names.packaged(fmi)
     s.check(names)
     specs = s.runs()
     payloads = {spec.run_id: spec.payload(names) for spec in specs}
+    if interface != "cs":
+        for payload in payloads.values():
+            payload["interface"] = {"name": interface, **(solver or {})}
     out = out or os.path.join("results", s.name)
     store = Store(out)
     finished = store.finished(specs, resume)

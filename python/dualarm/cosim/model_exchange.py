@@ -268,7 +268,8 @@ class ModelExchangeLoop:
 
 
 def load(loop: ClosedLoop, interface: str = "cs", **solver_options):
-    """The loop itself (`interface` "cs") or its Model Exchange master ("me")."""
+    """The loop itself (`interface` "cs"; `solver_options` are then unused) or its Model Exchange
+    master ("me") with ModelExchangeLoop's `solver_options`."""
     if interface == "cs":
         return loop
     if interface == "me":

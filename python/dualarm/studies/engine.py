@@ -15,6 +15,7 @@ import time
 from contextlib import contextmanager
 
 from .. import metrics, runner
+from ..cosim import model_exchange
 from . import scenario
 from .store import Store
 
@@ -23,6 +24,9 @@ def run_payload(loop, payload: dict) -> dict:
     """One run: its record (metrics row, or the status of a failure) and its timing: wall
     seconds, the CPU seconds of the process (all its threads) and of the thread that ran it."""
     started, cpu, own = time.perf_counter(), time.process_time(), time.thread_time()
+    if "interface" in payload:  # Model Exchange, with its solver's options
+        options = dict(payload["interface"])
+        loop = model_exchange.load(loop, options.pop("name"), **options)
     outcome = scenario.simulate(loop, payload["plant"], payload["controller"], payload["stop_time"],
                                 payload["step"], metrics.NEEDS_PLANT, metrics.NEEDS_CONTROLLER)
     row = metrics.row(outcome.result) if outcome.result is not None else metrics.failed(outcome.status)

@@ -1,0 +1,87 @@
+"""`python -m dualarm.commands.interfaces`: the paper's job as Model Exchange against Co-Simulation, side by side in one invocation.
+
+    python -m dualarm.commands.interfaces [--stop-time 5] [--jobs 2] [--fmi 2|3] [--solver cvode] [--rtol 1e-10]
+
+Each of the paper's runs is made twice in the same process, through the CS master and through
+the ME master (``cosim.model_exchange``), and compared at every sample: the largest joint-angle
+difference, and each cell of Tables 1-2 (ISE of e and u per joint) as a relative difference.
+Printed per run with both wall times and the ME solver's counts; then the largest of each over
+the job. The targets of issue 21: every cell within 1 %, the PID and SMC angles within 1e-6 rad.
+"""
+
+from __future__ import annotations
+
+import time
+
+import click
+import numpy as np
+
+from .. import metrics, paper, runner
+from ..cosim import model_exchange
+from ..cosim.wiring import JOINTS
+
+THETA = [f"theta[{j}]" for j in JOINTS]
+
+
+def compare(loop, task) -> dict:
+    """One of the paper's runs through both masters: timings, differences, the ME solver's counts."""
+    run, stop_time, step, solver = task
+    started = time.perf_counter()
+    cs = paper.simulate(loop, run, stop_time, step)
+    cs_seconds = time.perf_counter() - started
+    me_loop = model_exchange.load(loop, "me", **solver)
+    started = time.perf_counter()
+    me = paper.simulate(me_loop, run, stop_time, step)
+    me_seconds = time.perf_counter() - started
+    a, b = metrics.measure(me), metrics.measure(cs)
+    cells = {key: [abs(x / y - 1) if y else abs(x) for x, y in zip(getattr(a, key), getattr(b, key))]
+             for key in ("ise_e", "ise_u")}
+    return {"run": run.name, "cs_seconds": cs_seconds, "me_seconds": me_seconds,
+            "theta": [float(np.max(np.abs(me[n] - cs[n]))) for n in THETA], "cells": cells,
+            "stats": me_loop.stats}
+
+
+def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict) -> int:
+    runner.check(fmi)
+    tasks = [(run, stop_time, step, solver) for run in paper.RUNS]
+    what = solver["solver"] + (f" rtol {solver['rtol']:g}" if solver["solver"] == "cvode" else
+                               f" step {solver['solver_step']:g} s")
+    print(f"{len(tasks)} runs of {stop_time} s at h = {step} s, FMI {fmi}, each as CS and as ME ({what}), "
+          f"{jobs} process(es)", flush=True)
+    print(f"{'run':10s} {'CS s':>7s} {'ME s':>8s} {'ME/CS':>6s} {'max|dtheta| rad':>16s} "
+          f"{'ISE(e) cell':>12s} {'ISE(u) cell':>12s} {'steps':>8s} {'f evals':>9s} {'state ev':>8s}")
+    rows, started = [], time.perf_counter()
+    for finished in runner.run(compare, tasks, fmi=fmi, jobs=jobs):
+        r = finished.value
+        rows.append(r)
+        s = r["stats"]
+        print(f"{r['run']:10s} {r['cs_seconds']:7.2f} {r['me_seconds']:8.2f} {r['me_seconds'] / r['cs_seconds']:6.1f} "
+              f"{max(r['theta']):16.3e} {100 * max(r['cells']['ise_e']):11.5f}% {100 * max(r['cells']['ise_u']):11.5f}% "
+              f"{s['steps']:8d} {s['evaluations']:9d} {s['state events']:8d}", flush=True)
+    worst_theta = max(max(r["theta"]) for r in rows if r["run"] in ("PID", "SMC"))
+    worst_cell = max(max(max(r["cells"][k]) for k in r["cells"]) for r in rows if r["run"] in paper.TABLE_RUNS)
+    print(f"\nlargest joint-angle difference, PID and SMC: {worst_theta:.3e} rad (target 1e-6)")
+    print(f"largest difference of a cell of Tables 1-2: {100 * worst_cell:.5f} % (target 1 %)")
+    cs_total = sum(r["cs_seconds"] for r in rows)
+    me_total = sum(r["me_seconds"] for r in rows)
+    print(f"run time summed over the runs: CS {cs_total:.1f} s, ME {me_total:.1f} s ({me_total / cs_total:.1f}x); "
+          f"wall {time.perf_counter() - started:.1f} s")
+    return 0
+
+
+@click.command()
+@click.option("--stop-time", type=float, default=paper.STOP_TIME, show_default=True)
+@click.option("--step", type=float, default=paper.STEP, show_default=True)
+@click.option("--jobs", type=int, default=2, show_default=True, help="processes (0: in this process)")
+@click.option("--fmi", type=click.Choice(["2", "3"]), default="2", show_default=True)
+@click.option("--solver", type=click.Choice(["cvode", "rk4", "euler"]), default="cvode", show_default=True)
+@click.option("--rtol", type=float, default=1e-10, show_default=True)
+@click.option("--solver-step", type=float, default=1e-4, show_default=True)
+def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step):
+    """The paper's job as ME against CS: timings and differences, side by side."""
+    raise SystemExit(main(stop_time, step, jobs, int(fmi),
+                          {"solver": solver, "rtol": rtol, "solver_step": solver_step}))
+
+
+if __name__ == "__main__":
+    cli(prog_name="python -m dualarm.commands.interfaces")

@@ -69,9 +69,11 @@ def test_fmpy_runs_the_controller_alone_as_model_exchange(fmi, solver):
     me = simulate(fmi, CONTROLLER, "ModelExchange", output=outputs, solver=solver, step_size=1e-4)
     cs = simulate(fmi, CONTROLLER, "CoSimulation", output=outputs, step_size=1e-4)
     assert np.all(np.isfinite([me[n] for n in outputs]))
+    # fmpy records an event's instant twice, before and after it: the last row is after it.
+    at = np.searchsorted(me["time"], cs["time"], side="right") - 1
+    assert np.allclose(me["time"][at], cs["time"], rtol=0, atol=1e-12)
     for name in outputs:
-        at = np.searchsorted(me["time"], cs["time"][1:-1])
-        assert np.allclose(me[name][at], cs[name][1:-1], rtol=1e-9, atol=1e-9), name
+        assert np.allclose(me[name][at], cs[name], rtol=1e-9, atol=1e-9), name
 
 
 # The closed loop: the ME master against the CS master.

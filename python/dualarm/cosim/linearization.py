@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .fmus import Unpacked
-from .model_exchange import ModelInstance
+from .me_instance import ModelInstance
 
 _DOUBLES = ctypes.POINTER(ctypes.c_double)
 

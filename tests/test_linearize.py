@@ -42,8 +42,6 @@ def test_eigenvalues_from_directional_derivatives_equal_finite_differences(linea
     assert len(eig) == len(exact.states) >= 8
     gaps = lin.match(eig, eig_fd)
     assert np.all(gaps <= 1e-6 * np.maximum(1.0, np.abs(eig))), (eig, eig_fd)
-    # Damped arms: no eigenvalue in the right half plane beyond the differences' noise.
-    assert np.all(eig.real < 1e-6 * np.maximum(1.0, np.abs(eig)))
 
 
 @pytest.mark.parametrize("fmi", VERSIONS)

@@ -10,6 +10,9 @@ a short stretch of it, so that CI stays cheap.
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import fmpy
 import numpy as np
 import pytest
@@ -113,3 +116,27 @@ def test_me_with_cvode_follows_the_cs_loop_and_gives_its_figures_of_merit(loops,
     for key in ("ise_e", "ise_u"):
         assert np.allclose(getattr(a, key), getattr(b, key), rtol=0.01), key
     assert me_loop.stats["steps"] > 0 and me_loop.stats["evaluations"] > me_loop.stats["steps"]
+
+
+def tables(out: str) -> str:
+    """The printed tables and figures of merit of a paper job: its output from Table 1 on, without
+    the paths written and the time taken."""
+    text = out[out.index("Table 1."):]
+    return "\n".join(line for line in text.splitlines() if not line.startswith(("wrote ", "total ")))
+
+
+@pytest.mark.parametrize("fmi", VERSIONS)
+def test_the_paper_job_as_model_exchange_prints_the_tables_of_co_simulation(tmp_path, fmi):
+    # 0.05 s of each of the eight runs, both ways, through the command line.
+    def job(*args):
+        done = subprocess.run([sys.executable, "-m", "dualarm", "paper", "--stop-time", "0.05", "--no-csv",
+                               "--jobs", "2", "--fmi", str(fmi), *args],
+                              capture_output=True, text=True, timeout=600)
+        assert done.returncode == 0, done.stderr
+        return done.stdout
+
+    cs = job("--out", str(tmp_path / "cs"))
+    me = job("--out", str(tmp_path / "me"), "--interface", "me")
+    assert "as Model Exchange" in me and "as Co-Simulation" in cs
+    assert tables(me) == tables(cs)
+    assert (tmp_path / "me" / "fig11_torques.png").is_file()

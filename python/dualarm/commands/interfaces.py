@@ -1,6 +1,7 @@
 """`python -m dualarm.commands.interfaces`: the paper's job as Model Exchange against Co-Simulation, side by side in one invocation.
 
     python -m dualarm.commands.interfaces [--stop-time 5] [--jobs 2] [--fmi 2|3] [--solver cvode] [--rtol 1e-10]
+                                          [--runs PID,SMC]
 
 Each of the paper's runs is made twice in the same process, through the CS master and through
 the ME master (``cosim.model_exchange``), and compared at every sample: the largest joint-angle
@@ -41,9 +42,11 @@ def compare(loop, task) -> dict:
             "stats": me_loop.stats}
 
 
-def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict) -> int:
+def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names=None) -> int:
+    """`names`: the runs to make (default: all eight)."""
     runner.check(fmi)
-    tasks = [(run, stop_time, step, solver) for run in paper.RUNS]
+    chosen = [r for r in paper.RUNS if not names or r.name in names]
+    tasks = [(run, stop_time, step, solver) for run in chosen]
     what = solver["solver"] + (f" rtol {solver['rtol']:g}" if solver["solver"] == "cvode" else
                                f" step {solver['solver_step']:g} s")
     print(f"{len(tasks)} runs of {stop_time} s at h = {step} s, FMI {fmi}, each as CS and as ME ({what}), "
@@ -58,10 +61,12 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict) -> in
         print(f"{r['run']:10s} {r['cs_seconds']:7.2f} {r['me_seconds']:8.2f} {r['me_seconds'] / r['cs_seconds']:6.1f} "
               f"{max(r['theta']):16.3e} {100 * max(r['cells']['ise_e']):11.5f}% {100 * max(r['cells']['ise_u']):11.5f}% "
               f"{s['steps']:8d} {s['evaluations']:9d} {s['state events']:8d}", flush=True)
-    worst_theta = max(max(r["theta"]) for r in rows if r["run"] in ("PID", "SMC"))
-    worst_cell = max(max(max(r["cells"][k]) for k in r["cells"]) for r in rows if r["run"] in paper.TABLE_RUNS)
-    print(f"\nlargest joint-angle difference, PID and SMC: {worst_theta:.3e} rad (target 1e-6)")
-    print(f"largest difference of a cell of Tables 1-2: {100 * worst_cell:.5f} % (target 1 %)")
+    angles = [max(r["theta"]) for r in rows if r["run"] in ("PID", "SMC")]
+    cells = [max(max(r["cells"][k]) for k in r["cells"]) for r in rows if r["run"] in paper.TABLE_RUNS]
+    if angles:
+        print(f"\nlargest joint-angle difference, PID and SMC: {max(angles):.3e} rad (target 1e-6)")
+    if cells:
+        print(f"largest difference of a cell of Tables 1-2: {100 * max(cells):.5f} % (target 1 %)")
     cs_total = sum(r["cs_seconds"] for r in rows)
     me_total = sum(r["me_seconds"] for r in rows)
     print(f"run time summed over the runs: CS {cs_total:.1f} s, ME {me_total:.1f} s ({me_total / cs_total:.1f}x); "
@@ -77,10 +82,12 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict) -> in
 @click.option("--solver", type=click.Choice(["cvode", "rk4", "euler"]), default="cvode", show_default=True)
 @click.option("--rtol", type=float, default=1e-10, show_default=True)
 @click.option("--solver-step", type=float, default=1e-4, show_default=True)
-def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step):
+@click.option("--runs", default="", help="the runs to make, comma-separated (default: all eight)")
+def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step, runs):
     """The paper's job as ME against CS: timings and differences, side by side."""
     raise SystemExit(main(stop_time, step, jobs, int(fmi),
-                          {"solver": solver, "rtol": rtol, "solver_step": solver_step}))
+                          {"solver": solver, "rtol": rtol, "solver_step": solver_step},
+                          [n for n in runs.split(",") if n]))
 
 
 if __name__ == "__main__":

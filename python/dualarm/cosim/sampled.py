@@ -20,7 +20,7 @@ from .wiring import Wiring
 
 # The ME controller's sample period (s): its laws run at time events this far apart, as the CS
 # controller's at each communication step.
-SAMPLE_PERIOD = "sample_period"
+SAMPLE_PERIOD = "sample.period"
 
 
 def _row(record: np.ndarray, k: int):

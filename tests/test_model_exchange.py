@@ -39,12 +39,14 @@ def loops(tmp_path_factory):
 
 # fmpy's simulate_fmu alone, as Model Exchange against Co-Simulation.
 
-def simulate(fmi, name, fmi_type, **options):
+def simulate(fmi, name, fmi_type, output_interval=1e-3, **options):
+    """fmpy's simulate_fmu over 50 ms; for Co-Simulation the output interval is the
+    communication step."""
     path = str(locate(name, folder=facts.fmu_dir(fmi)))
     md = fmpy.read_model_description(path)
     assert md.modelExchange is not None, f"{path} declares no <ModelExchange>"
     assert md.coSimulation is not None, f"{path} declares no <CoSimulation>"
-    return fmpy.simulate_fmu(path, fmi_type=fmi_type, stop_time=0.05, output_interval=1e-3, **options)
+    return fmpy.simulate_fmu(path, fmi_type=fmi_type, stop_time=0.05, output_interval=output_interval, **options)
 
 
 @pytest.mark.parametrize("fmi", VERSIONS)
@@ -55,8 +57,8 @@ def test_fmpy_runs_the_plant_alone_as_model_exchange_close_to_co_simulation(fmi,
     # RK4 result; Euler at 1e-5 s its first-order error.
     options = {"solver": solver, "relative_tolerance": 1e-9} if solver == "CVode" else {"solver": solver,
                                                                                           "step_size": step}
-    me = simulate(fmi, PLANT, "ModelExchange", output=THETA, **options)
-    cs = simulate(fmi, PLANT, "CoSimulation", output=THETA, step_size=1e-4)
+    me = simulate(fmi, PLANT, "ModelExchange", output=THETA, output_interval=1e-4, **options)
+    cs = simulate(fmi, PLANT, "CoSimulation", output=THETA, output_interval=1e-4)
     for name in THETA:
         x = np.interp(cs["time"], me["time"], me[name])
         assert np.ptp(cs[name]) > 1e-4, f"{name} does not move: the comparison would show nothing"
@@ -69,8 +71,9 @@ def test_fmpy_runs_the_controller_alone_as_model_exchange(fmi, solver):
     # Without its measurements wired, the controller still computes its references, errors and
     # torques at its sample events: the same as the CS controller at its communication points.
     outputs = [f"theta_ref[{j}]" for j in JOINTS] + [f"u[{j}]" for j in JOINTS]
-    me = simulate(fmi, CONTROLLER, "ModelExchange", output=outputs, solver=solver, step_size=1e-4)
-    cs = simulate(fmi, CONTROLLER, "CoSimulation", output=outputs, step_size=1e-4)
+    me = simulate(fmi, CONTROLLER, "ModelExchange", output=outputs, solver=solver, step_size=1e-4,
+                  output_interval=1e-4)
+    cs = simulate(fmi, CONTROLLER, "CoSimulation", output=outputs, output_interval=1e-4)
     assert np.all(np.isfinite([me[n] for n in outputs]))
     # fmpy records an event's instant twice, before and after it: the last row is after it.
     at = np.searchsorted(me["time"], cs["time"], side="right") - 1

@@ -50,11 +50,11 @@ def simulate(fmi, name, fmi_type, output_interval=1e-3, **options):
 
 
 @pytest.mark.parametrize("fmi", VERSIONS)
-@pytest.mark.parametrize("solver, step, tolerance", [("CVode", None, 1e-7), ("Euler", 1e-5, 1e-4)])
+@pytest.mark.parametrize("solver, step, tolerance", [("CVode", None, 1e-9), ("Euler", 1e-5, 1e-5)])
 def test_fmpy_runs_the_plant_alone_as_model_exchange_close_to_co_simulation(fmi, solver, step, tolerance):
     # The default disturbances (10 N m, a new sample each ms) move the free arms: the angles
-    # change by about 1e-3 rad over the 50 ms. CVODE at a tight tolerance gives the CS plant's
-    # RK4 result; Euler at 1e-5 s its first-order error.
+    # change by about 1e-3 rad over the 50 ms. CVODE at rtol 1e-9 gives the CS plant's
+    # RK4 result (8e-11 rad apart when measured); Euler at 1e-5 s its first-order error (3.6e-6).
     options = {"solver": solver, "relative_tolerance": 1e-9} if solver == "CVode" else {"solver": solver,
                                                                                           "step_size": step}
     me = simulate(fmi, PLANT, "ModelExchange", output=THETA, output_interval=1e-4, **options)

@@ -1,8 +1,9 @@
 """The command line `dualarm` (or `python -m dualarm`): `paper` (the default), `run` (one scenario), `sweep` (a study).
 
-    dualarm [paper] [--out results] [--jobs N] [--fmi 2|3]
+    dualarm [paper] [--out results] [--jobs N] [--fmi 2|3] [--interface cs|me]
     dualarm run [SCENARIO.toml] [--set NAME=VALUE ...] [--stop-time S] [--step H] [--out DIR] [--fmi 2|3]
     dualarm sweep STUDY.toml [--out DIR] [--workers N | --scheduler tcp://HOST:PORT] [--resume] [--fmi 2|3]
+    dualarm linearize [--time T] [--state NAME=VALUE ...] [--input NAME=VALUE ...] [--out DIR] [--fmi 2|3]
 
 Each module of `commands` is the command of its name. Every command takes `--fmu-dir DIR`, the
 folder of the packaged FMUs (default: $DUALARM_FMU_DIR, else target/fmu of the checkout).
@@ -14,6 +15,11 @@ becomes that run's status. An interrupted sweep keeps every finished run; `--res
 `--master native|fmpy` chooses what steps the FMUs: the Rust host (the extension module
 dualarm_native, `cosim.native`) or fmpy (`cosim.master`), the same calls and the same results bit
 for bit; `sweep` defaults to native, `paper` and `run` to fmpy.
+`--interface me` (paper, run, sweep) runs them as Model Exchange: the plant integrated by CVODE
+(`--solver cvode`, `--rtol`) or fixed-step RK4 / Euler (`--solver rk4|euler`, `--solver-step`)
+between the sampled controller's events.
+The native master runs Co-Simulation only: `--interface me` runs on fmpy (`sweep --interface me`
+defaults to it; `--master native --interface me` is refused).
 """
 
 from __future__ import annotations
@@ -39,12 +45,46 @@ FMI_OPTION = click.option("--fmi", type=click.Choice(["2", "3"]), default="2", s
                           help="the FMI version of the FMUs to run")
 
 
-
-
 def master_option(default: str):
-    """`--master`: what steps the FMUs, the native host or fmpy (the same results)."""
-    return click.option("--master", type=click.Choice(["native", "fmpy"]), default=default, show_default=True,
-                        help="what steps the FMUs: the native host (dualarm_native) or fmpy; the same results")
+    """`--master`: what steps the FMUs, the native host or fmpy (the same results), `default` for
+    Co-Simulation; Model Exchange runs on fmpy (see `master_for`)."""
+    return click.option("--master", type=click.Choice(["native", "fmpy"]), default=None,
+                        help=f"what steps the FMUs: the native host (dualarm_native) or fmpy, the same results "
+                             f"[default: {default}; fmpy with --interface me]")
+
+
+def master_for(master: str | None, interface: str, default: str) -> str:
+    """The master a command runs on: the one asked for, else `default` for Co-Simulation and fmpy
+    for Model Exchange, which the native master does not run."""
+    if interface == "me":
+        if master == "native":
+            raise click.UsageError("--master native runs Co-Simulation only: --interface me runs on fmpy")
+        return "fmpy"
+    return master or default
+
+
+def interface_options(command):
+    """--interface cs|me and the Model Exchange solver's options, passed on as `interface` and
+    `solver` (a dict of ModelExchangeLoop's keywords)."""
+    from .cosim import model_exchange, solvers
+
+    options = [
+        click.option("--interface", type=click.Choice(list(model_exchange.INTERFACES)), default="cs",
+                     show_default=True, help="run the FMUs as Co-Simulation or as Model Exchange"),
+        click.option("--solver", type=click.Choice(list(solvers.SOLVERS)), default="cvode", show_default=True,
+                     help="--interface me: the plant's integrator"),
+        click.option("--rtol", type=float, default=1e-10, show_default=True,
+                     help="--interface me, CVODE: relative tolerance (absolute: rtol x each state's nominal)"),
+        click.option("--solver-step", type=float, default=1e-4, show_default=True,
+                     help="--interface me, rk4 or euler: the largest step, s"),
+    ]
+    for option in reversed(options):
+        command = option(command)
+    return command
+
+
+def solver_options(solver, rtol, solver_step) -> dict:
+    return {"solver": solver, "rtol": rtol, "solver_step": solver_step}
 
 
 def _fmu_dir(_ctx, _param, value):
@@ -83,14 +123,17 @@ def cli():
 @click.option("--no-csv", is_flag=True, help="skip the CSV files")
 @FMI_OPTION
 @master_option("fmpy")
+@interface_options
 @FMU_DIR_OPTION
-def paper_command(out, jobs, stop_time, step, no_csv, fmi, master):
+def paper_command(out, jobs, stop_time, step, no_csv, fmi, master, interface, solver, rtol, solver_step):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
     from .commands import paper as command
 
     with _answers():
         sys.exit(command.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
-                                               fmi=fmi, master=master)))
+                                               fmi=fmi, master=master_for(master, interface, "fmpy"),
+                                               interface=interface,
+                                               solver=solver_options(solver, rtol, solver_step))))
 
 
 @cli.command("run")
@@ -104,13 +147,17 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi, master):
 @click.option("--no-animation", is_flag=True, help="skip the GIF")
 @FMI_OPTION
 @master_option("fmpy")
+@interface_options
 @FMU_DIR_OPTION
-def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi, master):
+def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi, master, interface, solver, rtol,
+                solver_step):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
     from .commands import run
 
     with _answers():
-        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi, master))
+        sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi,
+                          master_for(master, interface, "fmpy"), interface,
+                          solver_options(solver, rtol, solver_step)))
 
 
 @cli.command("sweep")
@@ -123,8 +170,10 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, f
 @click.option("--no-progress", is_flag=True, help="no progress bar")
 @FMI_OPTION
 @master_option("native")
+@interface_options
 @FMU_DIR_OPTION
-def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi, master):
+def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi, master, interface, solver, rtol,
+                  solver_step):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from .commands import sweep
 
@@ -132,7 +181,27 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi,
         raise click.UsageError("--workers starts a local cluster, --scheduler uses another: give one of them")
 
     with _answers():
-        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi, master))
+        sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi,
+                            master_for(master, interface, "native"), interface,
+                            solver_options(solver, rtol, solver_step)))
+
+
+@cli.command("linearize")
+@click.option("--time", "time_", type=float, default=5.0, show_default=True, help="s: the operating point's time")
+@click.option("--state", "states", multiple=True, metavar="NAME=VALUE",
+              help="a continuous state of the plant by name (default: the grasped pose at rest); repeatable")
+@click.option("--input", "inputs", multiple=True, metavar="NAME=VALUE",
+              help="a plant input by name (default: grasp true, the torques that hold the rest); repeatable")
+@click.option("--set", "sets", multiple=True, metavar="NAME=VALUE", help="a plant parameter by name; repeatable")
+@click.option("--out", default="results/linearize", show_default=True, help="folder for the matrices and the figure")
+@FMI_OPTION
+@FMU_DIR_OPTION
+def linearize_command(time_, states, inputs, sets, out, fmi):
+    """A, B, C, D of the plant from its directional derivatives, A's eigenvalues, a Bode plot."""
+    from .commands import linearize
+
+    with _answers():
+        sys.exit(linearize.main(time_, states, inputs, sets, out, fmi))
 
 
 class _answers:

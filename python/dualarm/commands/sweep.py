@@ -22,7 +22,10 @@ from ..studies.store import Store
 PROGRESS_INTERVAL = 0.5
 
 
-def main(path, out, scheduler, workers, resume, progress, fmi: int = 2, master: str = "native") -> int:
+def main(path, out, scheduler, workers, resume, progress, fmi: int = 2, master: str = "native",
+         interface: str = "cs", solver: dict | None = None) -> int:
+    """`interface` "me": every run through the Model Exchange master (on fmpy) with `solver`'s
+    options (carried in each run's payload)."""
     if master == "native":
         native.require()
     s = study.load(path)
@@ -30,6 +33,9 @@ def main(path, out, scheduler, workers, resume, progress, fmi: int = 2, master: 
     s.check(names)
     specs = s.runs()
     payloads = {spec.run_id: spec.payload(names) for spec in specs}
+    if interface != "cs":
+        for payload in payloads.values():
+            payload["interface"] = {"name": interface, **(solver or {})}
     out = out or os.path.join("results", s.name)
     store = Store(out)
     finished = store.finished(specs, resume)

@@ -1,4 +1,4 @@
-"""The plant linearised at rest from its FMU's directional derivatives, in both FMI versions: A's eigenvalues equal those of a finite-difference Jacobian, the structure the kinematics dictates, the files and the figure of `dualarm linearize`.
+"""The plant linearised at rest from its FMU's directional derivatives, in the FMI versions whose FMUs declare it (conftest.MODEL_EXCHANGE_VERSIONS): A's eigenvalues equal those of a finite-difference Jacobian, the structure the kinematics dictates, the files and the figure of `dualarm linearize`.
 
 Independent truths: central differences of the FMU's own derivatives (GetDerivatives after
 SetContinuousStates / SetReal: no directional derivative involved); theta' = omega (so A's theta
@@ -14,12 +14,13 @@ import sys
 import numpy as np
 import pytest
 
+from conftest import MODEL_EXCHANGE_VERSIONS
 from dualarm.commands import linearize as command
 from dualarm.cosim import linearization as lin
 from dualarm.cosim.master import cleanup, load_pair
 from dualarm.cosim.wiring import JOINTS
 
-VERSIONS = (2, 3)
+VERSIONS = MODEL_EXCHANGE_VERSIONS
 
 
 @pytest.fixture(scope="module")

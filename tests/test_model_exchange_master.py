@@ -1,4 +1,4 @@
-"""The FMUs as Model Exchange, in both FMI versions: fmpy simulates each alone with CVODE and with Euler, and the Model Exchange master closes the paper's loop as the Co-Simulation master does.
+"""The FMUs as Model Exchange, in the FMI versions whose FMUs declare it (conftest.MODEL_EXCHANGE_VERSIONS): fmpy simulates each alone with CVODE and with Euler, and the Model Exchange master closes the paper's loop as the Co-Simulation master does.
 
 Independent truths: the Co-Simulation FMUs (the plant's own fixed-step RK4 at h_max = 1e-4 s,
 the controller's laws at each communication step), run by fmpy and by the CS master. The ME
@@ -17,14 +17,14 @@ import fmpy
 import numpy as np
 import pytest
 
-from conftest import locate
+from conftest import MODEL_EXCHANGE_VERSIONS, locate
 from dualarm import facts, metrics, paper
 from dualarm.cosim.fmus import CONTROLLER, PLANT
 from dualarm.cosim.master import cleanup, load_pair
 from dualarm.cosim.model_exchange import ModelExchangeLoop
 from dualarm.cosim.wiring import JOINTS
 
-VERSIONS = (2, 3)
+VERSIONS = MODEL_EXCHANGE_VERSIONS
 THETA = [f"theta[{j}]" for j in JOINTS]
 QUIET = {"noise.sigma": 0.0}
 

@@ -1,6 +1,6 @@
 """The plant linearised at rest from its FMU's directional derivatives, in the FMI versions whose FMUs declare it (conftest.MODEL_EXCHANGE_VERSIONS): A's eigenvalues equal those of a finite-difference Jacobian, the structure the kinematics dictates, the files and the figure of `dualarm linearize`.
 
-Independent truths: central differences of the FMU's own derivatives (GetDerivatives after
+Independent truths: second-order forward differences of the FMU's own derivatives (GetDerivatives after
 SetContinuousStates / SetReal: no directional derivative involved); theta' = omega (so A's theta
 rows are unit rows on omega, and B's are zero); and the operating point is a rest (x' = 0 there).
 """

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from conftest import MODEL_EXCHANGE_VERSIONS, SPECS, locate
+from conftest import MODEL_EXCHANGE_VERSIONS, locate
 from dualarm import facts
+from dualarm.cosim.fmus import CONTROLLER, PLANT
 
 # Constant torques that move every joint (N m; b = 100 N m s keeps the rates near u / b).
 TORQUES = {"u[1]": 20.0, "u[2]": -15.0, "u[3]": 10.0, "u[4]": 25.0}
@@ -87,7 +88,7 @@ def test_branch_switch_is_a_state_event(plant_fmu):
 
 @pytest.mark.parametrize("fmi", sorted(facts.FMI))
 def test_exactly_the_model_exchange_versions_declare_model_exchange(fmi):
-    for name in SPECS:
+    for name in (PLANT, CONTROLLER):
         md = read_model_description(str(locate(name, folder=facts.fmu_dir(fmi))))
         assert md.coSimulation is not None, name
         assert (md.modelExchange is not None) == (fmi in MODEL_EXCHANGE_VERSIONS), (fmi, name)

@@ -11,7 +11,7 @@ that state at rest (x' = 0, found from the exact B). `--time`, `--state NAME=VAL
 Written to --out: linearization.npz (A, B, C, D, the eigenvalues), A.csv, B.csv, C.csv, D.csv,
 linearization.json (the names of the states, inputs and outputs, the operating point and the
 eigenvalues), bode.png (u[i] -> theta[i] for each joint). The eigenvalues are printed beside
-those of a central finite-difference Jacobian of the FMU's derivatives, the check on the exact
+those of a forward finite-difference Jacobian of the FMU's derivatives, the check on the exact
 ones.
 """
 

@@ -8,7 +8,7 @@ fmi2GetDirectionalDerivative / fmi3GetDirectionalDerivative on a Model Exchange 
 Continuous-Time Mode, seeded with a unit vector of the state or input (FMI 2.0, 3.2.2 and
 fmi2GetDirectionalDerivative; FMI 3.0, "Getting Partial Derivatives": the derivative with respect
 to a state is taken by seeding its value reference). `finite_differences` gives the same matrices
-by central differences of the FMU's derivatives and outputs (fmi2GetDerivatives and GetReal after
+by second-order forward differences of the FMU's derivatives and outputs (fmi2GetDerivatives and GetReal after
 SetContinuousStates and SetReal), the check on the exact ones. The frequency responses are
 evaluated from the matrices directly (C (jw I - A)^-1 B + D, one solve per frequency): four
 transfer functions of a ten-state system need no control-systems package.
@@ -137,9 +137,18 @@ def directional(point: OperatingPoint, inputs, outputs) -> Linearization:
                          list(outputs), describe(point, inputs))
 
 
+def forward(values, d: float) -> np.ndarray:
+    """The second-order forward difference of f(x), f(x + d), f(x + 2 d)."""
+    return (-3.0 * values[0] + 4.0 * values[1] - values[2]) / (2.0 * d)
+
+
 def finite_differences(point: OperatingPoint, inputs, outputs, relative_step: float = 1e-6) -> Linearization:
-    """A, B, C, D by central differences of the FMU's derivatives and outputs, each state and
-    input perturbed by `relative_step` times its nominal (states) or max(1, |u|) (inputs)."""
+    """A, B, C, D by second-order one-sided (forward) differences of the FMU's derivatives and
+    outputs, (-3 f(x) + 4 f(x + d) - f(x + 2 d)) / (2 d), each state and input moved by
+    `relative_step` times its nominal (states) or max(1, |u|) (inputs). One-sided, not central:
+    the contact forces switch branch at load.ax = 0, where the plant at rest sits and takes the
+    branch of load.ax >= 0; a central difference there averages the two branches' slopes, a
+    forward one gives the slope of the branch the model takes, as its exact derivatives do."""
     x0 = point.x0.copy()
     u0 = point.reals(inputs) if inputs else np.zeros(0)
     nominals = np.abs(point.inst.nominals())
@@ -151,22 +160,22 @@ def finite_differences(point: OperatingPoint, inputs, outputs, relative_step: fl
     for j in range(len(x0)):
         d = relative_step * max(nominals[j], 1e-12)
         values = []
-        for sign in (1, -1):
+        for k in (0, 1, 2):
             x = x0.copy()
-            x[j] += sign * d
+            x[j] += k * d
             point.set_states(x)
             values.append(evaluate())
-        columns.append((values[0] - values[1]) / (2 * d))
+        columns.append(forward(values, d))
     point.set_states(x0)
     for j, name in enumerate(inputs):
         d = relative_step * max(1.0, abs(u0[j]))
         values = []
-        for sign in (1, -1):
+        for k in (0, 1, 2):
             u = u0.copy()
-            u[j] += sign * d
+            u[j] += k * d
             point.set_reals(inputs, u)
             values.append(evaluate())
-        columns.append((values[0] - values[1]) / (2 * d))
+        columns.append(forward(values, d))
     if len(inputs):
         point.set_reals(inputs, u0)
     nx = len(x0)

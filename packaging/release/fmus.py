@@ -34,6 +34,7 @@ class Fmu:
     interfaces: tuple  # ("cs",), ("cs", "me"), ...
     platforms: tuple  # folders below binaries/
     inputs: tuple  # names of the input variables
+    continuous_inputs: tuple  # those of them that are continuous (Real, Float32/64)
     start_values: dict  # input name -> start value text
     start: float
     stop: float
@@ -52,11 +53,14 @@ def read(path: pathlib.Path) -> Fmu:
         variables = list(root.find("ModelVariables"))
     else:
         variables = list(root.find("ModelVariables").iter("ScalarVariable"))
-    inputs, starts = [], {}
+    inputs, continuous, starts = [], [], {}
     for v in variables:
         if v.get("causality") != "input":
             continue
         inputs.append(v.get("name"))
+        real = v.tag.startswith("Float") or any(c.tag == "Real" for c in v)
+        if real and v.get("variability", "continuous") == "continuous":
+            continuous.append(v.get("name"))
         start = v.get("start")
         if start is None:  # FMI 2.0: the start value is on the type element
             start = next((c.get("start") for c in v if c.get("start") is not None), "0")
@@ -66,7 +70,7 @@ def read(path: pathlib.Path) -> Fmu:
     step = float(experiment.get("stepSize", "1e-3")) if experiment is not None else 1e-3
     stop = start + DURATION
     return Fmu(path, "3.0" if version.startswith("3") else "2.0", path.stem, interfaces, platforms,
-               tuple(inputs), starts, start, stop, step)
+               tuple(inputs), tuple(continuous), starts, start, stop, step)
 
 
 def fmus(folder: pathlib.Path) -> list:
@@ -79,12 +83,17 @@ def number(text: str) -> float:
     return {"true": 1.0, "false": 0.0}[text] if text in ("true", "false") else float(text)
 
 
-def input_table(fmu: Fmu):
-    """The stimuli: every input held at its start value from start to stop (None without inputs)."""
-    if not fmu.inputs:
+def input_table(fmu: Fmu, interface: str):
+    """The stimuli of `interface`: every input held at its start value from start to stop (None
+    without inputs). Model Exchange's table has the continuous inputs only: fmpy sets every input
+    of its table at every evaluation in Continuous-Time Mode too, where the FMI standard lets no
+    discrete input change (the FMUs refuse it), and a discrete input held at its start value needs
+    no stimulus."""
+    names = fmu.continuous_inputs if interface == "me" else fmu.inputs
+    if not names:
         return None
-    dtype = [("time", np.float64)] + [(n, np.float64) for n in fmu.inputs]
-    rows = [tuple([t] + [number(fmu.start_values[n]) for n in fmu.inputs]) for t in (fmu.start, fmu.stop)]
+    dtype = [("time", np.float64)] + [(n, np.float64) for n in names]
+    rows = [tuple([t] + [number(fmu.start_values[n]) for n in names]) for t in (fmu.start, fmu.stop)]
     return np.array(rows, dtype=dtype)
 
 
@@ -98,7 +107,7 @@ def simulate(fmu: Fmu, interface: str, path: pathlib.Path | None = None, inputs=
         step_size=fmu.step,
         output_interval=fmu.step,
         relative_tolerance=REL_TOL,
-        input=inputs if inputs is not None else input_table(fmu),
+        input=inputs if inputs is not None else input_table(fmu, interface),
     )
 
 

@@ -37,7 +37,7 @@ def write(fmu: fmus.Fmu, folder: pathlib.Path) -> None:
         fmus.write_table(folder / f"{i}_ref.csv", result)
         (folder / f"{i}_ref.opt").write_text(fmus.ref_opt(fmu))
         stimuli = ""
-        table = fmus.input_table(fmu)
+        table = fmus.input_table(fmu, i)
         if table is not None:
             fmus.write_table(folder / f"{i}_in.csv", table)
             stimuli = f'    <Stimuli source="{i}_in.csv"/>\n'

@@ -21,7 +21,7 @@ except ModuleNotFoundError:  # Python 3.10
 REPO = Path(__file__).resolve().parents[1]
 # The folder the package this test imports lives in, for the processes it starts.
 SITE = str(Path(dualarm.__file__).resolve().parents[1])
-COMMANDS = ("paper", "run", "sweep")
+COMMANDS = ("paper", "run", "sweep", "linearize")
 
 
 def python(*args, cwd=None, **env):

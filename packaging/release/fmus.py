@@ -107,6 +107,10 @@ def simulate(fmu: Fmu, interface: str, path: pathlib.Path | None = None, inputs=
         step_size=fmu.step,
         output_interval=fmu.step,
         relative_tolerance=REL_TOL,
+        # Model Exchange records the output grid only, as Co-Simulation does: with the states
+        # before and after every event too (the controller's sample events, one per step), the
+        # table passes the cross-check rules' 1 MB limit for a reference result.
+        record_events=False,
         input=inputs if inputs is not None else input_table(fmu, interface),
     )
 

@@ -306,9 +306,25 @@ fn each_interface_refuses_the_other_ones_calls_and_states() {
     let mut s = null_mut();
     assert_eq!(me.get_state(&mut s), Status::Ok);
     refused(&cs, || cs.set_state(s), &["Model Exchange", "Co-Simulation"]);
+    // Serialized, it is refused already when deserialized: it could never be set.
+    let bytes = me.serialize(s);
+    let mut t = null_mut();
+    refused(
+        &cs,
+        || cs.deserialize(&bytes, &mut t),
+        &["Model Exchange", "Co-Simulation"],
+    );
+    assert!(t.is_null());
     assert_eq!(me.free_state(&mut s), Status::Ok);
     assert_eq!(cs.get_state(&mut s), Status::Ok);
     refused(&me, || me.set_state(s), &["Co-Simulation", "Model Exchange"]);
+    let bytes = cs.serialize(s);
+    refused(
+        &me,
+        || me.deserialize(&bytes, &mut t),
+        &["Co-Simulation", "Model Exchange"],
+    );
+    assert!(t.is_null());
     assert_eq!(cs.free_state(&mut s), Status::Ok);
     let _ = &mut x;
 }

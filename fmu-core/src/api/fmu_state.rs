@@ -90,7 +90,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 }
 
 /// `fmi2DeSerializeFMUstate`, `fmi3DeserializeFMUState`: creates a state (or overwrites `*state`); the instance itself is
-/// not changed.
+/// not changed. A state of the other interface is refused here already: it could never be set.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     f: impl Call,
     c: Component,
@@ -104,6 +104,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             let data = slice(bytes as *const u8, size, "serializedState")?;
             let core: Core<M> = snapshot::decode(inst.guid(), data)?;
             core.check_restorable()?;
+            inst.check_interface_of(&core)?;
             snapshot::store(slot, core, inst.guid())
         })
     }

@@ -72,8 +72,10 @@ def test_a_malformed_study_names_the_line_and_the_key_and_runs_nothing(tmp_path)
 
 
 def test_an_interrupted_sweep_keeps_its_runs_and_resume_completes_it_without_duplicates(tmp_path):
+    # Whole 5 s runs: on the native master a 0.5 s run takes milliseconds, and the sixty of them
+    # could end between the third result on disk and the interrupt.
     path = tmp_path / "sixty.toml"
-    path.write_text('[study]\nname = "sixty"\nstop_time = 0.5\n[[case]]\nname = "PID"\nlaw = "PID"\n'
+    path.write_text('[study]\nname = "sixty"\nstop_time = 5.0\n[[case]]\nname = "PID"\nlaw = "PID"\n'
                     '[[case]]\nname = "SMC"\nlaw = "SMC"\n[seeds]\ncount = 30\n')
     out = tmp_path / "out"
     runs = out / "runs"

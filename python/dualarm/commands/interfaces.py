@@ -1,18 +1,21 @@
 """`python -m dualarm.commands.interfaces`: the paper's job as Model Exchange against Co-Simulation, side by side in one invocation.
 
     python -m dualarm.commands.interfaces [--stop-time 5] [--jobs 2] [--fmi 2|3] [--solver cvode] [--rtol 1e-10]
-                                          [--runs PID,SMC]
+                                          [--runs PID,SMC] [--cs-h-max 1e-5]
 
 Each of the paper's runs is made twice in the same process, through the CS master and through
 the ME master (``cosim.model_exchange``), and compared at every sample: the largest joint-angle
 difference, and each cell of Tables 1-2 (ISE of e and u per joint) as a relative difference.
 Printed per run with both wall times and the ME solver's counts; then the largest of each over
 the job. The targets of issue 21: every cell within 1 %, the PID and SMC angles within 1e-6 rad.
+``--cs-h-max`` shortens the CS plant's internal RK4 step (``solver.h_max``, the exchange step stays
+``--step``): the reference for SMC-sign, whose CS run at the paper's step is not converged.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import click
 import numpy as np
@@ -26,9 +29,10 @@ THETA = [f"theta[{j}]" for j in JOINTS]
 
 def compare(loop, task) -> dict:
     """One of the paper's runs through both masters: timings, differences, the ME solver's counts."""
-    run, stop_time, step, solver = task
+    run, stop_time, step, solver, cs_h_max = task
     started = time.perf_counter()
-    cs = paper.simulate(loop, run, stop_time, step)
+    cs_run = run if cs_h_max is None else replace(run, plant=run.plant + (("solver.h_max", cs_h_max),))
+    cs = paper.simulate(loop, cs_run, stop_time, step)
     cs_seconds = time.perf_counter() - started
     me_loop = model_exchange.load(loop, "me", **solver)
     started = time.perf_counter()
@@ -42,15 +46,17 @@ def compare(loop, task) -> dict:
             "stats": me_loop.stats}
 
 
-def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names=None) -> int:
-    """`names`: the runs to make (default: all eight)."""
+def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names=None,
+         cs_h_max: float | None = None) -> int:
+    """`names`: the runs to make (default: all eight); `cs_h_max`: the CS plant's solver.h_max."""
     runner.check(fmi)
     chosen = [r for r in paper.RUNS if not names or r.name in names]
-    tasks = [(run, stop_time, step, solver) for run in chosen]
+    tasks = [(run, stop_time, step, solver, cs_h_max) for run in chosen]
     what = solver["solver"] + (f" rtol {solver['rtol']:g}" if solver["solver"] == "cvode" else
                                f" step {solver['solver_step']:g} s")
     print(f"{len(tasks)} runs of {stop_time} s at h = {step} s, FMI {fmi}, each as CS and as ME ({what}), "
-          f"{jobs} process(es)", flush=True)
+          f"{jobs} process(es)" + ("" if cs_h_max is None else f", CS plant's solver.h_max {cs_h_max:g} s"),
+          flush=True)
     print(f"{'run':10s} {'CS s':>7s} {'ME s':>8s} {'ME/CS':>6s} {'max|dtheta| rad':>16s} "
           f"{'ISE(e) cell':>12s} {'ISE(u) cell':>12s} {'steps':>8s} {'f evals':>9s} {'state ev':>8s}")
     rows, started = [], time.perf_counter()
@@ -83,11 +89,13 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names
 @click.option("--rtol", type=float, default=1e-10, show_default=True)
 @click.option("--solver-step", type=float, default=1e-4, show_default=True)
 @click.option("--runs", default="", help="the runs to make, comma-separated (default: all eight)")
-def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step, runs):
+@click.option("--cs-h-max", type=float, default=None,
+              help="the CS plant's internal RK4 step, solver.h_max (default: the plant's, the step)")
+def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step, runs, cs_h_max):
     """The paper's job as ME against CS: timings and differences, side by side."""
     raise SystemExit(main(stop_time, step, jobs, int(fmi),
                           {"solver": solver, "rtol": rtol, "solver_step": solver_step},
-                          [n for n in runs.split(",") if n]))
+                          [n for n in runs.split(",") if n], cs_h_max))
 
 
 if __name__ == "__main__":

@@ -43,6 +43,7 @@ mod interface;
 mod items;
 mod library;
 mod locate;
+mod me_methods;
 mod model_exchange;
 mod states;
 mod symbols;

@@ -157,10 +157,11 @@ impl<I: Import> Shared<I> {
 }
 
 /// The methods alike in both versions of a library type `Library { shared: Arc<Shared> }`:
-/// loading, the root, the variables by name, the function table and `GetVersion` (`$get_version`
-/// its C name).
+/// loading, the root, the variables by name, the function table, `GetVersion` (`$get_version`
+/// its C name), and instantiation up to the version's call (`$instantiate` for Co-Simulation,
+/// `$instantiate_me` for Model Exchange: their C names).
 macro_rules! library_methods {
-    ($version:expr, $get_version:literal) => {
+    ($version:expr, $get_version:literal, $instantiate:literal, $instantiate_me:literal) => {
         impl Library {
             /// Loads a `.fmu` archive (extracted to a temporary directory, removed when the
             /// library and its last instance are dropped) or an extracted FMU directory.
@@ -249,6 +250,45 @@ macro_rules! library_methods {
             pub fn version(&self) -> String {
                 // SAFETY: no argument; returns a static string.
                 unsafe { crate::dynlib::cstr((self.shared.functions.get_version)()) }
+            }
+
+            #[doc = concat!("`", $instantiate, "`, debug logging off.")]
+            pub fn instantiate(&self, name: &str) -> Result<Instance> {
+                self.instantiate_with(name, Options::default())
+            }
+
+            #[doc = concat!("`", $instantiate_me, "`, debug logging off.")]
+            pub fn instantiate_model_exchange(&self, name: &str) -> Result<Instance> {
+                self.instantiate_model_exchange_with(name, Options::default())
+            }
+
+            /// Runs the instantiate call `function` (`call`, given the C name and the options
+            /// with the environment that will own the messages) for an instance called `name`;
+            /// an instance of this library, or the call's error with the messages it logged if
+            /// it returned NULL.
+            fn instantiate_by(
+                &self,
+                function: &'static str,
+                name: &str,
+                mut options: Options,
+                call: impl FnOnce(
+                    *const std::ffi::c_char,
+                    &Options,
+                    &crate::logger::Environment,
+                ) -> *mut std::ffi::c_void,
+            ) -> Result<Instance> {
+                let c_name = std::ffi::CString::new(name)
+                    .map_err(|_| crate::Error::Usage("the name contains a NUL byte".into()))?;
+                let env = crate::logger::Environment::new(name, options.echo, options.callback.take());
+                let c = call(c_name.as_ptr(), &options, &env);
+                if c.is_null() {
+                    return Err(crate::Error::Call {
+                        function,
+                        status: crate::Status::Error,
+                        messages: env.texts_since(0),
+                    });
+                }
+                Ok(Instance::new(self.shared.clone(), c, env))
             }
         }
     };

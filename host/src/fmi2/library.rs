@@ -2,7 +2,6 @@
 //! of `binaries/<platform>/` opened with every `fmi2*` function resolved, its variables and
 //! enumeration items by name, and `fmi2Instantiate` (Co-Simulation or Model Exchange).
 
-use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -11,8 +10,7 @@ use crate::fmi2::description::{Description, EnumerationType};
 use crate::fmi2::ffi::{self, Boolean, CallbackFunctions, Functions, MeFunctions};
 use crate::fmi2::{logger, Instance};
 use crate::library::{library_methods, Import};
-use crate::logger::Environment;
-use crate::{archive, items, Error, Options, Result, Status, Type, Variable, Version};
+use crate::{archive, items, Error, Options, Result, Type, Variable, Version};
 
 /// FMI 2.0 to the opening code both versions share.
 pub(crate) struct Fmi2;
@@ -87,7 +85,12 @@ pub struct Library {
 /// The platform folder of `binaries/` whose library this build of the host loads.
 pub const PLATFORM: &str = facts::THIS_FMI2_PLATFORM;
 
-library_methods!(Version::Fmi2, "fmi2GetVersion");
+library_methods!(
+    Version::Fmi2,
+    "fmi2GetVersion",
+    "fmi2Instantiate (Co-Simulation)",
+    "fmi2Instantiate (Model Exchange)"
+);
 
 impl Library {
     /// The GUID from modelDescription.xml.
@@ -134,19 +137,9 @@ impl Library {
         unsafe { cstr((self.shared.functions.get_types_platform)()) }
     }
 
-    /// `fmi2Instantiate` as a Co-Simulation slave, debug logging off.
-    pub fn instantiate(&self, name: &str) -> Result<Instance> {
-        self.instantiate_with(name, Options::default())
-    }
-
-    /// `fmi2Instantiate` with `options`.
+    /// `fmi2Instantiate` as a Co-Simulation slave with `options`.
     pub fn instantiate_with(&self, name: &str, options: Options) -> Result<Instance> {
         self.instantiate_as(name, options, ffi::CO_SIMULATION)
-    }
-
-    /// `fmi2Instantiate` as a Model Exchange instance, debug logging off.
-    pub fn instantiate_model_exchange(&self, name: &str) -> Result<Instance> {
-        self.instantiate_model_exchange_with(name, Options::default())
     }
 
     /// `fmi2Instantiate` as a Model Exchange instance with `options`; a usage error if the FMU
@@ -162,37 +155,29 @@ impl Library {
 
     /// `fmi2Instantiate` of the `fmi2Type` `kind`.
     fn instantiate_as(&self, name: &str, options: Options, kind: std::ffi::c_int) -> Result<Instance> {
-        let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
-        let env = Environment::new(name, options.echo, options.callback);
-        let callbacks = CallbackFunctions {
-            logger: Some(logger::c_logger()),
-            allocate_memory: Some(calloc),
-            free_memory: Some(free),
-            step_finished: None,
-            component_environment: env.as_ptr(),
-        };
         let f = &self.shared.functions;
-        // SAFETY: valid strings and callbacks; the environment outlives the instance (both are
-        // owned by the returned Instance, which frees the instance first).
-        let c = unsafe {
-            (f.instantiate)(
-                c_name.as_ptr(),
-                kind,
-                self.shared.token.as_ptr(),
-                self.shared.resources.as_ptr(),
-                &callbacks,
-                Boolean::from(options.visible),
-                Boolean::from(options.logging_on),
-            )
-        };
-        if c.is_null() {
-            return Err(Error::Call {
-                function: "fmi2Instantiate",
-                status: Status::Error,
-                messages: env.texts_since(0),
-            });
-        }
-        Ok(Instance::new(self.shared.clone(), c, env))
+        self.instantiate_by("fmi2Instantiate", name, options, |c_name, options, env| {
+            let callbacks = CallbackFunctions {
+                logger: Some(logger::c_logger()),
+                allocate_memory: Some(calloc),
+                free_memory: Some(free),
+                step_finished: None,
+                component_environment: env.as_ptr(),
+            };
+            // SAFETY: valid strings and callbacks; the environment outlives the instance (both
+            // are owned by the returned Instance, which frees the instance first).
+            unsafe {
+                (f.instantiate)(
+                    c_name,
+                    kind,
+                    self.shared.token.as_ptr(),
+                    self.shared.resources.as_ptr(),
+                    &callbacks,
+                    Boolean::from(options.visible),
+                    Boolean::from(options.logging_on),
+                )
+            }
+        })
     }
 }
 

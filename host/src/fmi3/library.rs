@@ -3,7 +3,6 @@
 //! variables and enumeration items by name, `fmi3InstantiateCoSimulation` and
 //! `fmi3InstantiateModelExchange`.
 
-use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -12,8 +11,7 @@ use crate::fmi3::description::{Description, EnumerationType};
 use crate::fmi3::ffi::{Boolean, Functions, MeFunctions};
 use crate::fmi3::{logger, Instance};
 use crate::library::{library_methods, Import};
-use crate::logger::Environment;
-use crate::{items, Error, Options, Result, Status, Type, Variable, Version};
+use crate::{items, Error, Options, Result, Type, Variable, Version};
 
 /// FMI 3.0 to the opening code both versions share.
 pub(crate) struct Fmi3;
@@ -102,7 +100,12 @@ pub fn binary_path(root: &Path, identifier: &str) -> PathBuf {
         .join(format!("{identifier}.{extension}"))
 }
 
-library_methods!(Version::Fmi3, "fmi3GetVersion");
+library_methods!(
+    Version::Fmi3,
+    "fmi3GetVersion",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateModelExchange"
+);
 
 impl Library {
     /// The instantiationToken from modelDescription.xml.
@@ -143,48 +146,35 @@ impl Library {
         self.type_item(self.declared_type(variable)?, item)
     }
 
-    /// `fmi3InstantiateCoSimulation`, debug logging off.
-    pub fn instantiate(&self, name: &str) -> Result<Instance> {
-        self.instantiate_with(name, Options::default())
-    }
-
     /// `fmi3InstantiateCoSimulation` with `options`: no event mode, no early return, no
     /// intermediate variables (this project's FMUs offer none of them).
     pub fn instantiate_with(&self, name: &str, options: Options) -> Result<Instance> {
-        let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
-        let env = Environment::new(name, options.echo, options.callback);
         let f = &self.shared.functions;
-        // SAFETY: valid strings and callback; the environment outlives the instance (both are
-        // owned by the returned Instance, which frees the instance first).
-        let c = unsafe {
-            (f.instantiate_co_simulation)(
-                c_name.as_ptr(),
-                self.shared.token.as_ptr(),
-                self.shared.resources.as_ptr(),
-                Boolean::from(options.visible),
-                Boolean::from(options.logging_on),
-                0,
-                0,
-                std::ptr::null(),
-                0,
-                env.as_ptr(),
-                Some(logger::callback()),
-                None,
-            )
-        };
-        if c.is_null() {
-            return Err(Error::Call {
-                function: "fmi3InstantiateCoSimulation",
-                status: Status::Error,
-                messages: env.texts_since(0),
-            });
-        }
-        Ok(Instance::new(self.shared.clone(), c, env))
-    }
-
-    /// `fmi3InstantiateModelExchange`, debug logging off.
-    pub fn instantiate_model_exchange(&self, name: &str) -> Result<Instance> {
-        self.instantiate_model_exchange_with(name, Options::default())
+        self.instantiate_by(
+            "fmi3InstantiateCoSimulation",
+            name,
+            options,
+            |c_name, options, env| {
+                // SAFETY: valid strings and callback; the environment outlives the instance (both
+                // are owned by the returned Instance, which frees the instance first).
+                unsafe {
+                    (f.instantiate_co_simulation)(
+                        c_name,
+                        self.shared.token.as_ptr(),
+                        self.shared.resources.as_ptr(),
+                        Boolean::from(options.visible),
+                        Boolean::from(options.logging_on),
+                        0,
+                        0,
+                        std::ptr::null(),
+                        0,
+                        env.as_ptr(),
+                        Some(logger::callback()),
+                        None,
+                    )
+                }
+            },
+        )
     }
 
     /// `fmi3InstantiateModelExchange` with `options`; a usage error if the FMU declares no
@@ -196,28 +186,19 @@ impl Library {
             .me
             .as_ref()
             .ok_or_else(|| crate::model_exchange::not_declared(FUNCTION))?;
-        let c_name = CString::new(name).map_err(|_| Error::Usage("the name contains a NUL byte".into()))?;
-        let env = Environment::new(name, options.echo, options.callback);
-        // SAFETY: valid strings and callback; the environment outlives the instance (both are
-        // owned by the returned Instance, which frees the instance first).
-        let c = unsafe {
-            (me.instantiate_model_exchange)(
-                c_name.as_ptr(),
-                self.shared.token.as_ptr(),
-                self.shared.resources.as_ptr(),
-                Boolean::from(options.visible),
-                Boolean::from(options.logging_on),
-                env.as_ptr(),
-                Some(logger::callback()),
-            )
-        };
-        if c.is_null() {
-            return Err(Error::Call {
-                function: FUNCTION,
-                status: Status::Error,
-                messages: env.texts_since(0),
-            });
-        }
-        Ok(Instance::new(self.shared.clone(), c, env))
+        self.instantiate_by(FUNCTION, name, options, |c_name, options, env| {
+            // SAFETY: as for Co-Simulation.
+            unsafe {
+                (me.instantiate_model_exchange)(
+                    c_name,
+                    self.shared.token.as_ptr(),
+                    self.shared.resources.as_ptr(),
+                    Boolean::from(options.visible),
+                    Boolean::from(options.logging_on),
+                    env.as_ptr(),
+                    Some(logger::callback()),
+                )
+            }
+        })
     }
 }

@@ -101,6 +101,28 @@ fn io(lib: &impl Fmu) -> Io {
 
 const H: f64 = 1e-3;
 
+/// Reads every output back into `outputs` (the Reals) and fresh vectors (the others).
+fn read_outputs(inst: &mut impl Slave, io: &Io, outputs: &mut [f64]) -> Result<(), Box<dyn Error>> {
+    inst.get_real_into(&io.real_outputs, outputs)?;
+    inst.get_integer(&io.integer_outputs)?;
+    inst.get_enumeration(&io.enumeration_outputs)?;
+    inst.get_boolean(&io.boolean_outputs)?;
+    Ok(())
+}
+
+/// The FMU-state calls once each: a state got, updated, serialized, deserialized into a copy,
+/// the copy set, both freed.
+fn state_round_trip(inst: &mut impl Slave) -> Result<(), Box<dyn Error>> {
+    let state = inst.get_fmu_state()?;
+    inst.update_fmu_state(&state)?;
+    let bytes = inst.serialize_fmu_state(&state)?;
+    let copy = inst.deserialize_fmu_state(&bytes)?;
+    inst.set_fmu_state(&copy)?;
+    inst.free_fmu_state(state)?;
+    inst.free_fmu_state(copy)?;
+    Ok(())
+}
+
 /// `steps` communication steps from `t`: inputs near their start values, outputs read back.
 fn run(
     inst: &mut impl Slave,
@@ -112,10 +134,7 @@ fn run(
     let vrs: Vec<u32> = io.real_inputs.iter().map(|v| v.0).collect();
     let mut outputs = vec![0.0; io.real_outputs.len()];
     for k in 0..steps {
-        inst.get_real_into(&io.real_outputs, &mut outputs)?;
-        inst.get_integer(&io.integer_outputs)?;
-        inst.get_enumeration(&io.enumeration_outputs)?;
-        inst.get_boolean(&io.boolean_outputs)?;
+        read_outputs(inst, io, &mut outputs)?;
         let values: Vec<f64> = io
             .real_inputs
             .iter()
@@ -147,13 +166,7 @@ fn cycle<L: Fmu>(lib: &L, io: &Io, i: usize, steps: usize) -> Result<u64, Box<dy
         return Err("a call that must be refused succeeded".into());
     }
 
-    let state = inst.get_fmu_state()?;
-    inst.update_fmu_state(&state)?;
-    let bytes = inst.serialize_fmu_state(&state)?;
-    let copy = inst.deserialize_fmu_state(&bytes)?;
-    inst.set_fmu_state(&copy)?;
-    inst.free_fmu_state(state)?;
-    inst.free_fmu_state(copy)?;
+    state_round_trip(&mut inst)?;
     run(&mut inst, io, &mut t, 2, 0)?;
 
     inst.reset()?;
@@ -186,10 +199,7 @@ fn me_run(
             .unzip()
     };
     for k in 0..steps {
-        inst.get_real_into(&io.real_outputs, &mut outputs)?;
-        inst.get_integer(&io.integer_outputs)?;
-        inst.get_enumeration(&io.enumeration_outputs)?;
-        inst.get_boolean(&io.boolean_outputs)?;
+        read_outputs(inst, io, &mut outputs)?;
         let (vrs, values) = split(true, k);
         inst.set_real(&vrs, &values)?;
         if k == 0 || k == grasp_at {
@@ -225,13 +235,7 @@ fn me_cycle<L: Fmu>(lib: &L, io: &Io, i: usize, steps: usize) -> Result<u64, Box
         return Err("a call that must be refused succeeded".into());
     }
 
-    let state = inst.get_fmu_state()?;
-    inst.update_fmu_state(&state)?;
-    let bytes = inst.serialize_fmu_state(&state)?;
-    let copy = inst.deserialize_fmu_state(&bytes)?;
-    inst.set_fmu_state(&copy)?;
-    inst.free_fmu_state(state)?;
-    inst.free_fmu_state(copy)?;
+    state_round_trip(&mut inst)?;
     euler.read_back(&mut inst)?;
     me_run(&mut inst, &mut euler, io, 2, 0)?;
 

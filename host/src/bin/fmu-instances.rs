@@ -46,78 +46,57 @@ fn rss() -> Result<u64, Box<dyn Error>> {
 
 const H: f64 = 1e-3;
 
-/// Initializes and steps `inst` to `steps * H` and returns its Real outputs (as bits).
-fn advance(inst: &mut impl Slave, outs: &[u32], steps: usize) -> Result<Vec<u64>, Box<dyn Error>> {
-    inst.initialize(0.0, None)?;
-    for k in 0..steps {
-        inst.do_step(k as f64 * H, H)?;
-    }
-    Ok(inst.get_real(outs)?.iter().map(|x| x.to_bits()).collect())
-}
-
-/// As [`advance`] for an ME instance: initialized and `steps` Euler steps, its states and Real
-/// outputs (as bits), and the Euler loop to go on with.
-fn me_advance(
-    inst: &mut impl ModelExchange,
+/// Initializes `inst` and advances it `steps` steps of `H` in `interface`: its results as bits
+/// (Co-Simulation: its Real outputs after `do_step`s; Model Exchange: its states and Real
+/// outputs after Euler steps) and, for Model Exchange, the Euler loop to go on with.
+fn advance<I: ModelExchange>(
+    inst: &mut I,
+    interface: Interface,
     outs: &[u32],
     steps: usize,
-) -> Result<(Vec<u64>, Euler), Box<dyn Error>> {
-    let mut euler = Euler::initialize(inst, 0.0, None)?;
-    for _ in 0..steps {
-        euler.step(inst, H)?;
-    }
+) -> Result<(Vec<u64>, Option<Euler>), Box<dyn Error>> {
+    let (x, euler) = match interface {
+        Interface::CoSimulation => {
+            inst.initialize(0.0, None)?;
+            for k in 0..steps {
+                inst.do_step(k as f64 * H, H)?;
+            }
+            (Vec::new(), None)
+        }
+        Interface::ModelExchange => {
+            let mut euler = Euler::initialize(inst, 0.0, None)?;
+            for _ in 0..steps {
+                euler.step(inst, H)?;
+            }
+            (euler.x.clone(), Some(euler))
+        }
+    };
     let y = inst.get_real(outs)?;
-    Ok((euler.x.iter().chain(&y).map(|x| x.to_bits()).collect(), euler))
+    Ok((x.iter().chain(&y).map(|x| x.to_bits()).collect(), euler))
+}
+
+/// One more step of `H` after `steps` of them: by the Euler loop of Model Exchange, if there is
+/// one, else `do_step`.
+fn one_more<I: ModelExchange>(
+    inst: &mut I,
+    euler: Option<&mut Euler>,
+    steps: usize,
+) -> Result<(), Box<dyn Error>> {
+    match euler {
+        Some(euler) => {
+            euler.step(inst, H)?;
+        }
+        None => inst.do_step(steps as f64 * H, H)?,
+    }
+    Ok(())
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
     let (fmu, count, steps, interface) = args()?;
-    match (fmi_version(&fmu)?, interface) {
-        (Version::Fmi2, Interface::CoSimulation) => instances::<fmi2::Library>(&fmu, count, steps),
-        (Version::Fmi3, Interface::CoSimulation) => instances::<fmi3::Library>(&fmu, count, steps),
-        (Version::Fmi2, Interface::ModelExchange) => me_instances::<fmi2::Library>(&fmu, count, steps),
-        (Version::Fmi3, Interface::ModelExchange) => me_instances::<fmi3::Library>(&fmu, count, steps),
+    match fmi_version(&fmu)? {
+        Version::Fmi2 => instances::<fmi2::Library>(&fmu, count, steps, interface),
+        Version::Fmi3 => instances::<fmi3::Library>(&fmu, count, steps, interface),
     }
-}
-
-/// [`instances`] as Model Exchange.
-fn me_instances<L: Fmu>(fmu: &str, count: usize, steps: usize) -> Result<(), Box<dyn Error>> {
-    let lib = L::load(Path::new(fmu))?;
-    let outs = lib.outputs(Type::Real);
-    let mut lone = lib.instantiate_model_exchange("lone")?;
-    let (expected, _) = me_advance(&mut lone, &outs, steps)?;
-    let state = lone.get_fmu_state()?;
-    let state_size = lone.serialize_fmu_state(&state)?.len();
-    lone.free_fmu_state(state)?;
-    drop(lone);
-
-    let before = rss()?;
-    let mut instances = Vec::with_capacity(count);
-    for i in 0..count {
-        instances.push(lib.instantiate_model_exchange(&format!("instance{i}"))?);
-    }
-    let mut loops = Vec::with_capacity(count);
-    for inst in &mut instances {
-        loops.push(me_advance(inst, &outs, steps)?);
-    }
-    // One more step for every instance while all are alive: none disturbs another.
-    for (inst, (_, euler)) in instances.iter_mut().zip(&mut loops) {
-        euler.step(inst, H)?;
-    }
-    let after = rss()?;
-    if let Some(i) = loops.iter().position(|(r, _)| *r != expected) {
-        return Err(format!("ME instance {i} differs from the lone instance").into());
-    }
-    report(
-        lib.model_name(),
-        " as Model Exchange",
-        count,
-        steps,
-        before,
-        after,
-        state_size,
-    );
-    Ok(())
 }
 
 fn report(
@@ -144,14 +123,27 @@ fn report(
     println!("serialized FMU state: {state_size} bytes");
 }
 
-fn instances<L: Fmu>(fmu: &str, count: usize, steps: usize) -> Result<(), Box<dyn Error>> {
+fn instances<L: Fmu>(
+    fmu: &str,
+    count: usize,
+    steps: usize,
+    interface: Interface,
+) -> Result<(), Box<dyn Error>> {
     let lib = L::load(Path::new(fmu))?;
     let outs = lib.outputs(Type::Real);
+    let instantiate = |name: &str| match interface {
+        Interface::CoSimulation => lib.instantiate(name),
+        Interface::ModelExchange => lib.instantiate_model_exchange(name),
+    };
+    let (what, suffix) = match interface {
+        Interface::CoSimulation => ("instance", ""),
+        Interface::ModelExchange => ("ME instance", " as Model Exchange"),
+    };
 
     // The lone instance first, so that one-time allocations (the FMU's tables, the allocator's
     // arenas) are in the "before" figure.
-    let mut lone = lib.instantiate("lone")?;
-    let expected = advance(&mut lone, &outs, steps)?;
+    let mut lone = instantiate("lone")?;
+    let (expected, _) = advance(&mut lone, interface, &outs, steps)?;
     let state = lone.get_fmu_state()?;
     let state_size = lone.serialize_fmu_state(&state)?.len();
     lone.free_fmu_state(state)?;
@@ -160,20 +152,20 @@ fn instances<L: Fmu>(fmu: &str, count: usize, steps: usize) -> Result<(), Box<dy
     let before = rss()?;
     let mut instances = Vec::with_capacity(count);
     for i in 0..count {
-        instances.push(lib.instantiate(&format!("instance{i}"))?);
+        instances.push(instantiate(&format!("instance{i}"))?);
     }
     let mut results = Vec::with_capacity(count);
     for inst in &mut instances {
-        results.push(advance(inst, &outs, steps)?);
+        results.push(advance(inst, interface, &outs, steps)?);
     }
     // One more step for every instance while all are alive: none disturbs another.
-    for inst in &mut instances {
-        inst.do_step(steps as f64 * H, H)?;
+    for (inst, (_, euler)) in instances.iter_mut().zip(&mut results) {
+        one_more(inst, euler.as_mut(), steps)?;
     }
     let after = rss()?;
-    if let Some(i) = results.iter().position(|r| *r != expected) {
-        return Err(format!("instance {i} differs from the lone instance").into());
+    if let Some(i) = results.iter().position(|(r, _)| *r != expected) {
+        return Err(format!("{what} {i} differs from the lone instance").into());
     }
-    report(lib.model_name(), "", count, steps, before, after, state_size);
+    report(lib.model_name(), suffix, count, steps, before, after, state_size);
     Ok(())
 }

@@ -45,6 +45,18 @@ class Result:
         return self.values[name]
 
 
+def result(loop, grid: Grid, values: dict, plant_parameters: dict | None,
+           controller_parameters: dict | None) -> Result:
+    """The Result of a run of `loop` (its `plant` and `controller`, as a ClosedLoop has them)
+    on `grid` that recorded `values`, given the parameters the run was asked to set."""
+    return Result(
+        time=grid.times(),
+        values=values,
+        plant_parameters=loop.plant.parameters(plant_parameters),
+        controller_parameters=loop.controller.parameters(controller_parameters),
+    )
+
+
 def drain(stepper):
     """Runs a `ClosedLoop.steps` generator to its end and returns its Result."""
     while True:
@@ -121,12 +133,7 @@ class ClosedLoop:
                     inst.set(params)
             yield from STEPPERS[calls](plant, ctrl, grid, wiring)
 
-        return Result(
-            time=grid.times(),
-            values=wiring.recorded(),
-            plant_parameters=self.plant.parameters(plant_parameters),
-            controller_parameters=self.controller.parameters(controller_parameters),
-        )
+        return result(self, grid, wiring.recorded(), plant_parameters, controller_parameters)
 
 
 def load_pair(directory: str | None = None, fmus: str | None = None, fmi: int = 2) -> ClosedLoop:

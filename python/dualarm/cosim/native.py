@@ -20,7 +20,7 @@ from fmpy.fmi1 import FMICallException
 from .. import facts
 from . import messages
 from .loops import failed, stopped
-from .master import ClosedLoop, Result
+from .master import ClosedLoop, Result, result
 from .fmus import set_calls
 from .wiring import GRASP, MEASUREMENTS, TORQUES, Grid, outputs, recorded
 
@@ -102,12 +102,8 @@ class NativeLoop:
                 print(f"[{instance}] {text}")
         if failure is not None:
             raise self.exception(*failure)
-        return Result(
-            time=grid.times(),
-            values=recorded(plant_outputs, controller_outputs, rec_p, rec_c),
-            plant_parameters=self.plant.parameters(plant_parameters),
-            controller_parameters=self.controller.parameters(controller_parameters),
-        )
+        values = recorded(plant_outputs, controller_outputs, rec_p, rec_c)
+        return result(self, grid, values, plant_parameters, controller_parameters)
 
     def exception(self, instance: str, function: str, status: int, stage: str, t: float) -> Exception:
         """What the fmpy master raises for this failed call."""

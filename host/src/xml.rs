@@ -134,6 +134,40 @@ pub(crate) fn start(e: &Element, variable: &str, ty: Type) -> Result<Option<Valu
     })
 }
 
+/// Checks a version's reader (its [`crate::library::Import`]) on the ModelExchange element:
+/// `plain`, a description of the Co-Simulation `M_id` alone, has no ME, no state and no
+/// indicator; `me` has the ME `M_me` too and `counts` (indicators, states, as `count` reads them).
+#[cfg(test)]
+pub(crate) fn check_model_exchange<I: crate::library::Import>(
+    plain: &str,
+    me: &str,
+    count: fn(&I::Description) -> (usize, usize),
+    counts: (usize, usize),
+) {
+    let interfaces = |xml| {
+        let d = I::read(xml).unwrap();
+        let ids = (
+            I::me_identifier(&d).map(str::to_string),
+            I::identifier(&d).map(str::to_string),
+        );
+        (ids, count(&d))
+    };
+    let id = |s: &str| Some(s.to_string());
+    assert_eq!(interfaces(plain), ((None, id("M_id")), (0, 0)));
+    assert_eq!(interfaces(me), ((id("M_me"), id("M_id")), counts));
+}
+
+/// `xml` with `<ModelExchange modelIdentifier="M_me"/>` before its `<CoSimulation` and
+/// `structure` at the start of its `<ModelStructure>`.
+#[cfg(test)]
+pub(crate) fn with_model_exchange(xml: &str, structure: &str) -> String {
+    xml.replace(
+        "<CoSimulation ",
+        r#"<ModelExchange modelIdentifier="M_me"/><CoSimulation "#,
+    )
+    .replace("<ModelStructure>", &format!("<ModelStructure>{structure}"))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

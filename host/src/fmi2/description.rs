@@ -234,31 +234,12 @@ mod tests {
 
     #[test]
     fn model_exchange_and_its_counts_are_read() {
-        let d = Description::from_xml(XML).unwrap();
-        assert_eq!(
-            (
-                d.model_exchange.as_deref(),
-                d.number_of_event_indicators,
-                d.number_of_continuous_states
-            ),
-            (None, 0, 0)
+        let me = xml::with_model_exchange(
+            &XML.replace(r#"numberOfEventIndicators="0""#, r#"numberOfEventIndicators="3""#),
+            r#"<Derivatives><Unknown index="2"/><Unknown index="2" dependencies=""/></Derivatives>"#,
         );
-        let me = XML
-            .replace(r#"numberOfEventIndicators="0""#, r#"numberOfEventIndicators="3""#)
-            .replace("<CoSimulation ", r#"<ModelExchange modelIdentifier="M_me"/><CoSimulation "#)
-            .replace(
-                "<ModelStructure>",
-                r#"<ModelStructure><Derivatives><Unknown index="2"/><Unknown index="2" dependencies=""/></Derivatives>"#,
-            );
-        let d = Description::from_xml(&me).unwrap();
-        assert_eq!(
-            (d.model_exchange.as_deref(), d.co_simulation.as_deref()),
-            (Some("M_me"), Some("M_id"))
-        );
-        assert_eq!(
-            (d.number_of_event_indicators, d.number_of_continuous_states),
-            (3, 2)
-        );
+        let count = |d: &Description| (d.number_of_event_indicators, d.number_of_continuous_states);
+        xml::check_model_exchange::<crate::fmi2::library::Fmi2>(XML, &me, count, (3, 2));
         let e = Description::from_xml(&me.replace(
             r#"numberOfEventIndicators="3""#,
             r#"numberOfEventIndicators="-1""#,

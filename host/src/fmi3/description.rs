@@ -164,30 +164,15 @@ mod tests {
 
     #[test]
     fn model_exchange_and_its_counts_are_read() {
-        let d = Description::from_xml(XML).unwrap();
-        assert_eq!(
-            (
-                d.model_exchange.as_deref(),
-                d.number_of_event_indicators,
-                d.number_of_continuous_states
+        let me = xml::with_model_exchange(
+            XML,
+            concat!(
+                r#"<ContinuousStateDerivative valueReference="1"/><ContinuousStateDerivative valueReference="1"/>"#,
+                r#"<InitialUnknown valueReference="1"/><EventIndicator valueReference="1"/>"#,
             ),
-            (None, 0, 0)
         );
-        let me = XML
-            .replace("<CoSimulation ", r#"<ModelExchange modelIdentifier="M_me"/><CoSimulation "#)
-            .replace(
-                "<ModelStructure>",
-                r#"<ModelStructure><ContinuousStateDerivative valueReference="1"/><ContinuousStateDerivative valueReference="1"/><InitialUnknown valueReference="1"/><EventIndicator valueReference="1"/>"#,
-            );
-        let d = Description::from_xml(&me).unwrap();
-        assert_eq!(
-            (d.model_exchange.as_deref(), d.co_simulation.as_deref()),
-            (Some("M_me"), Some("M_id"))
-        );
-        assert_eq!(
-            (d.number_of_event_indicators, d.number_of_continuous_states),
-            (1, 2)
-        );
+        let count = |d: &Description| (d.number_of_event_indicators, d.number_of_continuous_states);
+        xml::check_model_exchange::<crate::fmi3::library::Fmi3>(XML, &me, count, (1, 2));
     }
 
     #[test]

@@ -115,7 +115,7 @@ const WRITABLE: u16 = mask(&[
 const WRITABLE_DISCRETE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, EventMode]);
 /// Model Exchange: the two modes between initialization and termination.
 const EVENT_OR_CONTINUOUS: u16 = mask(&[EventMode, ContinuousTimeMode]);
-/// fmi2GetEventIndicators, fmi2GetContinuousStates.
+/// fmi2GetEventIndicators, fmi2GetContinuousStates, fmi2GetDerivatives.
 const ME_READABLE: u16 = mask(&[
     InitializationMode,
     EventMode,
@@ -224,11 +224,19 @@ impl Function {
             Function::EnterEventMode | Function::SetTime => EVENT_OR_CONTINUOUS,
             Function::NewDiscreteStates | Function::EnterContinuousTimeMode => mask(&[EventMode]),
             Function::CompletedIntegratorStep | Function::SetContinuousStates => mask(&[ContinuousTimeMode]),
-            Function::GetDerivatives => mask(&[EventMode, ContinuousTimeMode, Terminated, Error]),
-            Function::GetEventIndicators | Function::GetContinuousStates => ME_READABLE,
-            Function::GetNominalsOfContinuousStates => {
-                mask(&[Instantiated, EventMode, ContinuousTimeMode, Terminated, Error])
+            // fmi2GetDerivatives in Initialization Mode: the table of 3.2.3 and the "Bugfix in
+            // FMI 2.0.1" note above it.
+            Function::GetEventIndicators | Function::GetContinuousStates | Function::GetDerivatives => {
+                ME_READABLE
             }
+            Function::GetNominalsOfContinuousStates => mask(&[
+                Instantiated,
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ]),
         }
     }
 

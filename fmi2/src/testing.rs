@@ -13,9 +13,11 @@ mod fmu_state;
 mod handle;
 mod host_log;
 mod library;
+mod model_exchange;
 mod values;
 
 pub use fmu_core::testing::*;
 pub use handle::{Inst, INSTANCE_NAME};
 pub use host_log::{callbacks, logger, HostLog};
 pub use library::{fmu, guid, instantiate_raw};
+pub use model_exchange::{call_model_exchange, indicators_of, states_of, MeArgs, MeResult, ME_FUNCTIONS};

@@ -1,7 +1,8 @@
 //! The state machine of FMI 2.0.4 section 4.2.4 (Co-Simulation), checked call by call: every
 //! instance function in every state an instance can reach, for the toy, the plant and the
-//! controller; and the layer's table against the standard's Model Exchange table of section
-//! 3.2.3. The real FMUs reach neither Error nor Fatal (see `REAL_REACHABLE`): the toy
+//! controller; the layer's table against the standard's Model Exchange table of section
+//! 3.2.3, and that table call by call on Model Exchange instances of the plant and the
+//! controller. The real FMUs reach neither Error nor Fatal (see `REAL_REACHABLE`): the toy
 //! covers those states.
 
 // Test code: a failed unwrap or expect is a failed test (clippy.toml allows them only inside
@@ -203,16 +204,6 @@ fn the_me_table_has_every_instance_function_once() {
     assert_eq!(ME_TABLE.len(), INSTANCE_FUNCTIONS.len() + ME_FUNCTIONS.len());
 }
 
-/// Where the layer's table departs from the standard's ME table today, each written out so that
-/// neither a new departure nor the fix of one goes unnoticed: the standard allows
-/// fmi2GetDerivatives and fmi2GetNominalsOfContinuousStates in Initialization Mode (the table of
-/// 3.2.3; for fmi2GetDerivatives also the "Bugfix in FMI 2.0.1" note above it), the layer refuses
-/// both there. The fix belongs in `fmi2/src/state.rs`; this list then goes.
-const ME_DEPARTURES: [&str; 2] = [
-    "fmi2GetDerivatives in InitializationMode: layer false, standard true",
-    "fmi2GetNominalsOfContinuousStates in InitializationMode: layer false, standard true",
-];
-
 /// The layer's table agrees with the standard's Model Exchange table in every state an ME
 /// instance has (for the Co-Simulation functions, in Event and Continuous-Time Mode, the two
 /// states only ME reaches), and refuses the ME functions in the states only Co-Simulation
@@ -248,10 +239,95 @@ fn layer_table_matches_the_standard_for_model_exchange() {
             }
         }
     }
-    assert_eq!(
-        mismatches, ME_DEPARTURES,
-        "the layer's ME table against the standard's"
+    assert!(
+        mismatches.is_empty(),
+        "the layer's ME table against the standard's: {mismatches:#?}"
     );
+}
+
+/// Every function (the common ones, Co-Simulation's and the ten of Model Exchange) in every
+/// state a Model Exchange instance reaches (see `ME_REACHABLE`), with valid arguments, against
+/// the standard's ME table: where it allows the call, the call is not refused for its sequence
+/// (and succeeds unless the FMU declares the feature absent); elsewhere it is refused, with the
+/// reason logged, and the instance is unchanged: state, snapshot bytes, white-box view.
+fn every_function_in_every_model_exchange_state<S: Subject>() {
+    let (mut cases, mut refused) = (0, 0);
+    for state in ME_REACHABLE {
+        for f in INSTANCE_FUNCTIONS.into_iter().chain(ME_FUNCTIONS) {
+            cases += 1;
+            let inst = Inst::<S>::model_exchange();
+            let mut ctx = context(&inst);
+            ctx.time = drive_me(&inst, state);
+            let before = inst.fingerprint();
+            inst.take();
+
+            let result = call_valid(&inst, f, &mut ctx);
+            let records = inst.take();
+            let what = format!("{} (ME): {} in state {}", S::LABEL, f.name(), state.name());
+            let sequence = records
+                .iter()
+                .any(|r| r.message.contains("illegal call sequence"));
+            if me_allowed(f, state) {
+                assert!(!sequence, "{what}: refused for its call sequence: {records:?}");
+                if succeeds_when_allowed::<S>(f) {
+                    assert_eq!(result.status, Status::Ok, "{what}: {records:?}");
+                    assert_ne!(result.wrote, Some(false), "{what}: output not written");
+                } else {
+                    assert_eq!(result.status, Status::Error, "{what}");
+                }
+            } else {
+                refused += 1;
+                assert_eq!(result.status, Status::Error, "{what}: {records:?}");
+                // The table refuses it, or (a Co-Simulation function in a state both interfaces
+                // share) the interface does; the input and output derivatives are offered by
+                // neither.
+                let expected = if f.allowed_in(state) {
+                    assert!(CS_ONLY.contains(&f), "{what}: the layer's table allows it");
+                    if matches!(
+                        f,
+                        Function::SetRealInputDerivatives | Function::GetRealOutputDerivatives
+                    ) {
+                        "not supported".to_string()
+                    } else {
+                        "made for Model Exchange, not for Co-Simulation".to_string()
+                    }
+                } else {
+                    format!("illegal call sequence in state {}", state.name())
+                };
+                let prefix = format!("{}: ", f.name());
+                assert!(
+                    records.len() == 1
+                        && records[0].status == Status::Error
+                        && records[0].message.starts_with(&prefix)
+                        && records[0].message.contains(&expected),
+                    "{what}: {records:?}"
+                );
+                assert_ne!(result.wrote, Some(true), "{what}: wrote its output");
+                assert_eq!(inst.state(), state, "{what}");
+                assert!(inst.fingerprint() == before, "{what}: the instance changed");
+            }
+            release(&inst, &mut ctx);
+        }
+    }
+    println!(
+        "call sequence, {} (Model Exchange): {cases} (function, state) cases, {refused} refused",
+        S::LABEL
+    );
+    assert_eq!(
+        cases,
+        (INSTANCE_FUNCTIONS.len() + ME_FUNCTIONS.len()) * ME_REACHABLE.len()
+    );
+}
+
+mod every_function_in_every_model_exchange_state {
+    #[test]
+    fn plant() {
+        super::every_function_in_every_model_exchange_state::<::fmu_plant::Plant>()
+    }
+    #[test]
+    fn controller() {
+        super::every_function_in_every_model_exchange_state::<::fmu_controller::Controller>()
+    }
 }
 
 for_each_subject!(

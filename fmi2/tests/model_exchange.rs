@@ -25,6 +25,14 @@ const NX: usize = 10;
 
 /// A plant instantiated for Model Exchange and initialized at t = 0, in Event Mode.
 fn model_exchange() -> Inst<Plant> {
+    let inst = instantiated();
+    inst.init(0.0, None);
+    assert_eq!(inst.state(), State::EventMode);
+    inst
+}
+
+/// A plant instantiated for Model Exchange, not yet initialized.
+fn instantiated() -> Inst<Plant> {
     let host = HostLog::new();
     let cb = host.callbacks();
     let name = CString::new(INSTANCE_NAME).unwrap();
@@ -33,10 +41,7 @@ fn model_exchange() -> Inst<Plant> {
     let c = unsafe { instantiate_raw::<Plant>(name.as_ptr(), MODEL_EXCHANGE, g.as_ptr(), null(), &cb, true) };
     assert!(!c.is_null(), "{:?}", host.records());
     // SAFETY: instantiated with callbacks into `host`, owned by nothing else.
-    let inst = unsafe { Inst::adopt(c, host) };
-    inst.init(0.0, None);
-    assert_eq!(inst.state(), State::EventMode);
-    inst
+    unsafe { Inst::adopt(c, host) }
 }
 
 fn new_discrete_states(inst: &Inst<Plant>) -> (Status, EventInfo) {
@@ -66,6 +71,71 @@ fn derivatives(inst: &Inst<Plant>) -> [f64; NX] {
         Status::Ok
     );
     dx
+}
+
+fn nominals(inst: &Inst<Plant>) -> [f64; NX] {
+    let mut n = [f64::NAN; NX];
+    // SAFETY: an array of NX.
+    assert_eq!(
+        unsafe { api::get_nominals_of_continuous_states::<Plant>(inst.c(), n.as_mut_ptr(), NX) },
+        Status::Ok
+    );
+    n
+}
+
+/// fmi2GetDerivatives and fmi2GetNominalsOfContinuousStates in Initialization Mode (FMI 2.0.4
+/// 3.2.3): the derivatives at the start values and inputs set there, the very values read
+/// right after in Event Mode and in Continuous-Time Mode at the same state.
+#[test]
+fn derivatives_read_in_initialization_mode_are_those_after_it() {
+    let inst = instantiated();
+    assert_eq!(inst.setup(0.0, None), Status::Ok);
+    assert_eq!(inst.enter(), Status::Ok);
+    // A start away from rest and torques on every joint, so that every term is at work.
+    let omega0: Vec<u32> = (1..=4).map(|j| vr::<Plant>(&format!("omega0[{j}]"))).collect();
+    let u: Vec<u32> = (1..=4).map(|j| vr::<Plant>(&format!("u[{j}]"))).collect();
+    let (w0, u0) = ([0.3, -0.2, 0.1, 0.4], [1.5, -0.5, 0.25, 2.0]);
+    assert_eq!(inst.set_real(&omega0, &w0), Status::Ok, "{:?}", inst.take());
+    let initial = derivatives(&inst);
+    // der(theta) = omega: the start values set are the state the derivatives are taken at.
+    assert_eq!(&initial[..4], &w0);
+    assert_eq!(&states(&inst)[4..8], &w0);
+    // An input set in Initialization Mode moves the accelerations read there.
+    assert_eq!(inst.set_real(&u, &u0), Status::Ok, "{:?}", inst.take());
+    let initial = derivatives(&inst);
+    assert!(initial.iter().all(|v| v.is_finite()), "{initial:?}");
+    let nominal = nominals(&inst);
+    let x = states(&inst);
+    assert_eq!(inst.exit(), Status::Ok, "{:?}", inst.take());
+    assert_eq!(inst.state(), State::EventMode);
+    assert_eq!(states(&inst), x);
+    assert_eq!(derivatives(&inst), initial, "Event Mode");
+    assert_eq!(nominals(&inst), nominal);
+    // SAFETY: a live instance in Event Mode.
+    assert_eq!(
+        unsafe { api::enter_continuous_time_mode::<Plant>(inst.c()) },
+        Status::Ok
+    );
+    assert_eq!(derivatives(&inst), initial, "Continuous-Time Mode");
+    let (s, back) = inst.get_real(&u);
+    assert_eq!((s, back), (Status::Ok, u0.to_vec()));
+}
+
+/// In Initialization Mode with an invalid parameter the derivatives are refused with the
+/// parameter named, and the instance is unchanged.
+#[test]
+fn derivatives_in_initialization_mode_refuse_invalid_parameters() {
+    let inst = instantiated();
+    assert_eq!(inst.setup(0.0, None), Status::Ok);
+    assert_eq!(inst.enter(), Status::Ok);
+    assert_eq!(inst.set_real(&[vr::<Plant>("load.T_f")], &[-1.0]), Status::Ok);
+    let mut dx = [0.0; NX];
+    // SAFETY: an array of NX.
+    refused(
+        &inst,
+        || unsafe { api::get_derivatives::<Plant>(inst.c(), dx.as_mut_ptr(), NX) },
+        &["fmi2GetDerivatives", "load.T_f"],
+    );
 }
 
 #[test]

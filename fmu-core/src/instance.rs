@@ -150,6 +150,35 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// In initialization mode, the model at the current start values, parameters and inputs,
+    /// for the Model Exchange reads allowed there (states, derivatives, event indicators): the
+    /// initialization [`Instance::refresh_initial_outputs`] does, kept only if it succeeds, so
+    /// that a refused read changes nothing. Outside initialization mode the model is current.
+    pub(crate) fn initial_model(&mut self) -> Outcome {
+        if self.core.state != State::InitializationMode {
+            return Ok(());
+        }
+        let core = &mut self.core;
+        if core.outputs_stale {
+            let mut model = core.model.clone();
+            validate(&model)
+                .map_err(|errors| Failure::refused(format!("invalid parameters: {}", join(&errors))))?;
+            model
+                .initialize(core.start_time, &self.log)
+                .map_err(|e| Failure::refused(format!("initialization failed: {e}")))?;
+            core.model = model;
+            core.outputs_stale = false;
+            core.outputs_ready = true;
+        }
+        if core.outputs_ready {
+            Ok(())
+        } else {
+            Err(Failure::refused(
+                "the initial state is not computed: the parameters were invalid when last read",
+            ))
+        }
+    }
+
     /// fmi2SetupExperiment.
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Outcome {
         if !start.is_finite() {

@@ -149,9 +149,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetContinuousStates, fmi3GetContinuousStates.
-    pub fn continuous_states(&self, x: &mut [f64]) -> Outcome {
+    pub fn continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(x.len(), number_of_states::<M>(), "continuous states")?;
+        self.initial_model()?;
         self.core.model.continuous_states(x);
         Ok(())
     }
@@ -165,9 +166,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives.
-    pub fn derivatives(&self, dx: &mut [f64]) -> Outcome {
+    pub fn derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(dx.len(), number_of_states::<M>(), "state derivatives")?;
+        self.initial_model()?;
         let t = self.core.time;
         self.core
             .model
@@ -176,9 +178,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2GetEventIndicators, fmi3GetEventIndicators.
-    pub fn event_indicators(&self, z: &mut [f64]) -> Outcome {
+    pub fn event_indicators(&mut self, z: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(z.len(), M::EVENT_INDICATORS, "event indicators")?;
+        self.initial_model()?;
         let t = self.core.time;
         self.core
             .model

@@ -2,7 +2,9 @@
 //! derivative functions.
 //!
 //! This layer offers no input or output derivatives: those functions refuse, as its
-//! modelDescription says.
+//! modelDescription says. The status family belongs to Co-Simulation: an instance made for
+//! Model Exchange is refused in every state (the table lets Terminated through, a state both
+//! interfaces share).
 
 use libc::c_int;
 
@@ -12,7 +14,18 @@ use fmu_core::api::guard::{guard, ok, unsupported};
 use fmu_core::api::pointers::out;
 use fmu_core::logging::Category;
 use fmu_core::outcome::Failure;
-use fmu_core::Model;
+use fmu_core::{Instance, Interface, Model};
+
+/// Refuses a Co-Simulation status call on an instance made for Model Exchange.
+fn co_simulation<M: Model>(inst: &Instance<M>) -> Result<(), Failure> {
+    if inst.interface() == Interface::CoSimulation {
+        Ok(())
+    } else {
+        Err(Failure::refused(
+            "the instance was made for Model Exchange, not for Co-Simulation",
+        ))
+    }
+}
 
 /// `fmi2SetRealInputDerivatives`: not offered (canInterpolateInputs="false").
 pub unsafe fn set_real_input_derivatives<M: Model>(c: Component) -> Status {
@@ -60,7 +73,8 @@ pub unsafe fn cancel_step<M: Model>(c: Component) -> Status {
 /// `fmi2GetStatus`: only fmi2DoStepStatus exists, and only after fmi2Pending, which never happens.
 pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut Status) -> Status {
     unsafe {
-        guard::<M, _>(c, Function::GetStatus, |_| {
+        guard::<M, _>(c, Function::GetStatus, |inst| {
+            co_simulation(inst)?;
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")"
@@ -73,6 +87,7 @@ pub unsafe fn get_status<M: Model>(c: Component, kind: c_int, value: *mut Status
 pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f64) -> Status {
     unsafe {
         guard::<M, _>(c, Function::GetRealStatus, |inst| {
+            co_simulation(inst)?;
             let value = out(value, "value")?;
             if kind != LAST_SUCCESSFUL_TIME {
                 return Err(Failure::refused(format!(
@@ -88,7 +103,8 @@ pub unsafe fn get_real_status<M: Model>(c: Component, kind: c_int, value: *mut f
 /// `fmi2GetIntegerStatus`: FMI 2.0 defines no Integer status.
 pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mut c_int) -> Status {
     unsafe {
-        guard::<M, _>(c, Function::GetIntegerStatus, |_| {
+        guard::<M, _>(c, Function::GetIntegerStatus, |inst| {
+            co_simulation(inst)?;
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} has no Integer value"
@@ -100,7 +116,8 @@ pub unsafe fn get_integer_status<M: Model>(c: Component, kind: c_int, value: *mu
 /// `fmi2GetBooleanStatus`: fmi2Terminated is always false (the FMU never asks to stop).
 pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mut Boolean) -> Status {
     unsafe {
-        guard::<M, _>(c, Function::GetBooleanStatus, |_| {
+        guard::<M, _>(c, Function::GetBooleanStatus, |inst| {
+            co_simulation(inst)?;
             let value = out(value, "value")?;
             if kind != TERMINATED {
                 return Err(Failure::refused(format!(
@@ -116,7 +133,8 @@ pub unsafe fn get_boolean_status<M: Model>(c: Component, kind: c_int, value: *mu
 /// `fmi2GetStringStatus`: fmi2PendingStatus exists only for asynchronous steps.
 pub unsafe fn get_string_status<M: Model>(c: Component, kind: c_int, value: *mut FmiString) -> Status {
     unsafe {
-        guard::<M, _>(c, Function::GetStringStatus, |_| {
+        guard::<M, _>(c, Function::GetStringStatus, |inst| {
+            co_simulation(inst)?;
             out(value, "value")?;
             Err(Failure::refused(format!(
                 "status kind {kind} is not available: fmi2DoStep never returns fmi2Pending"

@@ -8,7 +8,7 @@ use fmu_core::testing::{white_box, Recorded, Records};
 
 use super::{guid, instantiate_raw, HostLog};
 use crate::api;
-use crate::ffi::{Boolean, Component, FmiString, CO_SIMULATION, FALSE, TRUE};
+use crate::ffi::{Boolean, Component, FmiString, CO_SIMULATION, FALSE, MODEL_EXCHANGE, TRUE};
 use crate::state::State;
 use crate::{Model, Status};
 
@@ -32,12 +32,21 @@ impl<M: Model> Inst<M> {
     }
 
     pub fn with_logging(on: bool) -> Self {
+        Self::of_type(CO_SIMULATION, on)
+    }
+
+    /// An instance made for Model Exchange, with logging on, its instantiation messages dropped.
+    pub fn model_exchange() -> Self {
+        Self::of_type(MODEL_EXCHANGE, true)
+    }
+
+    fn of_type(fmu_type: c_int, on: bool) -> Self {
         let host = HostLog::new();
         let name = CString::new(INSTANCE_NAME).unwrap();
         let guid = guid::<M>();
         let cb = host.callbacks();
         // SAFETY: valid strings and callbacks; the host log lives as long as the instance.
-        let c = unsafe { instantiate_raw::<M>(name.as_ptr(), CO_SIMULATION, guid.as_ptr(), null(), &cb, on) };
+        let c = unsafe { instantiate_raw::<M>(name.as_ptr(), fmu_type, guid.as_ptr(), null(), &cb, on) };
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", host.records());
         host.take();
         Inst {

@@ -5,7 +5,7 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::{FmuState, DO_STEP_STATUS, FALSE, LAST_SUCCESSFUL_TIME, PENDING_STATUS, TERMINATED, TRUE};
 use fmi2::state::{Function, State};
-use fmi2::testing::Inst;
+use fmi2::testing::{call_model_exchange, states_of, Inst, MeArgs};
 use fmi2::Status;
 
 use super::{boolean_var, integer_var, settable_integers, Subject};
@@ -44,19 +44,7 @@ pub const INSTANCE_FUNCTIONS: [Function; 30] = [
     fmi2::state::Function::GetStringStatus,
 ];
 
-/// The ten functions of Model Exchange only (FMI 2.0.4 3.2), in the order of the header.
-pub const ME_FUNCTIONS: [Function; 10] = [
-    Function::EnterEventMode,
-    Function::NewDiscreteStates,
-    Function::EnterContinuousTimeMode,
-    Function::CompletedIntegratorStep,
-    Function::SetTime,
-    Function::SetContinuousStates,
-    Function::GetDerivatives,
-    Function::GetEventIndicators,
-    Function::GetContinuousStates,
-    Function::GetNominalsOfContinuousStates,
-];
+pub use fmi2::testing::ME_FUNCTIONS;
 
 /// What a valid call needs: an FMU state saved from this instance and its serialized bytes,
 /// and the FMU's time for fmi2DoStep.
@@ -220,7 +208,21 @@ pub fn call_valid<M: Subject>(inst: &Inst<M>, f: Function, ctx: &mut CallContext
             | Function::GetEventIndicators
             | Function::GetContinuousStates
             | Function::GetNominalsOfContinuousStates => {
-                unreachable!("{}: Model Exchange, not in the Co-Simulation matrix", f.name())
+                // The states to set are the instance's own, where it may be asked for them
+                // without a side effect (in Continuous-Time Mode, the one state that sets them).
+                let x = if state == State::ContinuousTimeMode {
+                    let args = MeArgs::valid::<M>(Function::GetContinuousStates, &[], ctx.time);
+                    let r = call_model_exchange::<M>(c, Function::GetContinuousStates, &args);
+                    assert_eq!(r.status, Status::Ok);
+                    r.values
+                } else {
+                    vec![0.0; states_of::<M>()]
+                };
+                let r = call_model_exchange::<M>(c, f, &MeArgs::valid::<M>(f, &x, ctx.time));
+                CallResult {
+                    status: r.status,
+                    wrote: r.wrote,
+                }
             }
         }
     }

@@ -18,6 +18,17 @@ pub fn fmi2_call_sequence(data: &[u8]) {
     }
 }
 
+/// The `fmi2_me_call_sequence` target: the call-sequence driver on Model Exchange instances.
+pub fn fmi2_me_call_sequence(data: &[u8]) {
+    let Some((&model, data)) = data.split_first() else {
+        return;
+    };
+    match model % 2 {
+        0 => CallSequence::<Plant>::run_model_exchange(data),
+        _ => CallSequence::<Controller>::run_model_exchange(data),
+    }
+}
+
 /// The `fmi2_deserialize` target.
 pub fn fmi2_deserialize(data: &[u8]) {
     let Some((&model, data)) = data.split_first() else {
@@ -55,8 +66,9 @@ pub fn fmi3_deserialize(data: &[u8]) {
 pub type Target = fn(&[u8]);
 
 /// Every target by name, as `fuzz_targets/` and `regressions/` name them.
-pub const ALL: [(&str, Target); 4] = [
+pub const ALL: [(&str, Target); 5] = [
     ("fmi2_call_sequence", fmi2_call_sequence),
+    ("fmi2_me_call_sequence", fmi2_me_call_sequence),
     ("fmi2_deserialize", fmi2_deserialize),
     ("fmi3_call_sequence", fmi3_call_sequence),
     ("fmi3_deserialize", fmi3_deserialize),

@@ -14,11 +14,11 @@ use fmi2::{Fmu, Model, Status};
 use fmu_host::logger::Environment;
 
 use crate::fmi2::host::{callbacks, check_messages};
-use crate::input::Input;
-use crate::release::Release;
 use crate::fmi2::op::{slot_of, Op};
 use crate::fmi2::ops::{Checked, Effect, On};
-use crate::fmi2::regressions;
+use crate::fmi2::{me_call_sequence, regressions};
+use crate::input::Input;
+use crate::release::Release;
 
 /// A live instance and its logger environment.
 pub(crate) struct Slot {
@@ -42,11 +42,15 @@ pub struct CallSequence<M: Model> {
     /// Whether `M`'s modelDescription declares Model Exchange: then fmi2Instantiate makes ME
     /// instances too.
     pub(crate) model_exchange: bool,
+    /// The Model Exchange target: its operation codes, its first instance and master start
+    /// ([`crate::fmi2::me_call_sequence`]).
+    pub(crate) me_target: bool,
 }
 
 impl<M: Model> CallSequence<M> {
-    fn new() -> Self {
+    fn new(me_target: bool) -> Self {
         CallSequence {
+            me_target,
             fmu: fmi2::testing::fmu::<M>(),
             guid: fmi2::testing::guid::<M>(),
             slots: [None, None],
@@ -61,14 +65,31 @@ impl<M: Model> CallSequence<M> {
     /// Runs calls until the input is used up, then frees everything. The first instance exists
     /// from the start, so that the fuzzer spends its bytes on what follows.
     pub fn run(data: &[u8]) {
-        let mut s = Self::new();
+        Self::run_as(data, false)
+    }
+
+    /// As [`CallSequence::run`], for the Co-Simulation target or (`me_target`) the Model
+    /// Exchange one, whose first instance is made for Model Exchange and whose warm start is
+    /// an ME master's.
+    pub(crate) fn run_as(data: &[u8], me_target: bool) {
+        let mut s = Self::new(me_target);
         let mut input = Input::new(data);
         // The first byte: loggingOn of the first instance, and whether the warm start follows.
         let start = input.byte();
-        s.instantiate(&mut Input::new(&regressions::first_instance(start & 1 != 0)));
+        let first = if me_target {
+            me_call_sequence::first_instance(start & 1 != 0)
+        } else {
+            regressions::first_instance(start & 1 != 0)
+        };
+        s.instantiate(&mut Input::new(&first));
         assert!(s.slots[0].is_some(), "the first instance");
         if start & 2 != 0 {
-            for call in regressions::warm_start() {
+            let warm = if me_target {
+                me_call_sequence::master_start(Some(0))
+            } else {
+                regressions::warm_start()
+            };
+            for call in warm {
                 s.call(&mut Input::new(&call));
             }
         }
@@ -93,7 +114,11 @@ impl<M: Model> CallSequence<M> {
 
     /// Performs one call chosen by the input and checks the layer's promises about it.
     pub(crate) fn call(&mut self, input: &mut Input) {
-        let op = Op::decode(input.byte());
+        let op = if self.me_target {
+            me_call_sequence::decode(input.byte())
+        } else {
+            Op::decode(input.byte())
+        };
         let which = slot_of(input.byte());
         // The harness's own moves check what they do themselves; the rest are checked below.
         // `None`: the status family.
@@ -153,6 +178,7 @@ impl<M: Model> CallSequence<M> {
             Function::SerializedFmuStateSize => self.serialized_fmu_state_size(input, on),
             Function::SerializeFmuState => self.serialize_fmu_state(input, on),
             Function::DeSerializeFmuState => self.deserialize_fmu_state(input, on),
+            Function::GetDirectionalDerivative if self.me_target => Self::directional_derivative(input, on),
             Function::GetDirectionalDerivative
             | Function::SetRealInputDerivatives
             | Function::GetRealOutputDerivatives => Self::derivative(function, on),
@@ -175,9 +201,7 @@ impl<M: Model> CallSequence<M> {
             | Function::GetDerivatives
             | Function::GetEventIndicators
             | Function::GetContinuousStates
-            | Function::GetNominalsOfContinuousStates => {
-                unreachable!("{}: Model Exchange, not an Op::Call yet", function.name())
-            }
+            | Function::GetNominalsOfContinuousStates => Self::model_exchange(function, input, on),
         }
     }
 
@@ -277,7 +301,8 @@ impl<M: Model> Release for CallSequence<M> {
         let env = Environment::new("cleanup", false, None);
         let cb = callbacks(&env, true);
         // SAFETY: valid arguments.
-        let c = unsafe { instantiate_raw::<M>(c"cleanup".as_ptr(), 1, self.guid.as_ptr(), null(), &cb, false) };
+        let c =
+            unsafe { instantiate_raw::<M>(c"cleanup".as_ptr(), 1, self.guid.as_ptr(), null(), &cb, false) };
         assert!(!c.is_null());
         self.slots[0] = Some(Slot { c, env, logger: true });
     }

@@ -16,6 +16,7 @@ use fmi2::Status;
 pub use co_simulation::{Step, StepTime};
 pub use fmu_state::{BufferSize, Serialization, StateOut};
 pub use life_cycle::{Callbacks, Guid, Instantiation, Name, Setup};
+pub(crate) use values::vrs;
 
 /// The instance a call is made on (NULL or live) and its state and core before the call.
 pub(crate) struct On {

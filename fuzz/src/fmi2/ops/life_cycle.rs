@@ -9,17 +9,17 @@ use std::ptr::{null, null_mut};
 use fmi2::api;
 use fmi2::ffi::CallbackFunctions;
 use fmi2::state::{Function, State};
-use fmi2::testing::white_box::{encoded, state_of, time_of};
+use fmi2::testing::white_box::{encoded, instance, state_of, time_of};
 use fmi2::{Model, Status};
 use fmu_host::logger::Environment;
 
 use super::{Checked, Effect, On};
 use crate::fmi2::call_sequence::{CallSequence, Slot};
 use crate::fmi2::host::{callbacks, check_messages};
+use crate::fmi2::regressions;
 use crate::input::{Encode, Encoder, Input};
 use crate::inspect::fresh;
 use crate::pools::{CATEGORIES, FMU_TYPES, NAMES, REALS, RESOURCES, START_TIMES, STOP_TIMES};
-use crate::fmi2::regressions;
 
 /// fmi2Instantiate's instanceName.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -247,7 +247,12 @@ impl<M: Model> CallSequence<M> {
 
     /// What a master does first, as calls of this interpreter, so every one is checked as usual.
     pub(crate) fn master_start(&mut self, which: Option<usize>) {
-        for call in regressions::master_start(which) {
+        let program = if self.me_target {
+            crate::fmi2::me_call_sequence::master_start(which)
+        } else {
+            regressions::master_start(which)
+        };
+        for call in program {
             self.call(&mut Input::new(&call));
         }
     }
@@ -266,7 +271,13 @@ impl<M: Model> CallSequence<M> {
         } else {
             ptrs.as_ptr()
         };
-        let status = api::set_debug_logging::<M>(Function::SetDebugLogging, on.c, input.byte() as c_int % 3, ptrs.len(), array);
+        let status = api::set_debug_logging::<M>(
+            Function::SetDebugLogging,
+            on.c,
+            input.byte() as c_int % 3,
+            ptrs.len(),
+            array,
+        );
         Checked::new(Function::SetDebugLogging, status, Effect::None)
     }
 
@@ -297,8 +308,12 @@ impl<M: Model> CallSequence<M> {
     pub(crate) unsafe fn exit_initialization_mode(on: &On) -> Checked {
         let status = api::exit_initialization_mode::<M>(Function::ExitInitializationMode, on.c);
         if on.live() && Function::ExitInitializationMode.allowed_in(on.state_before()) {
-            // Refused parameters leave the instance in initialization mode.
-            let want = if status == Status::Ok {
+            // Refused parameters leave the instance in initialization mode; a Model Exchange
+            // instance goes on in Event Mode.
+            let model_exchange = instance::<M>(on.c).interface() == fmu_core::Interface::ModelExchange;
+            let want = if status == Status::Ok && model_exchange {
+                State::EventMode
+            } else if status == Status::Ok {
                 State::StepComplete
             } else {
                 State::InitializationMode

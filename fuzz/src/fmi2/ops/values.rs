@@ -161,7 +161,7 @@ fn vr<M: Model>(input: &mut Input) -> ValueReference {
     }
 }
 
-fn vrs<M: Model>(input: &mut Input) -> Vec<ValueReference> {
+pub(crate) fn vrs<M: Model>(input: &mut Input) -> Vec<ValueReference> {
     let n = input.byte() % 5;
     (0..n).map(|_| vr::<M>(input)).collect()
 }

@@ -113,8 +113,12 @@ unsafe fn get<M: Model, T: Clone>(
     let mut v = vec![fill; vrs.len()];
     let p = if null_value { null_mut() } else { v.as_mut_ptr() };
     let status = get(on.c, vr_ptr, vrs.len(), p);
-    // Reading in initialization mode computes the initial outputs.
-    let effect = if on.state_before() == State::InitializationMode {
+    // Reading in initialization mode computes the initial outputs; in Event and Continuous-Time
+    // Mode it brings the outputs up to the time, states and inputs set since the last read.
+    let effect = if matches!(
+        on.state_before(),
+        State::InitializationMode | State::EventMode | State::ContinuousTimeMode
+    ) {
         Effect::OnSuccess
     } else {
         Effect::None

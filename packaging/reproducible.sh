@@ -5,12 +5,17 @@
 # compared byte for byte (diffoscope, when installed, shows what differs). Prints the SHA-256 of
 # each file compared. Needs a tree without uncommitted changes: the FMUs name the commit, and a
 # clone has only what is committed.
-# Usage: packaging/reproducible.sh [WORK_DIR] [PLATFORMS]; the release of this checkout is left in
-# WORK_DIR/a/dual-arm-fmus-<version> (for tests/test_release.py: DUALARM_RELEASE_DIR).
+# Usage: packaging/reproducible.sh [WORK_DIR] [PLATFORMS] [--fmus]; the release of this checkout is
+# left in WORK_DIR/a/dual-arm-fmus-<version> (for tests/test_release.py: DUALARM_RELEASE_DIR). With
+# --fmus only the FMUs and SSPs are built and compared (`packaging --platforms`, no `--dist`): the
+# release simulates its FMUs for the reference results, which needs this machine's platform, so
+# platforms such as win64 or darwin64 alone are checked this way.
 source "$(dirname "${BASH_SOURCE[0]}")/../scripts/env.sh"
 cd "$ROOT"
 WORK="${1:-${CARGO_TARGET_DIR:-$ROOT/target}/reproducible}"
 PLATFORMS="${2:-linux64}"
+DIST=(--dist)
+[ "${3:-}" = "--fmus" ] && DIST=()
 if [ -n "$(git status --porcelain)" ]; then
     echo "reproducible.sh: the tree has uncommitted changes; commit them first" >&2
     git status --short >&2
@@ -25,17 +30,22 @@ EPOCH_A="$(git log -1 --format=%ct)"
 EPOCH_B="$((EPOCH_A + 86400))"
 
 step "the release of $ROOT ($PLATFORMS, SOURCE_DATE_EPOCH=$EPOCH_A)"
-SOURCE_DATE_EPOCH="$EPOCH_A" cargo run --release --quiet -p packaging -- --dist --platforms "$PLATFORMS" --out "$WORK/a"
+SOURCE_DATE_EPOCH="$EPOCH_A" cargo run --release --quiet -p packaging -- "${DIST[@]}" --platforms "$PLATFORMS" --out "$WORK/a"
 
 CLONE="$WORK/another/path/dual-arm"
 step "the release of a clone at $CLONE ($PLATFORMS, SOURCE_DATE_EPOCH=$EPOCH_B, its own target directory)"
 git clone --quiet --no-hardlinks "$ROOT" "$CLONE"
 (cd "$CLONE" && SOURCE_DATE_EPOCH="$EPOCH_B" CARGO_TARGET_DIR="$WORK/target-b" \
-    cargo run --release --quiet -p packaging -- --dist --platforms "$PLATFORMS" --out "$WORK/b")
+    cargo run --release --quiet -p packaging -- "${DIST[@]}" --platforms "$PLATFORMS" --out "$WORK/b")
 
 step "comparing the two builds byte for byte"
-A="$(ls -d "$WORK"/a/dual-arm-fmus-*)"
-B="$(ls -d "$WORK"/b/dual-arm-fmus-*)"
+if [ "${#DIST[@]}" -eq 0 ]; then
+    A="$WORK/a"
+    B="$WORK/b"
+else
+    A="$(ls -d "$WORK"/a/dual-arm-fmus-*)"
+    B="$(ls -d "$WORK"/b/dual-arm-fmus-*)"
+fi
 TARGET_A="${CARGO_TARGET_DIR:-$ROOT/target}"
 different=0
 compare() {
@@ -49,10 +59,12 @@ compare() {
         fi
     fi
 }
-for rel in $(cd "$A" && find fmi2 fmi3 -name '*.fmu' -o -name '*.ssp' | sort); do
+# The FMUs, SSPs and (in a release) the SBOMs.
+PARTS="$(cd "$A" && { ls -d fmi2 fmi3 sbom 2>/dev/null || true; } | tr '\n' ' ')"
+for rel in $(cd "$A" && find $PARTS -name '*.fmu' -o -name '*.ssp' -o -name '*.cdx.json' | sort); do
     compare "$A/$rel" "$B/$rel" "$rel"
 done
-[ "$(cd "$A" && find fmi2 fmi3 -type f | sort)" = "$(cd "$B" && find fmi2 fmi3 -type f | sort)" ] \
+[ "$(cd "$A" && find $PARTS -type f | sort)" = "$(cd "$B" && find $PARTS -type f | sort)" ] \
     || { echo "DIFFERENT: the two releases hold different files"; different=1; }
 for triple in $(cargo run --release --quiet -p packaging -- --platforms "$PLATFORMS" --print-targets); do
     # The FMU libraries (packaging's targets: dual_arm_*), as cargo built them in each target directory.

@@ -7,6 +7,7 @@ passing validator log. A missing release fails the tests, never skips them."""
 
 from __future__ import annotations
 
+import datetime
 import json
 import os
 import re
@@ -113,33 +114,40 @@ def test_there_is_an_sbom_for_every_library(release, fmus):
     assert {path for path, _, _ in sbom_cases()} == libraries
 
 
-def resolved(package: str, triple: str) -> set:
-    """(name, version) of every crate reachable from `package` through normal dependencies in cargo
-    metadata's resolve for `triple` (features unified over the whole workspace, as cargo-cyclonedx
-    reads them)."""
-    meta = json.loads(cargo("metadata", "--format-version", "1", "--locked", "--filter-platform", triple))
-    packages = {p["id"]: p for p in meta["packages"]}
-    nodes = {n["id"]: n for n in meta["resolve"]["nodes"]}
-    start = next(i for i, p in packages.items() if p["name"] == package)
-    seen, todo = set(), [start]
-    while todo:
-        node = todo.pop()
-        if node not in seen:
-            seen.add(node)
-            todo += [d["pkg"] for d in nodes[node]["deps"] if any(k["kind"] is None for k in d["dep_kinds"])]
-    return {(packages[i]["name"], packages[i]["version"]) for i in seen}
-
-
 @pytest.mark.parametrize("path, package, triple", sbom_cases() or [("sbom/missing", None, None)])
-def test_each_sbom_lists_every_crate_of_cargo_tree(release, path, package, triple):
-    # Every crate cargo tree shows linked into the library is in its SBOM, and the SBOM holds
-    # exactly the crates of cargo metadata's resolve (its source): the difference, if any, is only
-    # optional dependencies turned on by other workspace members.
+def test_each_sbom_lists_exactly_the_crates_of_cargo_tree(release, path, package, triple):
+    # The crates cargo tree shows linked into the library for its target, no more and no fewer,
+    # and a dependency graph between those crates only.
     assert (release / path).is_file() and package is not None, f"no SBOM at {path} of a known library"
     listed = sbom_crates(release / path)
     linked = tree(package, triple)
-    assert linked <= listed, f"crates linked but not in the SBOM: {sorted(linked - listed)}"
-    assert listed == resolved(package, triple)
+    assert linked - listed == set(), f"crates linked but not in the SBOM: {sorted(linked - listed)}"
+    assert listed - linked == set(), f"crates in the SBOM but not linked: {sorted(listed - linked)}"
+    bom = json.loads((release / path).read_text())
+    refs = {c["bom-ref"] for c in bom["components"]} | {bom["metadata"]["component"]["bom-ref"]}
+    graph = bom.get("dependencies", [])
+    assert {d["ref"] for d in graph} <= refs
+    assert {r for d in graph for r in d.get("dependsOn", [])} <= refs
+
+
+def commit_time() -> int:
+    return int(subprocess.run(["git", "log", "-1", "--format=%ct"], cwd=REPO, capture_output=True, text=True,
+                              check=True).stdout)
+
+
+@pytest.mark.parametrize("path, package, triple", sbom_cases() or [("sbom/missing", None, None)])
+def test_each_sbom_is_the_same_from_any_clone_on_any_day(release, path, package, triple):
+    # Nothing of the build machine or the build's time: no folder of the checkout or of cargo's
+    # home, the commit's time as the timestamp, and no random serial number. (packaging/reproducible.sh
+    # compares the SBOMs of two clones byte for byte.)
+    text = (release / path).read_text()
+    cargo_home = Path(os.environ.get("CARGO_HOME", Path.home() / ".cargo"))
+    for folder in {REPO, REPO.resolve(), cargo_home, facts.target_dir()}:
+        assert str(folder) not in text, f"{path} names the build folder {folder}"
+    bom = json.loads(text)
+    when = datetime.datetime.fromtimestamp(commit_time(), datetime.timezone.utc)
+    assert bom["metadata"]["timestamp"].startswith(when.strftime("%Y-%m-%dT%H:%M:%S")), bom["metadata"]["timestamp"]
+    assert "serialNumber" not in bom
 
 
 def test_each_fmu_names_the_commit_it_was_built_from(fmus):

@@ -17,6 +17,9 @@ pub struct Stamp {
     pub commit: Option<String>,
     /// Whether `git status --porcelain` shows changes (tracked or untracked files).
     pub dirty: bool,
+    /// The commit's committer time in seconds since 1970 (`git log -1 --format=%ct`): the date of
+    /// the sources, the same in every clone, which dates what the release writes (the SBOMs).
+    pub time: Option<u64>,
 }
 
 impl Stamp {
@@ -33,10 +36,12 @@ impl Stamp {
         };
         let commit = git(&["rev-parse", "HEAD"]);
         let dirty = commit.is_some() && git(&["status", "--porcelain"]).is_some_and(|s| !s.is_empty());
+        let time = git(&["log", "-1", "--format=%ct"]).and_then(|t| t.parse().ok());
         Stamp {
             version: env!("CARGO_PKG_VERSION"),
             commit,
             dirty,
+            time,
         }
     }
 
@@ -74,6 +79,7 @@ mod tests {
             version: "1.2.3",
             commit: Some(commit.clone()),
             dirty: false,
+            time: Some(0),
         };
         let dirty = Stamp {
             dirty: true,

@@ -54,7 +54,7 @@ pub fn run(root: &Path, build: &Build, out: &Path, targets: &[Target]) -> Result
         reference_files(&references.join(version).join(t.identifier))
     };
     write_fmus(root, build, targets, &release, &stamp, &extra)?;
-    sbom::write(root, build, targets, &release.join("sbom"))?;
+    sbom::write(root, build, targets, &stamp, &python, &release.join("sbom"))?;
     write_licenses(root, targets, &release.join("licenses"))?;
     python_step(&python, root, "finish.py", &[&release])?;
     std::fs::remove_dir_all(&work).map_err(|e| format!("cannot remove {}: {e}", work.display()))?;

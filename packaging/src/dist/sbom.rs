@@ -2,10 +2,12 @@
 //! `<fmi2|fmi3>/<modelIdentifier>/<platform folder>/<Rust target>.cdx.json` (FMI 2.0's darwin64
 //! library has two targets),
 //! written by cargo-cyclonedx from Cargo.lock and the export crate's dependency tree for that
-//! target: every crate linked into the library, with version, licence and package URL. Its
-//! features are those cargo metadata resolves for the whole workspace, so an SBOM can list a few
-//! crates more than `cargo tree` shows for the export crate alone (optional dependencies that
-//! another workspace member turns on); tests/test_release.py checks both relations.
+//! target: every crate linked into the library, with version, licence and package URL. Then
+//! `packaging/release/sbom.py` trims it to the crates `cargo tree` shows for the export crate and
+//! target (cargo-cyclonedx reads features unified over the whole workspace, and so lists optional
+//! dependencies that other members turn on) and names the workspace `/dual-arm` in its
+//! `bom-ref`s. Its timestamp is the commit's time (SOURCE_DATE_EPOCH for cargo-cyclonedx), so
+//! that the SBOM is the same bytes from every clone on every day; tests/test_release.py checks it.
 //!
 //! cargo-cyclonedx is the CycloneDX project's own generator for Cargo, kept up with cargo's
 //! metadata; `scripts/env.sh` installs the version named here. It writes a file next to the
@@ -16,6 +18,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::compile::Build;
+use crate::stamp::Stamp;
 use crate::Target;
 
 /// The cargo-cyclonedx release the scripts install; `scripts/env.sh` names the same one.
@@ -40,8 +43,16 @@ fn find() -> Result<PathBuf, String> {
         })
 }
 
-/// Writes the SBOM of every export crate of `targets` for every target `build` built it for.
-pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Result<(), String> {
+/// Writes the SBOM of every export crate of `targets` for every target `build` built it for,
+/// finished by sbom.py run with `python`.
+pub fn write(
+    root: &Path,
+    build: &Build,
+    targets: &[Target],
+    stamp: &Stamp,
+    python: &Path,
+    dir: &Path,
+) -> Result<(), String> {
     let tool = find()?;
     for t in targets {
         for platform in build.selection.platforms(t.version) {
@@ -64,6 +75,10 @@ pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Resu
                     // Build scripts and their dependencies run at build time; none is linked.
                     .arg("--no-build-deps")
                     .args(["--override-filename", &stem]);
+                // Dated by the sources, not by the build (outside git: the caller's epoch, if any).
+                if let Some(time) = stamp.time {
+                    cmd.env("SOURCE_DATE_EPOCH", time.to_string());
+                }
                 let status = cmd
                     .status()
                     .map_err(|e| format!("cannot run {}: {e}", tool.display()))?;
@@ -80,7 +95,9 @@ pub fn write(root: &Path, build: &Build, targets: &[Target], dir: &Path) -> Resu
                             let to = folder.join(format!("{}.cdx.json", target.triple));
                             moved(&to).map_err(|e| {
                                 format!("cannot move {} to {}: {e}", written.display(), to.display())
-                            })
+                            })?;
+                            let args = [to.as_path(), Path::new(t.package), Path::new(target.triple), root];
+                            super::python_step(python, root, "sbom.py", &args)
                         })
                 } else {
                     Err(format!(

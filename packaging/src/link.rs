@@ -6,6 +6,9 @@
 //!   turns rustc's gcc-style arguments into zig's. zig skips a module-definition file given as
 //!   `-Wl,<file>.def`, which is how rustc names a DLL's exports; without it every global symbol
 //!   of the DLL is exported (1,650 for a small library), so the file goes to zig as an input.
+//!   A DLL is linked with `-Brepro`: zig cc links in its debug mode (rustc gives the linker no
+//!   `-O`), where lld-link writes the time of the link, or SOURCE_DATE_EPOCH, into the COFF
+//!   header's TimeDateStamp; `-Brepro` writes a hash of the DLL's contents there instead.
 //! - macOS: `rust-lld` (LLVM's ld64, shipped with the Rust toolchain) against the stub SDK of
 //!   [`crate::darwin`]. zig's own Mach-O linker ignores `-exported_symbols_list` (all of std's
 //!   symbols would be exported) and writes the build folder as the library's install name;
@@ -85,6 +88,9 @@ fn zig_cc(triple: &str, args: &[OsString]) -> Result<Command, String> {
         "-target",
         &zig::target(triple)?,
     ]);
+    if triple.contains("-windows-") {
+        cmd.arg("-Wl,-Brepro");
+    }
     for arg in args {
         match arg.to_str().and_then(|a| a.strip_prefix("-Wl,")) {
             Some(file) if file.ends_with(".def") => cmd.arg(file),

@@ -25,8 +25,10 @@
 //! - The law is an `<Enumeration>` of an `<EnumerationType>` (2.4.4), read and written with
 //!   fmi3GetInt64 / fmi3SetInt64.
 //! - The capability flags are those of `fmi3InterfaceType.xsd`: state get/set and
-//!   serialization, variable steps; no intermediate update, event mode, early return or
-//!   derivatives; no `<ModelExchange>` or `<ScheduledExecution>` element.
+//!   serialization, variable steps, the directional and adjoint derivatives of a model that
+//!   computes them; no intermediate update, Co-Simulation event mode or early return. A model
+//!   with Model Exchange has `<ModelExchange>` (before `<CoSimulation>`, as the XSD orders them)
+//!   and an `<EventIndicator>` per event indicator; no `<ScheduledExecution>` element.
 
 use model_description::fmi3 as v3;
 use model_description::Causality;
@@ -72,7 +74,13 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
     let model_structure = v3::ModelStructure {
         outputs: outputs.iter().map(|&i| continuous(i)).collect(),
         continuous_state_derivatives: derivatives.iter().map(|&i| continuous(i)).collect(),
-        event_indicators: vec![],
+        // FMI 3.0.2, 2.4.8: every event indicator, by the variable whose sign it follows, with
+        // that variable's dependencies between events.
+        event_indicators: M::EVENT_INDICATOR_VARIABLES
+            .iter()
+            .filter_map(|name| vars.iter().position(|v| v.name == *name))
+            .map(continuous)
+            .collect(),
         // Every output and every derivative is calculated (no start value), so each is an
         // initial unknown.
         initial_unknowns: initial_unknowns
@@ -97,14 +105,28 @@ pub fn model_description<M: Model>() -> v3::ModelDescription {
     }
 
     v3::ModelDescription {
+        // needsCompletedIntegratorStep = false: the models have no step events (3.2.1).
+        model_exchange: M::MODEL_EXCHANGE.then(|| v3::ModelExchange {
+            model_identifier: info.model_identifier.into(),
+            needs_execution_tool: Some(false),
+            can_be_instantiated_only_once_per_process: Some(false),
+            can_get_and_set_fmu_state: Some(true),
+            can_serialize_fmu_state: Some(true),
+            provides_directional_derivatives: Some(M::DIRECTIONAL_DERIVATIVES),
+            provides_adjoint_derivatives: Some(M::DIRECTIONAL_DERIVATIVES),
+            provides_per_element_dependencies: Some(false),
+            needs_completed_integrator_step: Some(false),
+            provides_evaluate_discrete_states: Some(false),
+        }),
         co_simulation: Some(v3::CoSimulation {
             model_identifier: info.model_identifier.into(),
             needs_execution_tool: Some(false),
             can_be_instantiated_only_once_per_process: Some(false),
             can_get_and_set_fmu_state: Some(true),
             can_serialize_fmu_state: Some(true),
-            provides_directional_derivatives: Some(false),
-            provides_adjoint_derivatives: Some(false),
+            // The adjoint is the transpose product of the same exact Jacobian.
+            provides_directional_derivatives: Some(M::DIRECTIONAL_DERIVATIVES),
+            provides_adjoint_derivatives: Some(M::DIRECTIONAL_DERIVATIVES),
             provides_per_element_dependencies: Some(false),
             can_handle_variable_communication_step_size: Some(true),
             fixed_internal_step_size: None,
@@ -189,7 +211,8 @@ fn variable<M>(position: usize, v: &Variable<M>) -> v3::Variable {
     })
 }
 
-/// The modelDescription.xml of `M` as FMI 3.0 Co-Simulation.
+/// The modelDescription.xml of `M` as FMI 3.0 (Model Exchange if the model offers it, and
+/// Co-Simulation).
 pub fn model_description_xml<M: Model>() -> Result<String, String> {
     model_description::<M>().to_xml().map_err(|e| e.to_string())
 }
@@ -204,7 +227,11 @@ pub fn instantiation_token<M: Model>() -> String {
 pub fn documentation_html<M: Model>() -> String {
     let token = instantiation_token::<M>();
     let page = Page {
-        interface: "FMI 3.0 Co-Simulation",
+        interface: if M::MODEL_EXCHANGE {
+            "FMI 3.0 Model Exchange and Co-Simulation"
+        } else {
+            "FMI 3.0 Co-Simulation"
+        },
         token_name: "instantiation token",
         token: &token,
         value_references: "The value reference of <code>time</code> is 0; the other variables \

@@ -1,10 +1,10 @@
-//! The FMI 3.0 Co-Simulation layer over the version-neutral core (`fmu_core`).
+//! The FMI 3.0 layer, Model Exchange and Co-Simulation, over the version-neutral core (`fmu_core`).
 //!
 //! A model implements `fmu_core::Model` once; the fmi2 crate exports it as FMI 2.0, this crate
 //! as FMI 3.0, from the same variable table, the same parameter checks, the same instance core
 //! and the same FMU-state format, all the core's. What is FMI 3.0's own is here: the 75 C
 //! functions of `fmi3Functions.h` ([`export_fmu!`], their arguments checked in [`api`]), the
-//! Co-Simulation state machine ([`state`]), the value references with `time` first
+//! state machines of Model Exchange and Co-Simulation as one table ([`state`]), the value references with `time` first
 //! ([`dialect`]), the sink of the host's `fmi3LogMessageCallback` ([`logger`]), and the
 //! modelDescription.xml of FMI 3.0 ([`description`]). The facts of the standard this layer
 //! relies on are cited with their section of FMI 3.0.2 where they are used.
@@ -15,10 +15,10 @@
 //! # What this layer takes from FMI 3.0.2
 //! - 2.5: the FMU exports every function of `fmi3Functions.h`, also those of interface types
 //!   and capabilities it lacks; those return fmi3Error after logging why (the standard's
-//!   recommendation). Here: 41 functions do their work, 34 refuse with the capability named
+//!   recommendation). Here: 56 functions do their work, 19 refuse with the capability named
 //!   ([`state::Rule::Refused`]).
-//! - 2.3.1: fmi3InstantiateModelExchange / ScheduledExecution of an FMU without that interface
-//!   type return NULL after logging the reason; `instanceName` must not be empty or white space;
+//! - 2.3.1: fmi3InstantiateScheduledExecution (and fmi3InstantiateModelExchange of a model
+//!   without Model Exchange) return NULL after logging the reason; `instanceName` must not be empty or white space;
 //!   `eventModeUsed = true` is an error without `hasEventMode`; `resourcePath` is a native path
 //!   with a trailing separator, or NULL. After a call returned fmi3Error the FMU is in
 //!   Terminated; after fmi3Fatal only fmi3FreeInstance is allowed.
@@ -54,8 +54,9 @@ pub mod testing;
 #[doc(hidden)]
 pub use fmu_core;
 
-/// Exports the 75 FMI 3.0 functions for a model type: the 41 of Co-Simulation with its FMU
-/// state, and the 34 of capabilities these FMUs do not have, each refusing with its reason.
+/// Exports the 75 FMI 3.0 functions for a model type: the 56 of Model Exchange and
+/// Co-Simulation with their FMU state and partial derivatives, and the 19 of capabilities these
+/// FMUs do not have, each refusing with its reason.
 /// Invoke it once, in the `cdylib` crate of the FMI 3.0 FMU, and nowhere else.
 #[macro_export]
 macro_rules! export_fmu {
@@ -101,14 +102,21 @@ macro_rules! export_fmu {
                     => shared::set_debug_logging::<M>(F::SetDebugLogging, c, on != 0, n, cats);
                 fmi3InstantiateModelExchange(
                     name: FmiString,
-                    _token: FmiString,
-                    _resources: FmiString,
+                    token: FmiString,
+                    resources: FmiString,
                     _visible: Boolean,
                     logging_on: Boolean,
                     env: InstanceEnvironment,
                     log: LogMessageCallback
                 ) -> I
-                    => api::instantiate_other::<M>("fmi3InstantiateModelExchange", name, env, log, logging_on);
+                    => api::instantiate_model_exchange::<M>(&FMU, api::ModelExchangeArguments {
+                        instance_name: name,
+                        token,
+                        resource_path: resources,
+                        logging_on,
+                        environment: env,
+                        log_message: log,
+                    });
                 fmi3InstantiateCoSimulation(
                     name: FmiString,
                     token: FmiString,
@@ -159,7 +167,7 @@ macro_rules! export_fmu {
                     => api::enter_initialization_mode::<M>(c, tol_defined, tol, start, stop_defined, stop);
                 fmi3ExitInitializationMode(c: I) -> Status
                     => shared::exit_initialization_mode::<M>(F::ExitInitializationMode, c);
-                fmi3EnterEventMode(c: I) -> Status => refused::<M>(c, F::EnterEventMode);
+                fmi3EnterEventMode(c: I) -> Status => api::enter_event_mode::<M>(c);
                 fmi3Terminate(c: I) -> Status => shared::terminate::<M>(F::Terminate, c);
                 fmi3Reset(c: I) -> Status => shared::reset::<M>(F::Reset, c);
                 fmi3GetFloat32(c: I, vr: Vr, n_vr: usize, v: *mut f32, n: usize) -> Status
@@ -244,28 +252,38 @@ macro_rules! export_fmu {
                     => api::deserialize_fmu_state::<M>(F::DeserializeFmuState, c, bytes.cast(), size, s);
                 fmi3GetDirectionalDerivative(
                     c: I,
-                    _unknowns: Vr,
-                    _n_unknowns: usize,
-                    _knowns: Vr,
-                    _n_knowns: usize,
-                    _seed: *const f64,
-                    _n_seed: usize,
-                    _sensitivity: *mut f64,
-                    _n_sensitivity: usize
+                    unknowns: Vr,
+                    n_unknowns: usize,
+                    knowns: Vr,
+                    n_knowns: usize,
+                    seed: *const f64,
+                    n_seed: usize,
+                    sensitivity: *mut f64,
+                    n_sensitivity: usize
                 ) -> Status
-                    => refused::<M>(c, F::GetDirectionalDerivative);
+                    => api::get_directional_derivative::<M>(c, api::Jacobian {
+                        unknowns: (unknowns, n_unknowns),
+                        knowns: (knowns, n_knowns),
+                        seed: (seed, n_seed),
+                        sensitivity: (sensitivity, n_sensitivity),
+                    });
                 fmi3GetAdjointDerivative(
                     c: I,
-                    _unknowns: Vr,
-                    _n_unknowns: usize,
-                    _knowns: Vr,
-                    _n_knowns: usize,
-                    _seed: *const f64,
-                    _n_seed: usize,
-                    _sensitivity: *mut f64,
-                    _n_sensitivity: usize
+                    unknowns: Vr,
+                    n_unknowns: usize,
+                    knowns: Vr,
+                    n_knowns: usize,
+                    seed: *const f64,
+                    n_seed: usize,
+                    sensitivity: *mut f64,
+                    n_sensitivity: usize
                 ) -> Status
-                    => refused::<M>(c, F::GetAdjointDerivative);
+                    => api::get_adjoint_derivative::<M>(c, api::Jacobian {
+                        unknowns: (unknowns, n_unknowns),
+                        knowns: (knowns, n_knowns),
+                        seed: (seed, n_seed),
+                        sensitivity: (sensitivity, n_sensitivity),
+                    });
                 fmi3EnterConfigurationMode(c: I) -> Status => refused::<M>(c, F::EnterConfigurationMode);
                 fmi3ExitConfigurationMode(c: I) -> Status => refused::<M>(c, F::ExitConfigurationMode);
                 fmi3GetIntervalDecimal(c: I, _vr: Vr, _n: usize, _intervals: *mut f64, _q: *mut IntervalQualifier) -> Status
@@ -294,37 +312,44 @@ macro_rules! export_fmu {
                 fmi3EvaluateDiscreteStates(c: I) -> Status => refused::<M>(c, F::EvaluateDiscreteStates);
                 fmi3UpdateDiscreteStates(
                     c: I,
-                    _discrete_states_need_update: *mut Boolean,
-                    _terminate_simulation: *mut Boolean,
-                    _nominals_changed: *mut Boolean,
-                    _values_changed: *mut Boolean,
-                    _next_event_time_defined: *mut Boolean,
-                    _next_event_time: *mut f64
+                    discrete_states_need_update: *mut Boolean,
+                    terminate_simulation: *mut Boolean,
+                    nominals_changed: *mut Boolean,
+                    values_changed: *mut Boolean,
+                    next_event_time_defined: *mut Boolean,
+                    next_event_time: *mut f64
                 ) -> Status
-                    => refused::<M>(c, F::UpdateDiscreteStates);
-                fmi3EnterContinuousTimeMode(c: I) -> Status => refused::<M>(c, F::EnterContinuousTimeMode);
+                    => api::update_discrete_states::<M>(c, api::DiscreteStatesOut {
+                        need_update: discrete_states_need_update,
+                        terminate: terminate_simulation,
+                        nominals_changed,
+                        values_changed,
+                        next_defined: next_event_time_defined,
+                        next_time: next_event_time,
+                    });
+                fmi3EnterContinuousTimeMode(c: I) -> Status => api::enter_continuous_time_mode::<M>(c);
                 fmi3CompletedIntegratorStep(
                     c: I,
-                    _no_set_fmu_state_prior: Boolean,
-                    _enter_event_mode: *mut Boolean,
-                    _terminate_simulation: *mut Boolean
+                    no_set_fmu_state_prior: Boolean,
+                    enter_event_mode: *mut Boolean,
+                    terminate_simulation: *mut Boolean
                 ) -> Status
-                    => refused::<M>(c, F::CompletedIntegratorStep);
-                fmi3SetTime(c: I, _time: f64) -> Status => refused::<M>(c, F::SetTime);
-                fmi3SetContinuousStates(c: I, _x: *const f64, _n: usize) -> Status
-                    => refused::<M>(c, F::SetContinuousStates);
-                fmi3GetContinuousStateDerivatives(c: I, _dx: *mut f64, _n: usize) -> Status
-                    => refused::<M>(c, F::GetContinuousStateDerivatives);
-                fmi3GetEventIndicators(c: I, _z: *mut f64, _n: usize) -> Status
-                    => refused::<M>(c, F::GetEventIndicators);
-                fmi3GetContinuousStates(c: I, _x: *mut f64, _n: usize) -> Status
-                    => refused::<M>(c, F::GetContinuousStates);
-                fmi3GetNominalsOfContinuousStates(c: I, _nominals: *mut f64, _n: usize) -> Status
-                    => refused::<M>(c, F::GetNominalsOfContinuousStates);
-                fmi3GetNumberOfEventIndicators(c: I, _n: *mut usize) -> Status
-                    => refused::<M>(c, F::GetNumberOfEventIndicators);
-                fmi3GetNumberOfContinuousStates(c: I, _n: *mut usize) -> Status
-                    => refused::<M>(c, F::GetNumberOfContinuousStates);
+                    => api::completed_integrator_step::<M>(c, no_set_fmu_state_prior, enter_event_mode, terminate_simulation);
+                fmi3SetTime(c: I, time: f64) -> Status => api::set_time::<M>(c, time);
+                fmi3SetContinuousStates(c: I, x: *const f64, n: usize) -> Status
+                    => api::set_continuous_states::<M>(c, x, n);
+                fmi3GetContinuousStateDerivatives(c: I, dx: *mut f64, n: usize) -> Status
+                    => api::get_continuous_state_derivatives::<M>(c, dx, n);
+                fmi3GetEventIndicators(c: I, z: *mut f64, n: usize) -> Status
+                    => api::get_event_indicators::<M>(c, z, n);
+                fmi3GetContinuousStates(c: I, x: *mut f64, n: usize) -> Status
+                    => api::get_continuous_states::<M>(c, x, n);
+                fmi3GetNominalsOfContinuousStates(c: I, nominals: *mut f64, n: usize) -> Status
+                    => api::get_nominals_of_continuous_states::<M>(c, nominals, n);
+                fmi3GetNumberOfEventIndicators(c: I, n: *mut usize) -> Status
+                    => api::get_number_of_event_indicators::<M>(c, n);
+                fmi3GetNumberOfContinuousStates(c: I, n: *mut usize) -> Status
+                    => api::get_number_of_continuous_states::<M>(c, n);
                 fmi3EnterStepMode(c: I) -> Status => refused::<M>(c, F::EnterStepMode);
                 fmi3GetOutputDerivatives(
                     c: I,

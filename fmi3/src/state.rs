@@ -1,6 +1,6 @@
-//! The Co-Simulation state machine of FMI 3.0.2 (sections 2.3 and 4.2.1) as a table: each
-//! function has the set of states in which it may be called, checked in one place before it does
-//! anything.
+//! The state machines of FMI 3.0.2, Co-Simulation (sections 2.3 and 4.2.1) and Model Exchange
+//! (sections 2.3 and 3.2.1), as one table: each function has the set of states in which it may
+//! be called, checked in one place before it does anything.
 //!
 //! An instance's core keeps its life-cycle stage as the core's [`fmu_core::call::State`],
 //! which both layers share (an FMU state saved by one is that of the same model); this module
@@ -11,13 +11,18 @@
 //! | Instantiated | Instantiated |
 //! | InitializationMode | Initialization Mode |
 //! | StepComplete | Step Mode |
+//! | EventMode | Event Mode (Model Exchange) |
+//! | ContinuousTimeMode | Continuous-Time Mode (Model Exchange) |
 //! | Terminated, Error | Terminated (2.3.1: after fmi3Error the FMU is in Terminated) |
 //! | Fatal | none: after fmi3Fatal only fmi3FreeInstance (2.3.1, left FMU State Settable) |
 //!
-//! The other states of the Co-Simulation state machine are never entered by these FMUs:
-//! Configuration and Reconfiguration Mode (no structural parameters), Event Mode
-//! (`hasEventMode = false`) and Intermediate Update Mode (`providesIntermediateUpdate =
-//! false`). Their functions are refused in every state with the capability they need.
+//! The two machines share Instantiated, Initialization Mode and Terminated; a Co-Simulation
+//! instance never reaches Event Mode or Continuous-Time Mode, a Model Exchange one never Step
+//! Mode, and each interface's own functions also refuse an instance of the other
+//! (`api/model_exchange.rs`, `api/co_simulation.rs`). The other states are never entered by
+//! these FMUs: Configuration and Reconfiguration Mode (no structural parameters), Co-Simulation's
+//! Event Mode (`hasEventMode = false`) and Intermediate Update Mode (`providesIntermediateUpdate
+//! = false`). Their functions are refused in every state with the capability they need.
 
 use fmu_core::call::{Call, State as Core};
 
@@ -42,10 +47,12 @@ pub enum State {
 
 impl State {
     /// Every state, in the order of the standard's chapters.
-    pub const ALL: [State; 5] = [
+    pub const ALL: [State; 7] = [
         State::Instantiated,
         State::InitializationMode,
         State::StepMode,
+        State::EventMode,
+        State::ContinuousTimeMode,
         State::Terminated,
         State::Fatal,
     ];
@@ -94,13 +101,42 @@ const fn mask(states: &[State]) -> u8 {
 use State::*;
 
 /// FMU State Settable (2.3.1): every state from instantiation on, until a fatal error.
-const SETTABLE: u8 = mask(&[Instantiated, InitializationMode, StepMode, Terminated]);
+const SETTABLE: u8 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+]);
 /// fmi3Get{VariableType}: the start values in Instantiated (2.3.2's table), the values in
-/// Initialization Mode, Step Mode (4.2.1) and Terminated (2.3.9).
+/// Initialization Mode, Step Mode (4.2.1), Event Mode (2.3.5), Continuous-Time Mode (3.2.1) and
+/// Terminated (2.3.9).
 const READABLE: u8 = SETTABLE;
 /// fmi3Set{VariableType}: Instantiated and Initialization Mode (2.3.2, 2.3.3), inputs and tunable
-/// parameters in Step Mode (4.2.1); which variable may be set when is checked per variable.
-const WRITABLE: u8 = mask(&[Instantiated, InitializationMode, StepMode]);
+/// parameters in Step Mode (4.2.1) and Event Mode (2.3.5), continuous inputs and states in
+/// Continuous-Time Mode (3.2.1); which variable may be set when is checked per variable.
+const WRITABLE: u8 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    EventMode,
+    ContinuousTimeMode,
+]);
+/// Initialized (2.3.4): fmi3Terminate, in Step Mode, Event Mode and Continuous-Time Mode.
+const INITIALIZED: u8 = mask(&[StepMode, EventMode, ContinuousTimeMode]);
+/// The directional and adjoint derivatives: Initialization Mode (2.3.3), Step Mode (4.2.1),
+/// Event Mode (2.3.5), Continuous-Time Mode (3.2.1), Terminated (2.3.9).
+const DERIVATIVES: u8 = mask(&[
+    InitializationMode,
+    StepMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+]);
+/// Model Exchange's reads of states, derivatives and event indicators: Initialization Mode
+/// (2.3.3), Event Mode (2.3.5), Continuous-Time Mode (3.2.1), Terminated (2.3.9).
+const ME_READABLE: u8 = mask(&[InitializationMode, EventMode, ContinuousTimeMode, Terminated]);
 
 macro_rules! functions {
     ($($variant:ident = $name:literal: $rule:expr;)*) => {
@@ -141,17 +177,19 @@ pub enum Rule {
     Refused(&'static str),
 }
 
-const NO_EVENTS: Rule = Rule::Refused("the FMU has no Event Mode (hasEventMode = false)");
+const NO_EVENTS: Rule = Rule::Refused("the FMU has no Event Mode in Co-Simulation (hasEventMode = false)");
 const NO_CLOCKS: Rule = Rule::Refused("the FMU has no clocks");
-const NO_ME: Rule = Rule::Refused("the FMU offers Co-Simulation only, not Model Exchange");
 
 functions! {
     SetDebugLogging = "fmi3SetDebugLogging": Rule::In(SETTABLE);
     FreeInstance = "fmi3FreeInstance": Rule::In(u8::MAX);
     EnterInitializationMode = "fmi3EnterInitializationMode": Rule::In(mask(&[Instantiated]));
     ExitInitializationMode = "fmi3ExitInitializationMode": Rule::In(mask(&[InitializationMode]));
-    EnterEventMode = "fmi3EnterEventMode": NO_EVENTS;
-    Terminate = "fmi3Terminate": Rule::In(mask(&[StepMode]));
+    // Model Exchange: from Continuous-Time Mode (3.2.1); Co-Simulation: from Step Mode with
+    // eventModeUsed (4.2.1), which these FMUs refuse at instantiation, so the function refuses
+    // a Co-Simulation instance with the capability named.
+    EnterEventMode = "fmi3EnterEventMode": Rule::In(mask(&[StepMode, ContinuousTimeMode]));
+    Terminate = "fmi3Terminate": Rule::In(INITIALIZED);
     Reset = "fmi3Reset": Rule::In(SETTABLE);
     GetFloat32 = "fmi3GetFloat32": Rule::In(READABLE);
     GetFloat64 = "fmi3GetFloat64": Rule::In(READABLE);
@@ -191,10 +229,9 @@ functions! {
     SerializedFmuStateSize = "fmi3SerializedFMUStateSize": Rule::In(SETTABLE);
     SerializeFmuState = "fmi3SerializeFMUState": Rule::In(SETTABLE);
     DeserializeFmuState = "fmi3DeserializeFMUState": Rule::In(SETTABLE);
-    GetDirectionalDerivative = "fmi3GetDirectionalDerivative":
-        Rule::Refused("the FMU provides no partial derivatives (providesDirectionalDerivatives = false)");
-    GetAdjointDerivative = "fmi3GetAdjointDerivative":
-        Rule::Refused("the FMU provides no partial derivatives (providesAdjointDerivatives = false)");
+    // Refused by a model without them (providesDirectionalDerivatives = false), with its reason.
+    GetDirectionalDerivative = "fmi3GetDirectionalDerivative": Rule::In(DERIVATIVES);
+    GetAdjointDerivative = "fmi3GetAdjointDerivative": Rule::In(DERIVATIVES);
     EnterConfigurationMode = "fmi3EnterConfigurationMode":
         Rule::Refused("the FMU has no structural parameters, so no Configuration Mode");
     ExitConfigurationMode = "fmi3ExitConfigurationMode":
@@ -207,24 +244,27 @@ functions! {
     SetIntervalFraction = "fmi3SetIntervalFraction": NO_CLOCKS;
     SetShiftDecimal = "fmi3SetShiftDecimal": NO_CLOCKS;
     SetShiftFraction = "fmi3SetShiftFraction": NO_CLOCKS;
-    EvaluateDiscreteStates = "fmi3EvaluateDiscreteStates": NO_EVENTS;
-    UpdateDiscreteStates = "fmi3UpdateDiscreteStates": NO_EVENTS;
-    EnterContinuousTimeMode = "fmi3EnterContinuousTimeMode": NO_ME;
-    CompletedIntegratorStep = "fmi3CompletedIntegratorStep": NO_ME;
-    SetTime = "fmi3SetTime": NO_ME;
-    SetContinuousStates = "fmi3SetContinuousStates": NO_ME;
-    GetContinuousStateDerivatives = "fmi3GetContinuousStateDerivatives": NO_ME;
-    GetEventIndicators = "fmi3GetEventIndicators": NO_ME;
-    GetContinuousStates = "fmi3GetContinuousStates": NO_ME;
-    GetNominalsOfContinuousStates = "fmi3GetNominalsOfContinuousStates": NO_ME;
-    GetNumberOfEventIndicators = "fmi3GetNumberOfEventIndicators": NO_ME;
-    GetNumberOfContinuousStates = "fmi3GetNumberOfContinuousStates": NO_ME;
+    EvaluateDiscreteStates = "fmi3EvaluateDiscreteStates":
+        Rule::Refused("the FMU has no clocks (providesEvaluateDiscreteStates = false)");
+    UpdateDiscreteStates = "fmi3UpdateDiscreteStates": Rule::In(mask(&[EventMode]));
+    EnterContinuousTimeMode = "fmi3EnterContinuousTimeMode": Rule::In(mask(&[EventMode]));
+    CompletedIntegratorStep = "fmi3CompletedIntegratorStep": Rule::In(mask(&[ContinuousTimeMode]));
+    SetTime = "fmi3SetTime": Rule::In(mask(&[ContinuousTimeMode]));
+    SetContinuousStates = "fmi3SetContinuousStates": Rule::In(mask(&[ContinuousTimeMode]));
+    GetContinuousStateDerivatives = "fmi3GetContinuousStateDerivatives": Rule::In(ME_READABLE);
+    GetEventIndicators = "fmi3GetEventIndicators": Rule::In(ME_READABLE);
+    GetContinuousStates = "fmi3GetContinuousStates": Rule::In(ME_READABLE);
+    // Initialization Mode (2.3.3), Initialized (2.3.4), Terminated (2.3.9).
+    GetNominalsOfContinuousStates = "fmi3GetNominalsOfContinuousStates": Rule::In(ME_READABLE);
+    // Instantiated (2.3.2) and Event Mode (2.3.5).
+    GetNumberOfEventIndicators = "fmi3GetNumberOfEventIndicators": Rule::In(mask(&[Instantiated, EventMode]));
+    GetNumberOfContinuousStates = "fmi3GetNumberOfContinuousStates": Rule::In(mask(&[Instantiated, EventMode]));
     EnterStepMode = "fmi3EnterStepMode": NO_EVENTS;
     GetOutputDerivatives = "fmi3GetOutputDerivatives":
         Rule::Refused("the FMU provides no output derivatives (maxOutputDerivativeOrder = 0)");
     DoStep = "fmi3DoStep": Rule::In(mask(&[StepMode]));
     ActivateModelPartition = "fmi3ActivateModelPartition":
-        Rule::Refused("the FMU offers Co-Simulation only, not Scheduled Execution");
+        Rule::Refused("the FMU offers Model Exchange and Co-Simulation, not Scheduled Execution");
 }
 
 impl Function {

@@ -148,6 +148,18 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
+    /// fmi3GetNumberOfContinuousStates.
+    pub fn number_of_continuous_states(&self) -> Outcome<usize> {
+        self.check_model_exchange()?;
+        Ok(number_of_states::<M>())
+    }
+
+    /// fmi3GetNumberOfEventIndicators.
+    pub fn number_of_event_indicators(&self) -> Outcome<usize> {
+        self.check_model_exchange()?;
+        Ok(M::EVENT_INDICATORS)
+    }
+
     /// fmi2GetContinuousStates, fmi3GetContinuousStates.
     pub fn continuous_states(&self, x: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
@@ -268,6 +280,15 @@ impl<M: Model> Instance<M> {
             .collect()
     }
 
+    /// The table positions of a Jacobian's unknowns and knowns, both sides resolved and checked
+    /// by [`Self::jacobian_positions`] (for the directional and the adjoint derivative alike).
+    fn jacobian_sides(d: &Dialect, unknowns: &[u32], knowns: &[u32]) -> Outcome<(Vec<usize>, Vec<usize>)> {
+        Ok((
+            Self::jacobian_positions(d, unknowns, Side::Unknown)?,
+            Self::jacobian_positions(d, knowns, Side::Known)?,
+        ))
+    }
+
     /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative by value references of `d`:
     /// `sensitivity = J seed`.
     pub fn directional_derivative_in(
@@ -278,8 +299,7 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
-        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        let (u, k) = Self::jacobian_sides(d, unknowns, knowns)?;
         self.directional_derivative(&u, &k, seed, sensitivity)
     }
 
@@ -294,8 +314,7 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
-        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        let (u, k) = Self::jacobian_sides(d, unknowns, knowns)?;
         Self::check_count(seed.len(), u.len(), "seed values (one per unknown)")?;
         Self::check_count(sensitivity.len(), k.len(), "sensitivity values (one per known)")?;
         if let Some(j) = seed.iter().position(|v| !v.is_finite()) {

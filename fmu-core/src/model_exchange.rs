@@ -34,8 +34,11 @@ pub struct EventInfo {
 pub trait ModelExchange {
     /// Whether the FMU offers Model Exchange (`<ModelExchange>` in its modelDescription).
     const MODEL_EXCHANGE: bool = false;
-    /// The number of event indicators.
-    const EVENT_INDICATORS: usize = 0;
+    /// For each event indicator, the name of the variable of the table whose sign it follows
+    /// (FMI 3.0's `<EventIndicator valueReference>`; its dependencies are the variable's).
+    const EVENT_INDICATOR_VARIABLES: &'static [&'static str] = &[];
+    /// The number of event indicators: one per [`ModelExchange::EVENT_INDICATOR_VARIABLES`].
+    const EVENT_INDICATORS: usize = Self::EVENT_INDICATOR_VARIABLES.len();
     /// Whether [`ModelExchange::directional_derivative`] computes them
     /// (`providesDirectionalDerivative(s)`).
     const DIRECTIONAL_DERIVATIVES: bool = false;

@@ -70,7 +70,9 @@ impl Plant {
 
 impl ModelExchange for Plant {
     const MODEL_EXCHANGE: bool = true;
-    const EVENT_INDICATORS: usize = 1;
+    /// The branch switches with the sign of `load.ax`, which the indicator is while grasped
+    /// (while free it is the constant 1: no branch to switch).
+    const EVENT_INDICATOR_VARIABLES: &'static [&'static str] = &["load.ax"];
     const DIRECTIONAL_DERIVATIVES: bool = true;
 
     fn continuous_states(&self, x: &mut [f64]) {

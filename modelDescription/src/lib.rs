@@ -64,6 +64,8 @@
 #[macro_use]
 mod root;
 #[macro_use]
+mod interface;
+#[macro_use]
 mod variable;
 
 pub mod fmi2;

@@ -7,7 +7,7 @@ use fmu_core::api::check_identity;
 use fmu_core::api::guard::{guard, ok};
 use fmu_core::api::pointers::slice;
 use fmu_core::logging::Category;
-use fmu_core::{Fmu, Instance, Model, Status};
+use fmu_core::{Fmu, Instance, Interface, Model, Status};
 
 use crate::ffi::{Boolean, FmiString, InstanceEnvironment, LogMessageCallback, ValueReference};
 use crate::state::Function;
@@ -61,16 +61,77 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     fmu: &'static Fmu<M>,
     a: CoSimulationArguments,
 ) -> *mut std::ffi::c_void {
+    // SAFETY: forwarded contract.
+    unsafe { instantiate(fmu, Interface::CoSimulation, a) }
+}
+
+/// The arguments of `fmi3InstantiateModelExchange` that this layer reads.
+pub struct ModelExchangeArguments {
+    /// `instanceName`.
+    pub instance_name: FmiString,
+    /// `instantiationToken`.
+    pub token: FmiString,
+    /// `resourcePath`.
+    pub resource_path: FmiString,
+    /// `loggingOn`.
+    pub logging_on: Boolean,
+    /// `instanceEnvironment`.
+    pub environment: InstanceEnvironment,
+    /// `logMessage`.
+    pub log_message: LogMessageCallback,
+}
+
+/// `fmi3InstantiateModelExchange`: as fmi3InstantiateCoSimulation, for a model that declares
+/// `<ModelExchange>` (3.0.2, 2.3.1: NULL with the reason logged otherwise); the instance starts
+/// in Instantiated and reaches Event Mode at the end of initialization (3.2.1).
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    fmu: &'static Fmu<M>,
+    a: ModelExchangeArguments,
+) -> *mut std::ffi::c_void {
+    if !M::MODEL_EXCHANGE {
+        // SAFETY: forwarded contract.
+        return unsafe {
+            instantiate_other::<M>(
+                "fmi3InstantiateModelExchange",
+                a.instance_name,
+                a.environment,
+                a.log_message,
+                a.logging_on,
+            )
+        };
+    }
+    let a = CoSimulationArguments {
+        instance_name: a.instance_name,
+        token: a.token,
+        resource_path: a.resource_path,
+        logging_on: a.logging_on,
+        event_mode_used: 0,
+        intermediate: std::ptr::null(),
+        n_intermediate: 0,
+        environment: a.environment,
+        log_message: a.log_message,
+    };
+    // SAFETY: forwarded contract.
+    unsafe { instantiate(fmu, Interface::ModelExchange, a) }
+}
+
+/// Both instantiate functions: the checks of 2.3.1, then an instance for `interface`. For Model
+/// Exchange the Co-Simulation-only arguments are false and empty.
+unsafe fn instantiate<M: Model>(
+    fmu: &'static Fmu<M>,
+    interface: Interface,
+    a: CoSimulationArguments,
+) -> *mut std::ffi::c_void {
+    let function = match interface {
+        Interface::CoSimulation => "fmi3InstantiateCoSimulation",
+        Interface::ModelExchange => "fmi3InstantiateModelExchange",
+    };
     let result = catch_unwind(AssertUnwindSafe(|| {
         // SAFETY: NUL-terminated strings per the standard, or NULL.
         let name = unsafe { owned(a.instance_name) };
         let log = crate::logger::log(a.log_message, a.environment, name, a.logging_on != 0);
         let fail = |message: String| {
-            log.message(
-                Status::Error,
-                Category::Error,
-                &format!("fmi3InstantiateCoSimulation: {message}"),
-            );
+            log.message(Status::Error, Category::Error, &format!("{function}: {message}"));
             std::ptr::null_mut()
         };
         // 2.3.1: "a non empty string (in other words, must have at least one character that is
@@ -106,7 +167,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         // SAFETY: as above.
         let resources = unsafe { owned(a.resource_path) };
         log.event(&format!(
-            "fmi3InstantiateCoSimulation: {} {expected}, resources {}",
+            "{function}: {} {expected}, resources {}",
             M::INFO.model_identifier,
             if a.resource_path.is_null() {
                 "none".into()
@@ -114,15 +175,19 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 resources.to_string_lossy()
             }
         ));
-        let inst = Box::new(Instance::<M>::holding(expected, log, fmu_use));
+        let inst = Instance::<M>::holding(expected, log, fmu_use);
+        let inst = Box::new(match interface {
+            Interface::CoSimulation => inst,
+            Interface::ModelExchange => inst.for_model_exchange(),
+        });
         Box::into_raw(inst) as *mut std::ffi::c_void
     }));
     result.unwrap_or(std::ptr::null_mut())
 }
 
-/// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: the FMU has neither
-/// interface type, so NULL, with the reason logged (2.3.1: "must call logMessage with detailed
-/// information about the reason").
+/// `fmi3InstantiateScheduledExecution`, and `fmi3InstantiateModelExchange` of a model without
+/// Model Exchange: the FMU lacks the interface type, so NULL, with the reason logged (2.3.1:
+/// "must call logMessage with detailed information about the reason").
 pub unsafe fn instantiate_other<M: Model>(
     function: &str,
     instance_name: FmiString,
@@ -138,8 +203,13 @@ pub unsafe fn instantiate_other<M: Model>(
             Status::Error,
             Category::Error,
             &format!(
-                "{function}: {} is a Co-Simulation FMU only (its modelDescription.xml has no other interface type); use fmi3InstantiateCoSimulation",
-                M::INFO.model_identifier
+                "{function}: {} does not offer this interface type (its modelDescription.xml declares {})",
+                M::INFO.model_identifier,
+                if M::MODEL_EXCHANGE {
+                    "Model Exchange and Co-Simulation only"
+                } else {
+                    "Co-Simulation only; use fmi3InstantiateCoSimulation"
+                }
             ),
         );
     }));

@@ -6,8 +6,7 @@
 //! FMI 3.0 kept is shared and re-exported here: units, log categories, the default experiment,
 //! the enumeration items and the causality, variability and initial attributes.
 
-mod co_simulation;
-mod model_exchange;
+mod interface;
 mod model_structure;
 mod root;
 mod type_definitions;
@@ -17,8 +16,7 @@ pub use crate::{
     BaseUnit, Category, Causality, DefaultExperiment, DisplayUnit, Error, Initial, Item, LogCategories, Unit,
     UnitDefinitions, Variability, GUID_NAMESPACE,
 };
-pub use co_simulation::CoSimulation;
-pub use model_exchange::ModelExchange;
+pub use interface::{CoSimulation, ModelExchange};
 pub use model_structure::{ModelStructure, Unknown, Unknowns};
 pub use root::ModelDescription;
 pub use type_definitions::{EnumerationType, SimpleType, TypeDefinitions};

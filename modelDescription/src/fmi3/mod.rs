@@ -12,8 +12,7 @@
 //!
 //! Written from the FMI 3.0.2 schema (`schema/*.xsd` of the standard at tag v3.0.2).
 
-mod co_simulation;
-mod model_exchange;
+mod interface;
 mod model_structure;
 mod root;
 mod type_definitions;
@@ -23,8 +22,7 @@ pub use crate::{
     BaseUnit, Category, Causality, DefaultExperiment, DisplayUnit, Error, Initial, Item, LogCategories, Unit,
     UnitDefinitions, Variability,
 };
-pub use co_simulation::CoSimulation;
-pub use model_exchange::ModelExchange;
+pub use interface::{CoSimulation, ModelExchange};
 pub use model_structure::{ModelStructure, Unknown};
 pub use root::ModelDescription;
 pub use type_definitions::{EnumerationType, Float64Type, TypeDefinition, TypeDefinitions};

@@ -160,10 +160,12 @@ impl<M: Model> Instance<M> {
         Ok(M::EVENT_INDICATORS)
     }
 
-    /// fmi2GetContinuousStates, fmi3GetContinuousStates.
-    pub fn continuous_states(&self, x: &mut [f64]) -> Outcome {
+    /// fmi2GetContinuousStates, fmi3GetContinuousStates. In Initialization Mode the model is
+    /// first brought up to date with the parameters and start values, as for fmi*Get*.
+    pub fn continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(x.len(), number_of_states::<M>(), "continuous states")?;
+        self.refresh_initial_outputs();
         self.core.model.continuous_states(x);
         Ok(())
     }
@@ -176,10 +178,12 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives.
-    pub fn derivatives(&self, dx: &mut [f64]) -> Outcome {
+    /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives (in Initialization Mode, as
+    /// [`Self::continuous_states`], of the model brought up to date).
+    pub fn derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(dx.len(), number_of_states::<M>(), "state derivatives")?;
+        self.refresh_initial_outputs();
         let t = self.core.time;
         self.core
             .model
@@ -187,10 +191,12 @@ impl<M: Model> Instance<M> {
             .map_err(|e| Failure::refused(format!("derivatives at t = {t} not computed: {e}")))
     }
 
-    /// fmi2GetEventIndicators, fmi3GetEventIndicators.
-    pub fn event_indicators(&self, z: &mut [f64]) -> Outcome {
+    /// fmi2GetEventIndicators, fmi3GetEventIndicators (in Initialization Mode, as
+    /// [`Self::continuous_states`], of the model brought up to date).
+    pub fn event_indicators(&mut self, z: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(z.len(), M::EVENT_INDICATORS, "event indicators")?;
+        self.refresh_initial_outputs();
         let t = self.core.time;
         self.core
             .model
@@ -220,6 +226,11 @@ impl<M: Model> Instance<M> {
                     .map_or("?", |v| v.name.as_str()),
                 seed[k]
             )));
+        }
+        // In Initialization Mode, of the model brought up to date (a model without them
+        // refuses, unchanged).
+        if M::DIRECTIONAL_DERIVATIVES {
+            self.refresh_initial_outputs();
         }
         let t = self.core.time;
         self.core

@@ -66,6 +66,38 @@ impl<M: Model> Inst<M> {
         }
     }
 
+    /// An instance made by fmi3InstantiateModelExchange, with logging on, its instantiation
+    /// messages dropped.
+    pub fn model_exchange() -> Self {
+        let host = HostLog::new(INSTANCE_NAME);
+        let name = CString::new(INSTANCE_NAME).unwrap();
+        let token = token::<M>();
+        let c = unsafe {
+            api::instantiate_model_exchange::<M>(
+                super::fmu::<M>(),
+                api::ModelExchangeArguments {
+                    instance_name: name.as_ptr(),
+                    token: token.as_ptr(),
+                    resource_path: null(),
+                    logging_on: TRUE,
+                    environment: host.env(),
+                    log_message: logger(),
+                },
+            )
+        };
+        assert!(
+            !c.is_null(),
+            "fmi3InstantiateModelExchange failed: {:?}",
+            host.records()
+        );
+        host.take();
+        Inst {
+            c,
+            host,
+            _model: PhantomData,
+        }
+    }
+
     /// The instance pointer, for calls the handle does not wrap.
     pub fn c(&self) -> *mut c_void {
         self.c

@@ -64,8 +64,19 @@ pub fn call_valid<S: Subject>(inst: &Inst<S>, f: F, ctx: &mut CallContext) -> Ca
         }
         wrote(status, w)
     };
-    // Fixed parameters may be set before the end of initialization only (3.0.2, 2.3.2-2.3.3).
+    // Fixed parameters may be set before the end of initialization only (3.0.2, 2.3.2-2.3.3);
+    // in Continuous-Time Mode only continuous inputs and states (3.2.1).
     let before_steps = matches!(state, State::Instantiated | State::InitializationMode);
+    let between_events = state == State::ContinuousTimeMode;
+    let nx = S::variables()
+        .iter()
+        .filter(|v| v.derivative_of.is_some())
+        .count();
+    // An array call: its status, and whether it wrote (none to write: not asked).
+    let filled = |status, values: &[f64]| CallResult {
+        status,
+        wrote: values.first().map(|v| !v.is_nan()),
+    };
     // The empty call of a value function: valid in every state the function is allowed in.
     macro_rules! empty {
         ($function:path, $t:ty, $values:expr) => {
@@ -122,12 +133,12 @@ pub fn call_valid<S: Subject>(inst: &Inst<S>, f: F, ctx: &mut CallContext) -> Ca
                 _ => empty!(api::set_int32::<S>, *const i32, null::<i32>()),
             },
             F::SetInt64 => match S::enumeration() {
-                Some((name, value)) => plain(inst.set_i64(&[vr::<S>(name)], &[value])),
-                None => empty!(api::set_int64::<S>, *const i64, null::<i64>()),
+                Some((name, value)) if !between_events => plain(inst.set_i64(&[vr::<S>(name)], &[value])),
+                _ => empty!(api::set_int64::<S>, *const i64, null::<i64>()),
             },
             F::SetBoolean => match S::boolean_input() {
-                Some((name, value)) => plain(inst.set_bool(&[vr::<S>(name)], &[value])),
-                None => empty!(api::set_boolean::<S>, *const u8, null::<u8>()),
+                Some((name, value)) if !between_events => plain(inst.set_bool(&[vr::<S>(name)], &[value])),
+                _ => empty!(api::set_boolean::<S>, *const u8, null::<u8>()),
             },
             F::SetFloat32 => plain(api::set_none::<S, f32>(f, "Float32", c, null(), 0, null(), 0)),
             F::SetInt8 => plain(api::set_none::<S, i8>(f, "Int8", c, null(), 0, null(), 0)),
@@ -173,6 +184,72 @@ pub fn call_valid<S: Subject>(inst: &Inst<S>, f: F, ctx: &mut CallContext) -> Ca
             F::DoStep => {
                 let (s, out) = inst.do_step(ctx.time, S::H);
                 wrote(s, out.last_successful_time.is_some())
+            }
+            F::EnterEventMode => plain(api::enter_event_mode::<S>(c)),
+            F::UpdateDiscreteStates => plain(super::update_discrete_states(inst)),
+            F::EnterContinuousTimeMode => plain(api::enter_continuous_time_mode::<S>(c)),
+            F::CompletedIntegratorStep => {
+                let (mut enter, mut terminate) = (7, 7);
+                let s = api::completed_integrator_step::<S>(c, FALSE, &mut enter, &mut terminate);
+                wrote(s, enter != 7 && terminate != 7)
+            }
+            F::SetTime => plain(api::set_time::<S>(c, ctx.time)),
+            F::SetContinuousStates => {
+                // The states the instance has, where they can be read (Continuous-Time Mode);
+                // elsewhere the call is refused for its state before it reads them.
+                let mut x = vec![0.0; nx];
+                if between_events {
+                    assert_eq!(api::get_continuous_states::<S>(c, x.as_mut_ptr(), nx), Status::Ok);
+                }
+                plain(api::set_continuous_states::<S>(c, x.as_ptr(), nx))
+            }
+            F::GetContinuousStateDerivatives => {
+                let mut dx = vec![f64::NAN; nx];
+                let s = api::get_continuous_state_derivatives::<S>(c, dx.as_mut_ptr(), nx);
+                filled(s, &dx)
+            }
+            F::GetEventIndicators => {
+                let mut z = vec![f64::NAN; S::EVENT_INDICATORS];
+                let s = api::get_event_indicators::<S>(c, z.as_mut_ptr(), z.len());
+                filled(s, &z)
+            }
+            F::GetContinuousStates => {
+                let mut x = vec![f64::NAN; nx];
+                let s = api::get_continuous_states::<S>(c, x.as_mut_ptr(), nx);
+                filled(s, &x)
+            }
+            F::GetNominalsOfContinuousStates => {
+                let mut x = vec![f64::NAN; nx];
+                let s = api::get_nominals_of_continuous_states::<S>(c, x.as_mut_ptr(), nx);
+                filled(s, &x)
+            }
+            F::GetNumberOfEventIndicators => {
+                let mut n = usize::MAX;
+                let s = api::get_number_of_event_indicators::<S>(c, &mut n);
+                wrote(s, n != usize::MAX)
+            }
+            F::GetNumberOfContinuousStates => {
+                let mut n = usize::MAX;
+                let s = api::get_number_of_continuous_states::<S>(c, &mut n);
+                wrote(s, n != usize::MAX)
+            }
+            F::GetDirectionalDerivative | F::GetAdjointDerivative => {
+                // d output / d input, one of each.
+                let u = [vr::<S>(S::real_output())];
+                let k = [vr::<S>(S::real_input().0)];
+                let (seed, mut out) = ([1.0], [f64::NAN]);
+                let j = api::Jacobian {
+                    unknowns: (u.as_ptr(), 1),
+                    knowns: (k.as_ptr(), 1),
+                    seed: (seed.as_ptr(), 1),
+                    sensitivity: (out.as_mut_ptr(), 1),
+                };
+                let s = if f == F::GetDirectionalDerivative {
+                    api::get_directional_derivative::<S>(c, j)
+                } else {
+                    api::get_adjoint_derivative::<S>(c, j)
+                };
+                wrote(s, !out[0].is_nan())
             }
             // The functions of capabilities the FMUs lack (the macro passes no argument on).
             _ => plain(api::refused::<S>(c, f)),

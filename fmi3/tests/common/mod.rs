@@ -4,10 +4,12 @@
 #![allow(dead_code, unused_macros, unused_imports)]
 
 mod calls;
+mod me;
 mod subject;
 mod toy;
 
 pub use calls::*;
+pub use me::*;
 pub use subject::*;
 pub use toy::*;
 

@@ -23,9 +23,8 @@ REPO = Path(__file__).resolve().parent.parent
 _REPORT = pytest.StashKey[dict]()
 SPECS = {spec.name: spec for spec in (plant_spec.SPEC, controller_spec.SPEC)}
 # The FMI versions whose FMUs declare Model Exchange beside Co-Simulation: the Model Exchange
-# tests run for these, and test_model_exchange.py checks that exactly these FMUs declare it (FMI
-# 3.0 joins with its layer's Model Exchange functions).
-MODEL_EXCHANGE_VERSIONS = (2,)
+# tests run for these, and test_model_exchange.py checks that exactly these FMUs declare it.
+MODEL_EXCHANGE_VERSIONS = (2, 3)
 
 
 def locate(name: str, suffix: str = ".fmu", folder=None) -> Path:

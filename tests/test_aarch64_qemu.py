@@ -3,8 +3,8 @@ aarch64 (`cargo zigbuild --target aarch64-unknown-linux-gnu -p fmu-host --bins`)
 closed loop for every law (50,000 steps) under QEMU's user-mode emulator on the aarch64-linux
 libraries of the FMI 3.0 FMUs, and its every output at every step must equal, bit for bit, the
 x86_64 host's run of the x86_64-linux libraries. Each FMU alone as Model Exchange (`fmu-me-run`,
-the host's Euler with the FMU's events) must do the same; an FMU whose modelDescription declares
-no <ModelExchange> skips that test, saying so.
+the host's Euler with the FMU's events) must do the same; both FMUs declare <ModelExchange>, and
+one that did not would fail that test.
 
 `scripts/test.sh` builds both hosts and installs QEMU with the aarch64 C library
 (`scripts/env.sh ensure_qemu`, which exports QEMU_LD_PREFIX); the test fails where one is
@@ -105,8 +105,7 @@ def test_model_exchange_under_qemu_gives_the_x86_64_states_and_outputs_bit_for_b
                                                                                     tmp_path):
     fmu = pair[index]
     with zipfile.ZipFile(fmu) as z:
-        if b"<ModelExchange" not in z.read("modelDescription.xml"):
-            pytest.skip(f"{fmu} declares no <ModelExchange>")
+        assert b"<ModelExchange" in z.read("modelDescription.xml"), f"{fmu} declares no <ModelExchange>"
     x86, arm = tmp_path / "x86_64.bin", tmp_path / "aarch64.bin"
     native(program(facts.target_dir() / "release" / "fmu-me-run"), fmu, "--out", x86)
     qemu(program(facts.target_dir() / AARCH64 / "debug" / "fmu-me-run"), fmu, "--out", arm)

@@ -58,9 +58,10 @@ CAPABILITIES = {
     "providesIntermediateUpdate": False,
     "hasEventMode": False,
     "canReturnEarlyAfterIntermediateUpdate": False,
-    "providesDirectionalDerivatives": False,
-    "providesAdjointDerivatives": False,
 }
+# The plant computes exact directional derivatives, and the adjoint from the same Jacobian; the
+# controller has none.
+DERIVATIVES = {"plant": True, "controller": False}
 
 
 def test_header_and_capabilities(fmu3, packages):
@@ -68,10 +69,14 @@ def test_header_and_capabilities(fmu3, packages):
     assert md.fmiVersion.startswith("3.0")
     assert root.get("modelName") == packages[fmu3.spec.name].md.modelName
     assert md.guid  # the instantiationToken
-    assert root.find("ModelExchange") is None and root.find("ScheduledExecution") is None
-    cs = root.find("CoSimulation")
-    assert cs.get("modelIdentifier") == fmu3.spec.model_identifier
+    assert root.find("ScheduledExecution") is None
+    cs, me = root.find("CoSimulation"), root.find("ModelExchange")
+    assert cs.get("modelIdentifier") == me.get("modelIdentifier") == fmu3.spec.model_identifier
     assert {k: cs.get(k, "false") == "true" for k in CAPABILITIES} == CAPABILITIES
+    derivatives = DERIVATIVES[fmu3.spec.name]
+    for element in (cs, me):
+        for flag in ("providesDirectionalDerivatives", "providesAdjointDerivatives"):
+            assert (element.get(flag, "false") == "true") == derivatives, (element.tag, flag)
 
 
 def test_archive_holds_the_library_under_the_fmi3_platform_tuple(fmu3):
@@ -121,13 +126,15 @@ def test_other_fmus_token_is_refused(make3, fmu3, packages3):
     assert last_error(slave).text.startswith("fmi3InstantiateCoSimulation: ")
 
 
-def test_model_exchange_and_scheduled_execution_are_not_offered(make3, fmu3):
-    # Those interface types are not in the modelDescription: their instantiate functions
-    # return NULL.
+def test_scheduled_execution_is_not_offered(make3, fmu3):
+    # Not in the modelDescription: its instantiate function returns NULL; Model Exchange's
+    # makes an instance.
     slave = make3(instantiate=False)
     log = fmi3LogMessageCallback(slave.recording_log_message)  # alive for the calls
     token, resources = fmu3.md.guid.encode(), b""
-    assert not slave.fmi3InstantiateModelExchange(b"me", token, resources, False, False, None, log)
+    me = slave.fmi3InstantiateModelExchange(b"me", token, resources, False, False, None, log)
+    assert me
+    slave.fmi3FreeInstance(me)
     noop = fmi3ClockUpdateCallback(lambda _env: None)
     lock, unlock = fmi3LockPreemptionCallback(lambda: None), fmi3UnlockPreemptionCallback(lambda: None)
     assert not slave.fmi3InstantiateScheduledExecution(b"se", token, resources, False, False, None, log,

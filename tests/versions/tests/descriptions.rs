@@ -365,15 +365,36 @@ fn capability_flags_are_those_of_the_contract() {
         ("hasEventMode", false),
         ("canReturnEarlyAfterIntermediateUpdate", false),
         ("mightReturnEarlyFromDoStep", false),
-        ("providesDirectionalDerivatives", false),
-        ("providesAdjointDerivatives", false),
+        ("providesDirectionalDerivatives", true),
+        ("providesAdjointDerivatives", true),
     ] {
         assert!(
             element.contains(&format!(" {flag}=\"{value}\"")),
             "{flag}={value} in {element}"
         );
     }
-    assert!(!xml3.contains("<ModelExchange") && !xml3.contains("<ScheduledExecution"));
+    // Model Exchange as in FMI 2.0, with FMI 3.0's flags (fmi3InterfaceType.xsd).
+    let element = xml3
+        .lines()
+        .find(|l| l.trim_start().starts_with("<ModelExchange "))
+        .unwrap();
+    for (flag, value) in [
+        ("modelIdentifier", "DualArmPlant"),
+        ("canGetAndSetFMUState", "true"),
+        ("canSerializeFMUState", "true"),
+        ("providesDirectionalDerivatives", "true"),
+        ("providesAdjointDerivatives", "true"),
+        ("needsCompletedIntegratorStep", "false"),
+    ] {
+        assert!(
+            element.contains(&format!(" {flag}=\"{value}\"")),
+            "{flag}={value} in {element}"
+        );
+    }
+    assert!(!xml3.contains("<ScheduledExecution"));
+    // The controller provides no derivatives in either interface.
+    let (_, _, xml3) = both::<Controller>();
+    assert!(xml3.contains("<ModelExchange ") && !xml3.contains("Derivatives=\"true\""));
 }
 
 fn is_braced_uuid(token: &str) -> bool {
@@ -441,7 +462,7 @@ fn token_is_a_fingerprint_of_the_description() {
 fn documentation_lists_time_and_the_fmi_3_0_value_references() {
     let html = fmi3::description::documentation_html::<Controller>();
     let token = fmi3::description::instantiation_token::<Controller>();
-    assert!(html.contains("FMI 3.0 Co-Simulation"));
+    assert!(html.contains("FMI 3.0 Model Exchange and Co-Simulation"));
     assert!(html.contains(&format!("instantiation token <code>{token}</code>")));
     assert!(html.contains("<tr><td><code>time</code></td><td>0</td><td>independent</td>"));
     assert!(html.contains("fmi3ExitInitializationMode"));

@@ -148,7 +148,20 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetContinuousStates, fmi3GetContinuousStates.
+    /// fmi3GetNumberOfContinuousStates.
+    pub fn number_of_continuous_states(&self) -> Outcome<usize> {
+        self.check_model_exchange()?;
+        Ok(number_of_states::<M>())
+    }
+
+    /// fmi3GetNumberOfEventIndicators.
+    pub fn number_of_event_indicators(&self) -> Outcome<usize> {
+        self.check_model_exchange()?;
+        Ok(M::EVENT_INDICATORS)
+    }
+
+    /// fmi2GetContinuousStates, fmi3GetContinuousStates. In Initialization Mode the model is
+    /// first brought up to date with the parameters and start values, as for fmi*Get*.
     pub fn continuous_states(&mut self, x: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(x.len(), number_of_states::<M>(), "continuous states")?;
@@ -165,7 +178,8 @@ impl<M: Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives.
+    /// fmi2GetDerivatives, fmi3GetContinuousStateDerivatives (in Initialization Mode, as
+    /// [`Self::continuous_states`], of the model brought up to date).
     pub fn derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(dx.len(), number_of_states::<M>(), "state derivatives")?;
@@ -177,7 +191,8 @@ impl<M: Model> Instance<M> {
             .map_err(|e| Failure::refused(format!("derivatives at t = {t} not computed: {e}")))
     }
 
-    /// fmi2GetEventIndicators, fmi3GetEventIndicators.
+    /// fmi2GetEventIndicators, fmi3GetEventIndicators (in Initialization Mode, as
+    /// [`Self::continuous_states`], of the model brought up to date).
     pub fn event_indicators(&mut self, z: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(z.len(), M::EVENT_INDICATORS, "event indicators")?;
@@ -211,6 +226,11 @@ impl<M: Model> Instance<M> {
                     .map_or("?", |v| v.name.as_str()),
                 seed[k]
             )));
+        }
+        // In Initialization Mode, of the model brought up to date, as the other reads there (a
+        // model without them refuses, unchanged).
+        if M::DIRECTIONAL_DERIVATIVES {
+            self.initial_model()?;
         }
         let t = self.core.time;
         self.core
@@ -271,6 +291,15 @@ impl<M: Model> Instance<M> {
             .collect()
     }
 
+    /// The table positions of a Jacobian's unknowns and knowns, both sides resolved and checked
+    /// by [`Self::jacobian_positions`] (for the directional and the adjoint derivative alike).
+    fn jacobian_sides(d: &Dialect, unknowns: &[u32], knowns: &[u32]) -> Outcome<(Vec<usize>, Vec<usize>)> {
+        Ok((
+            Self::jacobian_positions(d, unknowns, Side::Unknown)?,
+            Self::jacobian_positions(d, knowns, Side::Known)?,
+        ))
+    }
+
     /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative by value references of `d`:
     /// `sensitivity = J seed`.
     pub fn directional_derivative_in(
@@ -281,8 +310,7 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
-        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        let (u, k) = Self::jacobian_sides(d, unknowns, knowns)?;
         self.directional_derivative(&u, &k, seed, sensitivity)
     }
 
@@ -297,8 +325,7 @@ impl<M: Model> Instance<M> {
         seed: &[f64],
         sensitivity: &mut [f64],
     ) -> Outcome {
-        let u = Self::jacobian_positions(d, unknowns, Side::Unknown)?;
-        let k = Self::jacobian_positions(d, knowns, Side::Known)?;
+        let (u, k) = Self::jacobian_sides(d, unknowns, knowns)?;
         Self::check_count(seed.len(), u.len(), "seed values (one per unknown)")?;
         Self::check_count(sensitivity.len(), k.len(), "sensitivity values (one per known)")?;
         if let Some(j) = seed.iter().position(|v| !v.is_finite()) {

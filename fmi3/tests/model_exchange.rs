@@ -239,11 +239,14 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
     );
     ok(update(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
-    refused(
+    // The counts are answered in Continuous-Time Mode too (fmi3/src/state.rs: COUNTS).
+    n = 0;
+    // SAFETY: a live instance, a valid out-pointer.
+    ok(
+        unsafe { api::get_number_of_event_indicators::<Plant>(c, &mut n) },
         &inst,
-        || unsafe { api::get_number_of_event_indicators::<Plant>(c, &mut n) },
-        &["illegal call sequence", "Continuous-Time Mode"],
     );
+    assert_eq!(n, 1);
     let mut x = states(&inst);
     x[5] = f64::NAN;
     refused(

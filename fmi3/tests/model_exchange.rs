@@ -240,13 +240,13 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
     ok(update(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
     // The counts are answered in Continuous-Time Mode too (fmi3/src/state.rs: COUNTS).
-    n = 0;
+    let mut m = usize::MAX;
     // SAFETY: a live instance, a valid out-pointer.
     ok(
-        unsafe { api::get_number_of_event_indicators::<Plant>(c, &mut n) },
+        unsafe { api::get_number_of_event_indicators::<Plant>(c, &mut m) },
         &inst,
     );
-    assert_eq!(n, 1);
+    assert_eq!(m, 1);
     let mut x = states(&inst);
     x[5] = f64::NAN;
     refused(

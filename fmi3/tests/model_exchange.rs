@@ -225,7 +225,6 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         || unsafe { api::update_discrete_states::<Plant>(c, without_next) },
         &["nextEventTime", "NULL"],
     );
-    let mut n = 0usize;
     refused(
         &inst,
         || unsafe { api::get_number_of_continuous_states::<Plant>(c, null_mut()) },

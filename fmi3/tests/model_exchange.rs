@@ -153,6 +153,38 @@ fn a_grasp_in_event_mode_changes_the_continuous_states() {
     );
     // Grasped, the indicator is load.ax, which the grasp set to 0.
     assert_eq!(z[0], states(&inst)[8]);
+    // The variable its <EventIndicator> references reads the same.
+    assert_eq!(indicator_variable(&inst), z[0]);
+}
+
+/// The local variable the description's `<EventIndicator>` references.
+fn indicator_variable(inst: &Inst<Plant>) -> f64 {
+    let (s, z) = inst.get_f64(&[vr::<Plant>("contact.indicator")]);
+    ok(s, inst);
+    z[0]
+}
+
+/// Free, the indicator is the constant 1 (no branch to switch), whatever the filtered
+/// acceleration; grasped it follows load.ax between events.
+#[test]
+fn the_event_indicator_is_1_while_free_and_load_ax_while_grasped() {
+    for grasped in [false, true] {
+        let inst = model_exchange::<Plant>();
+        ok(inst.set_bool(&[vr::<Plant>("grasp")], &[grasped]), &inst);
+        ok(update(&inst).0, &inst);
+        enter_continuous_time_mode(&inst);
+        let mut x = states(&inst);
+        x[8] = -0.25;
+        set_states(&inst, &x);
+        let mut z = [f64::NAN];
+        // SAFETY: an array of 1.
+        ok(
+            unsafe { api::get_event_indicators::<Plant>(inst.c(), z.as_mut_ptr(), 1) },
+            &inst,
+        );
+        assert_eq!(z[0], if grasped { -0.25 } else { 1.0 });
+        assert_eq!(indicator_variable(&inst), z[0]);
+    }
 }
 
 /// The number of states and event indicators in Instantiated and Event Mode (3.0.2, 2.3.2 and

@@ -128,14 +128,14 @@ impl<M> Row<'_, M> {
         self
     }
 
-    /// Outputs and state derivatives whose element `i` depends, between events (Model
-    /// Exchange), on the continuous states and inputs named by `names(i)`; without this option
-    /// they depend on none (on the time and the parameters only).
+    /// Outputs, state derivatives and continuous locals (event indicators) whose element `i`
+    /// depends, between events (Model Exchange), on the continuous states and inputs named by
+    /// `names(i)`; without this option they depend on none (on the time and the parameters only).
     pub fn continuous_dependencies<S: Into<String>>(self, names: impl Fn(usize) -> Vec<S>) -> Self {
         for v in self.vars.iter_mut() {
             debug_assert!(
-                v.causality == Causality::Output || v.derivative_of.is_some(),
-                "{} is neither an output nor a state derivative",
+                matches!(v.causality, Causality::Output | Causality::Local),
+                "{} is neither an output nor a local variable",
                 v.name
             );
             v.dependencies = names(v.index).into_iter().map(Into::into).collect();
@@ -325,6 +325,18 @@ impl<M> Table<M> {
 }
 
 impl<M> Table<M> {
+    /// A continuous Real local variable: calculated by the model, readable, never set (an event
+    /// indicator, which FMI 3.0 must reference by a variable and not list as initial unknown).
+    pub fn real_local(
+        &mut self,
+        name: &str,
+        description: &str,
+        unit: Option<&'static Unit>,
+        get: Getter<M, f64>,
+    ) -> Row<'_, M> {
+        self.push(name, description, None, Causality::Local, |_| output(unit, get))
+    }
+
     /// The state derivatives `der(x)` of the continuous states `states` (names of Real
     /// variables declared before, each with the unit of its derivative), appended in that
     /// order, which is the order of the state vector; element `k` reads `get(model, k)`. Each

@@ -10,8 +10,8 @@
 //!
 //! Time events: every disturbance sample boundary (`noise.period` grid from the start time;
 //! none when `noise.sigma` = 0, where the samples are all 0) and the load-mass step. State
-//! event: one indicator, the filtered x-acceleration `load.ax` while grasped (Eqs. (13)-(16)
-//! switch branch with its sign), the constant 1 otherwise.
+//! event: one indicator, the local variable `contact.indicator`: the filtered x-acceleration
+//! `load.ax` while grasped (Eqs. (13)-(16) switch branch with its sign), the constant 1 otherwise.
 //!
 //! Nominals: 1 for every state. The angles are of order 1 rad, the rates of order 1 rad/s
 //! and the filtered accelerations of order 1 m/s^2 in the paper's scenario, so 1 is their
@@ -53,6 +53,17 @@ impl Plant {
         self.state_derivative().get(k).copied().unwrap_or(f64::NAN)
     }
 
+    /// The event indicator of the contact-force branch (the local `contact.indicator`): the
+    /// filtered x-acceleration `load.ax` while grasped, whose sign selects the branch of Eqs.
+    /// (13)-(16); the constant 1 while free, where there is no branch to switch.
+    pub(crate) fn contact_indicator(&self) -> f64 {
+        if self.grasped {
+            self.x[8]
+        } else {
+            1.0
+        }
+    }
+
     /// The next time event after the event at `t`: the next disturbance sample boundary (if
     /// the disturbances are on) or the load-mass step, whichever comes first.
     fn next_time_event(&self, t: f64) -> Option<f64> {
@@ -70,9 +81,8 @@ impl Plant {
 
 impl ModelExchange for Plant {
     const MODEL_EXCHANGE: bool = true;
-    /// The branch switches with the sign of `load.ax`, which the indicator is while grasped
-    /// (while free it is the constant 1: no branch to switch).
-    const EVENT_INDICATOR_VARIABLES: &'static [&'static str] = &["load.ax"];
+    /// The local `contact.indicator` ([`Plant::contact_indicator`]).
+    const EVENT_INDICATOR_VARIABLES: &'static [&'static str] = &["contact.indicator"];
     const DIRECTIONAL_DERIVATIVES: bool = true;
 
     fn continuous_states(&self, x: &mut [f64]) {
@@ -100,7 +110,7 @@ impl ModelExchange for Plant {
 
     fn event_indicators(&self, _t: f64, z: &mut [f64]) -> Result<(), String> {
         if let Some(z) = z.first_mut() {
-            *z = if self.grasped { self.x[8] } else { 1.0 };
+            *z = self.contact_indicator();
         }
         Ok(())
     }

@@ -248,6 +248,16 @@ fn variables() -> Vec<Variable<Plant>> {
     )
     .positive();
     derivatives(&mut t);
+    // Model Exchange's event indicator, a local so that it is no initial unknown (FMI 3.0.2,
+    // 2.4.8); appended last, so that no other variable's value reference moves.
+    t.real_local(
+        "contact.indicator",
+        "Event indicator of the contact-force branch: load.ax while grasped (its sign selects the \
+         branch of Eqs. (13)-(16)), 1 while free",
+        Some(&M_PER_S2),
+        |m, _| m.contact_indicator(),
+    )
+    .continuous_dependencies(|_| ["load.ax"].to_vec());
     t.build()
 }
 

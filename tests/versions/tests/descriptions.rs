@@ -279,6 +279,46 @@ fn model_structure_is_that_of_fmi_2_0_by_value_reference<M: Model>() {
     }
 }
 
+/// Each event indicator (FMI 3.0.2, 2.4.8) references a continuous Float64 variable that is a
+/// local, so no initial unknown (its dependencies in Initialization Mode are for debugging only),
+/// one per indicator of `fmi3GetEventIndicators` and of FMI 2.0's `numberOfEventIndicators`.
+fn event_indicators_are_continuous_float64_locals<M: Model>() {
+    let (md2, md3, _) = both::<M>();
+    let indicators = &md3.model_structure.event_indicators;
+    assert_eq!(indicators.len(), M::EVENT_INDICATORS);
+    assert_eq!(md2.number_of_event_indicators, Some(M::EVENT_INDICATORS as u32));
+    for z in indicators {
+        let v = md3
+            .model_variables
+            .variables
+            .iter()
+            .find(|v| v.value_reference() == z.value_reference)
+            .unwrap();
+        assert_eq!(v.type_name(), "Float64", "{}", v.name());
+        assert_eq!(
+            v.causality().unwrap_or(Causality::Local),
+            Causality::Local,
+            "{}",
+            v.name()
+        );
+        assert_eq!(
+            v.variability().unwrap_or(Variability::Continuous),
+            Variability::Continuous,
+            "{}",
+            v.name()
+        );
+        assert!(
+            md3.model_structure
+                .initial_unknowns
+                .iter()
+                .all(|u| u.value_reference != z.value_reference),
+            "{} is an initial unknown",
+            v.name()
+        );
+        assert!(z.dependencies.is_some(), "{}: dependencies declared", v.name());
+    }
+}
+
 /// A test for each check, which runs it on both models.
 macro_rules! on_both_models {
     ($($test:ident => $check:ident,)*) => {
@@ -300,6 +340,8 @@ on_both_models! {
         => value_references_are_unique_and_in_table_order,
     model_structure_is_that_of_fmi_2_0_by_value_reference_in_both
         => model_structure_is_that_of_fmi_2_0_by_value_reference,
+    event_indicators_of_both_are_continuous_float64_locals
+        => event_indicators_are_continuous_float64_locals,
 }
 
 #[test]

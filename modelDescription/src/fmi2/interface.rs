@@ -4,17 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 interface_types! {
-    shared {
-        /// Prefix of the exported C functions and name of the shared library.
-        #[serde(rename = "@modelIdentifier")]
-        pub model_identifier: String,
-        #[serde(
-            rename = "@needsExecutionTool",
-            default,
-            skip_serializing_if = "Option::is_none"
-        )]
-        pub needs_execution_tool: Option<bool>,
-    }
+    shared {}
     shared after own {
         #[serde(
             rename = "@canBeInstantiatedOnlyOncePerProcess",

@@ -7,15 +7,6 @@ use crate::values;
 
 interface_types! {
     shared {
-        /// The name of the shared library in `binaries/<platform>/`.
-        #[serde(rename = "@modelIdentifier")]
-        pub model_identifier: String,
-        #[serde(
-            rename = "@needsExecutionTool",
-            default,
-            skip_serializing_if = "Option::is_none"
-        )]
-        pub needs_execution_tool: Option<bool>,
         #[serde(
             rename = "@canBeInstantiatedOnlyOncePerProcess",
             default,

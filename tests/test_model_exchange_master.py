@@ -119,6 +119,22 @@ def test_me_with_cvode_follows_the_cs_loop_and_gives_its_figures_of_merit(loops,
     for key in ("ise_e", "ise_u"):
         assert np.allclose(getattr(a, key), getattr(b, key), rtol=0.01), key
     assert me_loop.stats["steps"] > 0 and me_loop.stats["evaluations"] > me_loop.stats["steps"]
+    assert me_loop.stats["jacobians"] > 0  # the plant's exact Jacobian, the default
+
+
+@pytest.mark.parametrize("fmi", VERSIONS)
+def test_cvode_with_the_plants_jacobian_agrees_with_cvode_by_finite_differences(loops, fmi):
+    # The Newton Jacobian changes the iteration, not the solution: both within CVODE's tolerance.
+    stop = 0.05
+    runs = {}
+    for jacobian in ("exact", "fd"):
+        me_loop = ModelExchangeLoop(loops[fmi], solver="cvode", rtol=1e-10, jacobian=jacobian)
+        runs[jacobian] = paper_run(me_loop, "SMC", stop)
+        assert me_loop.stats["jacobians"] > 0, jacobian
+    for name in THETA:
+        assert np.max(np.abs(runs["exact"][name] - runs["fd"][name])) < 1e-9, name
+    with pytest.raises(ValueError, match="jacobian"):
+        ModelExchangeLoop(loops[fmi], jacobian="secant")
 
 
 def tables(out: str) -> str:

@@ -16,8 +16,9 @@ becomes that run's status. An interrupted sweep keeps every finished run; `--res
 dualarm_native, `cosim.native`) or fmpy (`cosim.master`), the same calls and the same results bit
 for bit; `sweep` defaults to native, `paper` and `run` to fmpy.
 `--interface me` (paper, run, sweep) runs them as Model Exchange: the plant integrated by CVODE
-(`--solver cvode`, `--rtol`) or fixed-step RK4 / Euler (`--solver rk4|euler`, `--solver-step`)
-between the sampled controller's events.
+(`--solver cvode`, `--rtol`; its Newton Jacobian from the plant's directional derivatives, or
+`--jacobian fd` for CVODE's finite differences) or fixed-step RK4 / Euler (`--solver rk4|euler`,
+`--solver-step`) between the sampled controller's events.
 The native master runs Co-Simulation only: `--interface me` runs on fmpy (`sweep --interface me`
 defaults to it; `--master native --interface me` is refused).
 """
@@ -77,14 +78,17 @@ def interface_options(command):
                      help="--interface me, CVODE: relative tolerance (absolute: rtol x each state's nominal)"),
         click.option("--solver-step", type=float, default=1e-4, show_default=True,
                      help="--interface me, rk4 or euler: the largest step, s"),
+        click.option("--jacobian", type=click.Choice(list(solvers.JACOBIANS)), default="exact", show_default=True,
+                     help="--interface me, CVODE: the Newton Jacobian from the plant's directional derivatives "
+                          "(exact) or CVODE's finite differences (fd, as fmpy's CVODE)"),
     ]
     for option in reversed(options):
         command = option(command)
     return command
 
 
-def solver_options(solver, rtol, solver_step) -> dict:
-    return {"solver": solver, "rtol": rtol, "solver_step": solver_step}
+def solver_options(solver, rtol, solver_step, jacobian="exact") -> dict:
+    return {"solver": solver, "rtol": rtol, "solver_step": solver_step, "jacobian": jacobian}
 
 
 def _fmu_dir(_ctx, _param, value):
@@ -125,7 +129,7 @@ def cli():
 @master_option("fmpy")
 @interface_options
 @FMU_DIR_OPTION
-def paper_command(out, jobs, stop_time, step, no_csv, fmi, master, interface, solver, rtol, solver_step):
+def paper_command(out, jobs, stop_time, step, no_csv, fmi, master, interface, solver, rtol, solver_step, jacobian):
     """The paper's eight runs: Tables 1-2, the largest errors, the residual squeeze, Figs. 5-11."""
     from .commands import paper as command
 
@@ -133,7 +137,7 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi, master, interface, so
         sys.exit(command.main(SimpleNamespace(out=out, jobs=jobs, stop_time=stop_time, step=step, no_csv=no_csv,
                                                fmi=fmi, master=master_for(master, interface, "fmpy"),
                                                interface=interface,
-                                               solver=solver_options(solver, rtol, solver_step))))
+                                               solver=solver_options(solver, rtol, solver_step, jacobian))))
 
 
 @cli.command("run")
@@ -150,14 +154,14 @@ def paper_command(out, jobs, stop_time, step, no_csv, fmi, master, interface, so
 @interface_options
 @FMU_DIR_OPTION
 def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, fmi, master, interface, solver, rtol,
-                solver_step):
+                solver_step, jacobian):
     """One scenario: every output as CSV and Parquet, its metrics, the figures and an animation."""
     from .commands import run
 
     with _answers():
         sys.exit(run.main(scenario_file, sets, stop_time, step, out, name, not no_animation, fmi,
                           master_for(master, interface, "fmpy"), interface,
-                          solver_options(solver, rtol, solver_step)))
+                          solver_options(solver, rtol, solver_step, jacobian)))
 
 
 @cli.command("sweep")
@@ -173,7 +177,7 @@ def run_command(scenario_file, sets, stop_time, step, out, name, no_animation, f
 @interface_options
 @FMU_DIR_OPTION
 def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi, master, interface, solver, rtol,
-                  solver_step):
+                  solver_step, jacobian):
     """A study: cases times grids, random draws and disturbance seeds, one run per combination."""
     from .commands import sweep
 
@@ -183,7 +187,7 @@ def sweep_command(study_file, out, scheduler, workers, resume, no_progress, fmi,
     with _answers():
         sys.exit(sweep.main(study_file, out, scheduler, workers, resume, not no_progress, fmi,
                             master_for(master, interface, "native"), interface,
-                            solver_options(solver, rtol, solver_step)))
+                            solver_options(solver, rtol, solver_step, jacobian)))
 
 
 @cli.command("linearize")

@@ -52,13 +52,13 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names
     runner.check(fmi)
     chosen = [r for r in paper.RUNS if not names or r.name in names]
     tasks = [(run, stop_time, step, solver, cs_h_max) for run in chosen]
-    what = solver["solver"] + (f" rtol {solver['rtol']:g}" if solver["solver"] == "cvode" else
-                               f" step {solver['solver_step']:g} s")
+    what = solver["solver"] + (f" rtol {solver['rtol']:g}, {solver.get('jacobian', 'exact')} Jacobian"
+                               if solver["solver"] == "cvode" else f" step {solver['solver_step']:g} s")
     print(f"{len(tasks)} runs of {stop_time} s at h = {step} s, FMI {fmi}, each as CS and as ME ({what}), "
           f"{jobs} process(es)" + ("" if cs_h_max is None else f", CS plant's solver.h_max {cs_h_max:g} s"),
           flush=True)
     print(f"{'run':10s} {'CS s':>7s} {'ME s':>8s} {'ME/CS':>6s} {'max|dtheta| rad':>16s} "
-          f"{'ISE(e) cell':>12s} {'ISE(u) cell':>12s} {'steps':>8s} {'f evals':>9s} {'state ev':>8s}")
+          f"{'ISE(e) cell':>12s} {'ISE(u) cell':>12s} {'steps':>8s} {'f evals':>9s} {'J evals':>8s} {'state ev':>8s}")
     rows, started = [], time.perf_counter()
     for finished in runner.run(compare, tasks, fmi=fmi, jobs=jobs):
         r = finished.value
@@ -66,7 +66,7 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names
         s = r["stats"]
         print(f"{r['run']:10s} {r['cs_seconds']:7.2f} {r['me_seconds']:8.2f} {r['me_seconds'] / r['cs_seconds']:6.1f} "
               f"{max(r['theta']):16.3e} {100 * max(r['cells']['ise_e']):11.5f}% {100 * max(r['cells']['ise_u']):11.5f}% "
-              f"{s['steps']:8d} {s['evaluations']:9d} {s['state events']:8d}", flush=True)
+              f"{s['steps']:8d} {s['evaluations']:9d} {s['jacobians']:8d} {s['state events']:8d}", flush=True)
     angles = [max(r["theta"]) for r in rows if r["run"] in ("PID", "SMC")]
     cells = [max(max(r["cells"][k]) for k in r["cells"]) for r in rows if r["run"] in paper.TABLE_RUNS]
     if angles:
@@ -88,13 +88,14 @@ def main(stop_time: float, step: float, jobs: int, fmi: int, solver: dict, names
 @click.option("--solver", type=click.Choice(["cvode", "rk4", "euler"]), default="cvode", show_default=True)
 @click.option("--rtol", type=float, default=1e-10, show_default=True)
 @click.option("--solver-step", type=float, default=1e-4, show_default=True)
+@click.option("--jacobian", type=click.Choice(["exact", "fd"]), default="exact", show_default=True)
 @click.option("--runs", default="", help="the runs to make, comma-separated (default: all eight)")
 @click.option("--cs-h-max", type=float, default=None,
               help="the CS plant's internal RK4 step, solver.h_max (default: the plant's, the step)")
-def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step, runs, cs_h_max):
+def cli(stop_time, step, jobs, fmi, solver, rtol, solver_step, jacobian, runs, cs_h_max):
     """The paper's job as ME against CS: timings and differences, side by side."""
     raise SystemExit(main(stop_time, step, jobs, int(fmi),
-                          {"solver": solver, "rtol": rtol, "solver_step": solver_step},
+                          {"solver": solver, "rtol": rtol, "solver_step": solver_step, "jacobian": jacobian},
                           [n for n in runs.split(",") if n], cs_h_max))
 
 

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import ctypes
+from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 
@@ -12,6 +14,15 @@ from .fmus import Unpacked, set_values
 # The most rounds of one event iteration (an FMU that keeps asking is refused).
 MAX_ROUNDS = 100
 DOUBLES = ctypes.POINTER(ctypes.c_double)
+
+
+def provides_directional_derivatives(unpacked: Unpacked) -> bool:
+    """Whether the FMU's <ModelExchange> says providesDirectionalDerivative (FMI 2.0) or
+    providesDirectionalDerivatives (FMI 3.0), read from its XML (fmpy reads only the first)."""
+    root = ElementTree.parse(Path(unpacked.dir) / "modelDescription.xml").getroot()
+    me = root.find("ModelExchange")
+    flag = "providesDirectionalDerivative" + ("s" if root.get("fmiVersion", "").startswith("3") else "")
+    return me is not None and me.get(flag) in ("true", "1")
 
 
 class ModelInstance:
@@ -65,7 +76,19 @@ class ModelInstance:
                 m.setContinuousStates(x, nx)
             m.getEventIndicators(z, nz)
 
-        return solvers.Ode(nx, nz, derivatives, indicators, self.nominals())
+        ders = self.unpacked.md.derivatives
+        unknowns = [d.variable.valueReference for d in ders]
+        states = [d.variable.derivative.valueReference for d in ders]
+
+        def jacobian(t, x, J):
+            """df/dx, a column per state: the directional derivative of every derivative along it."""
+            m.setTime(t)
+            m.setContinuousStates(x, nx)
+            for j, k in enumerate(states):
+                J[:, j] = api.directional_derivative(m, unknowns, [k], [1.0])
+
+        exact = nx and provides_directional_derivatives(self.unpacked)
+        return solvers.Ode(nx, nz, derivatives, indicators, self.nominals(), jacobian if exact else None)
 
     def event_iteration(self):
         """newDiscreteStates / updateDiscreteStates until the FMU asks for no other round; keeps

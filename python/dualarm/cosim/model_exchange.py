@@ -38,11 +38,14 @@ class ModelExchangeLoop:
     """The closed loop of a ClosedLoop's FMU pair with the plant as Model Exchange: `run` takes
     the CS loop's arguments and gives its Result; the solver is chosen here."""
 
-    def __init__(self, loop: ClosedLoop, solver: str = "cvode", rtol: float = 1e-10, solver_step: float = 1e-4):
+    def __init__(self, loop: ClosedLoop, solver: str = "cvode", rtol: float = 1e-10, solver_step: float = 1e-4,
+                 jacobian: str = "exact"):
         if solver not in solvers.SOLVERS:
             raise ValueError(f"solver = {solver!r}: must be one of {', '.join(solvers.SOLVERS)}")
+        if jacobian not in solvers.JACOBIANS:
+            raise ValueError(f"jacobian = {jacobian!r}: must be one of {', '.join(solvers.JACOBIANS)}")
         self.plant, self.controller, self.laws = loop.plant, loop.controller, loop.laws
-        self.solver, self.rtol, self.solver_step = solver, rtol, solver_step
+        self.solver, self.rtol, self.solver_step, self.jacobian = solver, rtol, solver_step, jacobian
         self.stats: dict = {}  # the last run's counts: solver steps and evaluations, events by kind
 
     def run(self, stop_time: float = facts.PAPER["stop_time"], step: float = facts.PAPER["step"],
@@ -80,7 +83,8 @@ class ModelExchangeLoop:
         io.to_controller(0)
         ctrl.start(io)
         self._plant_event_end(plant, io, 0)
-        solver = solvers.make(self.solver, plant.ode(), times[0], plant.x, rtol=self.rtol, step=self.solver_step)
+        solver = solvers.make(self.solver, plant.ode(), times[0], plant.x, rtol=self.rtol, step=self.solver_step,
+                              jacobian=self.jacobian)
         stack.callback(solver.close)
         events = {"sample": grid.n_steps, "time": 0, "state": 0, "step": 0}
         for k in range(1, grid.n_steps + 1):
@@ -104,6 +108,7 @@ class ModelExchangeLoop:
             solver.reset(t_sample)
         solver.close()
         self.stats = {"solver": self.solver, "steps": solver.steps, "evaluations": solver.evaluations,
+                      "jacobians": solver.jacobians,
                       **{f"{kind} events": n for kind, n in events.items()}}
 
     @staticmethod

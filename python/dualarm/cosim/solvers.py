@@ -7,11 +7,14 @@ event) located to its tolerance. A solver is reset after every event (the inputs
 may jump there), so that no step reaches across one.
 
 CVODE is fmpy's build of SUNDIALS 7 through fmpy's ctypes bindings, driven as fmpy's own
-`CVodeSolver` drives it (BDF, dense Newton, finite-difference Jacobian, absolute tolerance the
-relative one times each state's nominal) with two differences: a stop time at each interval's end
-(`CVodeSetStopTime`, which fmpy does not bind: bound here from the same library), so that no
-derivative is evaluated beyond an event with the inputs of before it; and the counts of steps
-and right-hand-side evaluations for the benchmarks. The fixed-step solvers find a state event
+`CVodeSolver` drives it (BDF, dense Newton, absolute tolerance the relative one times each
+state's nominal) with three differences: a stop time at each interval's end (`CVodeSetStopTime`,
+which fmpy does not bind: bound here from the same library), so that no derivative is evaluated
+beyond an event with the inputs of before it; the Jacobian of the Newton iteration from the
+Ode's exact `jacobian` where it has one (`CVodeSetJacFn`, as fmusim does with an FMU's
+directional derivatives; fmpy's CVODE always takes CVODE's finite differences, the choice
+``jacobian="fd"`` here); and the counts of steps, right-hand-side and Jacobian evaluations for the
+benchmarks. The fixed-step solvers find a state event
 only as a sign change of an indicator at the end of a step (not located): they are for checks.
 """
 
@@ -27,13 +30,23 @@ from fmpy.sundials import (CV_BDF, CV_NORMAL, CV_ROOT_RETURN, CV_SUCCESS, CVode,
                            CVodeSetMaxNumSteps, CVodeSetMaxStep, CVodeSetNoInactiveRootWarn, CVodeSVtolerances,
                            CVRhsFn, CVRootFn, N_VDestroy_Serial, N_VNew_Serial, NV_DATA_S, SUN_COMM_NULL,
                            SUNContext, SUNContext_Create, SUNDenseMatrix, SUNLinSol_Dense, realtype)
-from fmpy.sundials.libraries import sundials_cvode
+from fmpy.sundials.libraries import sundials_cvode, sundials_sunmatrixdense
+from fmpy.sundials.sundials_matrix import SUNMatrix
+from fmpy.sundials.sundials_nvector import N_Vector
 
-# The CVODE functions fmpy does not bind, from the library it loads.
+# The CVODE functions fmpy does not bind, from the libraries it loads.
 _set_stop_time = sundials_cvode.CVodeSetStopTime
 _set_stop_time.argtypes, _set_stop_time.restype = [ctypes.c_void_p, realtype], ctypes.c_int
+# int CVLsJacFn(t, y, fy, Jac, user_data, tmp1, tmp2, tmp3) of cvode_ls.h.
+CVLsJacFn = ctypes.CFUNCTYPE(ctypes.c_int, realtype, N_Vector, N_Vector, SUNMatrix, ctypes.c_void_p, N_Vector,
+                             N_Vector, N_Vector)
+_set_jac_fn = sundials_cvode.CVodeSetJacFn
+_set_jac_fn.argtypes, _set_jac_fn.restype = [ctypes.c_void_p, CVLsJacFn], ctypes.c_int
+# The dense matrix's data: column-major, element (i, j) at j * rows + i.
+_dense_data = sundials_sunmatrixdense.SUNDenseMatrix_Data
+_dense_data.argtypes, _dense_data.restype = [SUNMatrix], ctypes.POINTER(realtype)
 _counters = {}
-for _name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals"):
+for _name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals"):
     _f = getattr(sundials_cvode, _name)
     _f.argtypes, _f.restype = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_long)], ctypes.c_int
     _counters[_name] = _f
@@ -43,13 +56,15 @@ for _name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals"):
 class Ode:
     """x' = f(t, x) and the event indicators z(t, x) of a model, as callbacks on C arrays of
     doubles: ``derivatives(t, x, dx)``, ``indicators(t, x, z)``; ``nx`` states, ``nz`` indicators,
-    ``nominals`` (an array of nx)."""
+    ``nominals`` (an array of nx); where the model gives it, its exact Jacobian df/dx as
+    ``jacobian(t, x, J)``, filling the (nx, nx) array J (J[i, j] = df_i/dx_j)."""
 
     nx: int
     nz: int
     derivatives: Callable
     indicators: Callable
     nominals: np.ndarray
+    jacobian: Callable | None = None
 
 
 def _ok(status: int, what: str):
@@ -64,8 +79,13 @@ class Cvode:
     name = "cvode"
 
     def __init__(self, ode: Ode, t0: float, x0: np.ndarray, rtol: float = 1e-10, max_step: float = np.inf,
-                 max_steps: int = 100_000):
+                 max_steps: int = 100_000, jacobian: str = "exact"):
+        if jacobian not in JACOBIANS:
+            raise ValueError(f"jacobian = {jacobian!r}: must be one of {', '.join(JACOBIANS)}")
+        if jacobian == "exact" and ode.nx and ode.jacobian is None:
+            raise ValueError("jacobian = 'exact': the model gives no Jacobian (no directional derivatives)")
         self.ode = ode
+        self.failure: BaseException | None = None  # raised by a callback, re-raised by advance
         self.x = x0  # the master's state array: read at a reset, written after each advance
         self.t = t0
         self.ctx = SUNContext()
@@ -86,11 +106,16 @@ class Cvode:
         self.A = SUNDenseMatrix(n, n, self.ctx)
         self.LS = SUNLinSol_Dense(self.y, self.A, self.ctx)
         _ok(CVodeSetLinearSolver(self.mem, self.LS, self.A), "CVodeSetLinearSolver")
+        self.jacobian = jacobian if ode.nx else "fd"
+        if self.jacobian == "exact":
+            self._j = CVLsJacFn(self._jac)
+            _ok(_set_jac_fn(self.mem, self._j), "CVodeSetJacFn")
         _ok(CVodeSetMaxStep(self.mem, max_step), "CVodeSetMaxStep")
         _ok(CVodeSetMaxNumSteps(self.mem, max_steps), "CVodeSetMaxNumSteps")
         _ok(CVodeSetNoInactiveRootWarn(self.mem), "CVodeSetNoInactiveRootWarn")
         self.roots = np.zeros(ode.nz, dtype=np.int32)
-        self.steps = self.evaluations = 0  # totals over every reset
+        self.steps = self.evaluations = self.jacobians = 0  # totals over every reset
+        self.advanced = False  # integrated since the counts were last added
 
     def _rhs(self, t, y, ydot, _data):
         if self.ode.nx:
@@ -101,6 +126,16 @@ class Cvode:
 
     def _roots(self, t, y, gout, _data):
         self.ode.indicators(t, NV_DATA_S(y), gout)
+        return 0
+
+    def _jac(self, t, y, _fy, matrix, _data, _tmp1, _tmp2, _tmp3):
+        n = self.ode.nx
+        try:
+            J = np.ctypeslib.as_array(_dense_data(matrix), (n * n,)).reshape((n, n), order="F")
+            self.ode.jacobian(t, NV_DATA_S(y), J)
+        except Exception as e:  # an exception cannot cross CVODE: it fails the step, advance raises it
+            self.failure = e
+            return -1
         return 0
 
     def reset(self, t: float):
@@ -116,6 +151,9 @@ class Cvode:
         _ok(_set_stop_time(self.mem, t_end), "CVodeSetStopTime")
         tret = realtype(0.0)
         flag = CVode(self.mem, t_end, self.y, ctypes.byref(tret), CV_NORMAL)
+        self.advanced = True
+        if self.failure is not None:
+            raise RuntimeError(f"CVODE: the Jacobian failed at t <= {t_end}: {self.failure}") from self.failure
         if flag < 0:
             raise RuntimeError(f"CVODE failed (flag {flag}) between t = {self.t} and {t_end}")
         self.t = tret.value
@@ -128,11 +166,18 @@ class Cvode:
         return self.t, root
 
     def _count(self):
+        # Once per stretch since the last (re)start: CVodeReInit zeroes the integrator's counts
+        # at once, the linear solver's (the Jacobians) only at the next step.
+        if not self.advanced:
+            return
+        self.advanced = False
         n = ctypes.c_long()
         _ok(_counters["CVodeGetNumSteps"](self.mem, ctypes.byref(n)), "CVodeGetNumSteps")
         self.steps += n.value
         _ok(_counters["CVodeGetNumRhsEvals"](self.mem, ctypes.byref(n)), "CVodeGetNumRhsEvals")
         self.evaluations += n.value
+        _ok(_counters["CVodeGetNumJacEvals"](self.mem, ctypes.byref(n)), "CVodeGetNumJacEvals")
+        self.jacobians += n.value
 
     def close(self):
         if self.mem:
@@ -158,7 +203,7 @@ class FixedStep:
         self.k = [np.empty(n) for _ in range(4)]
         self.stage = np.empty(n)
         self.z0, self.z1 = np.empty(ode.nz), np.empty(ode.nz)
-        self.steps = self.evaluations = 0
+        self.steps = self.evaluations = self.jacobians = 0
 
     def _f(self, t, x, out):
         self.evaluations += 1
@@ -206,13 +251,17 @@ class FixedStep:
 
 
 SOLVERS = ("cvode", "rk4", "euler")
+# CVODE's Newton Jacobian: the model's exact one (the FMU's directional derivatives) or CVODE's
+# own finite differences of the derivatives.
+JACOBIANS = ("exact", "fd")
 
 
-def make(name: str, ode: Ode, t0: float, x0: np.ndarray, *, rtol: float = 1e-10, step: float = 1e-4):
-    """The solver `name` (one of SOLVERS): CVODE at relative tolerance `rtol`, or a fixed-step
-    one at steps of at most `step`."""
+def make(name: str, ode: Ode, t0: float, x0: np.ndarray, *, rtol: float = 1e-10, step: float = 1e-4,
+         jacobian: str = "exact"):
+    """The solver `name` (one of SOLVERS): CVODE at relative tolerance `rtol` with the Jacobian
+    `jacobian` (one of JACOBIANS), or a fixed-step one at steps of at most `step`."""
     if name == "cvode":
-        return Cvode(ode, t0, x0, rtol=rtol)
+        return Cvode(ode, t0, x0, rtol=rtol, jacobian=jacobian)
     if name in ("rk4", "euler"):
         return FixedStep(ode, t0, x0, name, step)
     raise ValueError(f"solver = {name!r}: must be one of {', '.join(SOLVERS)}")

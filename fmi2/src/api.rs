@@ -16,7 +16,9 @@
 //! terminate, reset, the six FMU-state functions) are the core's (`fmu_core::api`), re-exported
 //! here; they take the C function they serve as a [`Call`], which this layer's macro passes as
 //! its [`crate::state::Function`]. The Model Exchange group (`model_exchange.rs`, with the
-//! directional derivative both interfaces share) sits beside `co_simulation.rs`.
+//! directional derivative both interfaces share) sits beside `co_simulation.rs`: its work is the
+//! core's too (`fmu_core::api::model_exchange`), under this layer's C signatures and argument
+//! names.
 #![allow(clippy::missing_safety_doc)]
 
 pub use fmu_core::api::{guard, pointers, Call};

@@ -6,7 +6,9 @@
 //! the table, catches any panic (logged, fmi3Fatal: no panic crosses the C boundary) and logs
 //! every failure with the function's name. Where FMI 3.0 does what FMI 2.0 does (debug logging,
 //! exit from initialization, terminate, reset, the six FMU-state functions, freeing), the
-//! macro calls the core's function (`fmu_core::api`) with the FMI 3.0 name and table. The groups
+//! macro calls the core's function (`fmu_core::api`) with the FMI 3.0 name and table; the Model
+//! Exchange functions are this layer's C signatures over the core's work
+//! (`fmu_core::api::model_exchange`), which FMI 2.0's share. The groups
 //! follow the standard's: life cycle, values, FMU state, model exchange (with the partial
 //! derivatives of both interfaces), co-simulation, and the refusals of what these FMUs do not
 //! offer.

@@ -1,6 +1,7 @@
 //! The C-function work both versions share, run under a version's [`Call`]: the guard, the
 //! pointer checks, the identity check at instantiation, freeing, debug logging, exit from
-//! initialization, terminate, reset and the six FMU-state functions.
+//! initialization, terminate, reset, the six FMU-state functions and the Model Exchange
+//! functions ([`model_exchange`], with the partial derivatives of both interfaces).
 //!
 //! Each version's `api/` checks its own arguments, then calls these with its `state::Function`.
 //!
@@ -17,6 +18,7 @@ pub use crate::call::Call;
 mod fmu_state;
 pub mod guard;
 mod life_cycle;
+pub mod model_exchange;
 pub mod pointers;
 
 pub use fmu_state::{

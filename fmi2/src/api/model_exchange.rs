@@ -1,70 +1,50 @@
 //! The Model Exchange functions of FMI 2.0 (section 3.2): event and continuous-time modes,
 //! time, continuous states, derivatives, event indicators, nominals.
 //!
-//! Each checks its pointers and counts, then calls the core's instance operation; the guard
-//! applies the state table, and the core refuses a Co-Simulation instance.
+//! The work is the core's (`fmu_core::api::model_exchange`), run under this layer's
+//! [`Function`] rows; what is FMI 2.0's own is here: the C signatures, the argument names of
+//! `fmi2Functions.h` in messages, and the event update's `fmi2EventInfo`.
 
 use libc::size_t;
 
 use crate::dialect::FMI2;
-use crate::ffi::{Boolean, Component, EventInfo, Status, ValueReference, FALSE, TRUE};
+use crate::ffi::{Boolean, Component, EventInfo, Status, ValueReference};
 use crate::state::Function;
-use fmu_core::api::guard::{guard, ok};
-use fmu_core::api::pointers::{out, slice, slice_mut};
-use fmu_core::logging::Category;
+use fmu_core::api::model_exchange::{self as me, Product::Directional, Values::*};
+use fmu_core::api::pointers::out;
 use fmu_core::Model;
-
-fn boolean(b: bool) -> Boolean {
-    if b {
-        TRUE
-    } else {
-        FALSE
-    }
-}
 
 /// `fmi2EnterEventMode`.
 pub unsafe fn enter_event_mode<M: Model>(c: Component) -> Status {
-    unsafe { guard::<M, _>(c, Function::EnterEventMode, |inst| ok(inst.enter_event_mode())) }
+    let f = Function::EnterEventMode;
+    unsafe { me::enter_event_mode::<M>(f, c, None) }
 }
 
 /// `fmi2NewDiscreteStates`: the event update; `*info` is written only when it succeeds.
 pub unsafe fn new_discrete_states<M: Model>(c: Component, info: *mut EventInfo) -> Status {
     unsafe {
-        guard::<M, _>(c, Function::NewDiscreteStates, |inst| {
-            let info = out(info, "fmi2eventInfo")?;
-            let e = inst.update_discrete_states()?;
-            if inst.log().is_enabled(Category::Events) {
-                inst.log().message(
-                    Status::Ok,
-                    Category::Events,
-                    &format!(
-                        "fmi2NewDiscreteStates at t = {}: next time event {:?}, states changed {}",
-                        inst.core().time(),
-                        e.next_event_time,
-                        e.values_of_continuous_states_changed
-                    ),
-                );
-            }
-            *info = EventInfo {
-                new_discrete_states_needed: boolean(e.new_discrete_states_needed),
-                terminate_simulation: boolean(e.terminate_simulation),
-                nominals_of_continuous_states_changed: boolean(e.nominals_of_continuous_states_changed),
-                values_of_continuous_states_changed: boolean(e.values_of_continuous_states_changed),
-                next_event_time_defined: boolean(e.next_event_time.is_some()),
-                next_event_time: e.next_event_time.unwrap_or(0.0),
-            };
-            Ok(Status::Ok)
-        })
+        me::update_discrete_states::<M, _>(
+            Function::NewDiscreteStates,
+            c,
+            || out(info, "fmi2eventInfo"),
+            |info, e| {
+                *info = EventInfo {
+                    new_discrete_states_needed: e.new_discrete_states_needed.into(),
+                    terminate_simulation: e.terminate_simulation.into(),
+                    nominals_of_continuous_states_changed: e.nominals_of_continuous_states_changed.into(),
+                    values_of_continuous_states_changed: e.values_of_continuous_states_changed.into(),
+                    next_event_time_defined: e.next_event_time.is_some().into(),
+                    next_event_time: e.next_event_time.unwrap_or(0.0),
+                }
+            },
+        )
     }
 }
 
 /// `fmi2EnterContinuousTimeMode`.
 pub unsafe fn enter_continuous_time_mode<M: Model>(c: Component) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::EnterContinuousTimeMode, |inst| {
-            ok(inst.enter_continuous_time_mode())
-        })
-    }
+    let f = Function::EnterContinuousTimeMode;
+    unsafe { me::enter_continuous_time_mode::<M>(f, c) }
 }
 
 /// `fmi2CompletedIntegratorStep`: the model has no step events.
@@ -74,71 +54,50 @@ pub unsafe fn completed_integrator_step<M: Model>(
     enter_event_mode: *mut Boolean,
     terminate_simulation: *mut Boolean,
 ) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::CompletedIntegratorStep, |inst| {
-            let enter = out(enter_event_mode, "enterEventMode")?;
-            let terminate = out(terminate_simulation, "terminateSimulation")?;
-            let (e, t) = inst.completed_integrator_step()?;
-            *enter = boolean(e);
-            *terminate = boolean(t);
-            Ok(Status::Ok)
-        })
-    }
+    let f = Function::CompletedIntegratorStep;
+    unsafe { me::completed_integrator_step::<M, _>(f, c, enter_event_mode, terminate_simulation) }
 }
 
 /// `fmi2SetTime`.
 pub unsafe fn set_time<M: Model>(c: Component, time: f64) -> Status {
-    unsafe { guard::<M, _>(c, Function::SetTime, |inst| ok(inst.set_time(time))) }
+    let f = Function::SetTime;
+    unsafe { me::set_time::<M>(f, c, time) }
 }
 
 /// `fmi2SetContinuousStates`.
 pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, nx: size_t) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::SetContinuousStates, |inst| {
-            ok(inst.set_continuous_states(slice(x, nx, "x")?))
-        })
-    }
+    let f = Function::SetContinuousStates;
+    unsafe { me::set_continuous_states::<M>(f, c, x, nx, "x") }
 }
 
 /// `fmi2GetDerivatives`.
 pub unsafe fn get_derivatives<M: Model>(c: Component, dx: *mut f64, nx: size_t) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetDerivatives, |inst| {
-            ok(inst.derivatives(slice_mut(dx, nx, "derivatives")?))
-        })
-    }
+    let f = Function::GetDerivatives;
+    unsafe { me::get_values::<M>(f, c, Derivatives, (dx, nx), "derivatives") }
 }
 
 /// `fmi2GetEventIndicators`.
 pub unsafe fn get_event_indicators<M: Model>(c: Component, z: *mut f64, ni: size_t) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetEventIndicators, |inst| {
-            ok(inst.event_indicators(slice_mut(z, ni, "eventIndicators")?))
-        })
-    }
+    let f = Function::GetEventIndicators;
+    unsafe { me::get_values::<M>(f, c, EventIndicators, (z, ni), "eventIndicators") }
 }
 
 /// `fmi2GetContinuousStates`.
 pub unsafe fn get_continuous_states<M: Model>(c: Component, x: *mut f64, nx: size_t) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetContinuousStates, |inst| {
-            ok(inst.continuous_states(slice_mut(x, nx, "x")?))
-        })
-    }
+    let f = Function::GetContinuousStates;
+    unsafe { me::get_values::<M>(f, c, ContinuousStates, (x, nx), "x") }
 }
 
 /// `fmi2GetNominalsOfContinuousStates`.
 pub unsafe fn get_nominals_of_continuous_states<M: Model>(c: Component, x: *mut f64, nx: size_t) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetNominalsOfContinuousStates, |inst| {
-            ok(inst.nominals(slice_mut(x, nx, "x_nominal")?))
-        })
-    }
+    let f = Function::GetNominalsOfContinuousStates;
+    unsafe { me::get_values::<M>(f, c, Nominals, (x, nx), "x_nominal") }
 }
 
 /// `fmi2GetDirectionalDerivative` (both interfaces): `dvUnknown = J dvKnown` for the unknowns
 /// (outputs, state derivatives) and knowns (continuous states, Real inputs) named by value
-/// reference; refused unless the model provides them.
+/// reference, a seed per known and a sensitivity per unknown; refused unless the model
+/// provides them.
 pub unsafe fn get_directional_derivative<M: Model>(
     c: Component,
     unknowns: *const ValueReference,
@@ -148,13 +107,13 @@ pub unsafe fn get_directional_derivative<M: Model>(
     dv_known: *const f64,
     dv_unknown: *mut f64,
 ) -> Status {
-    unsafe {
-        guard::<M, _>(c, Function::GetDirectionalDerivative, |inst| {
-            let unknowns = slice(unknowns, n_unknowns, "vUnknown_ref")?;
-            let knowns = slice(knowns, n_knowns, "vKnown_ref")?;
-            let seed = slice(dv_known, n_knowns, "dvKnown")?;
-            let out = slice_mut(dv_unknown, n_unknowns, "dvUnknown")?;
-            ok(inst.directional_derivative_in(&FMI2, unknowns, knowns, seed, out))
-        })
-    }
+    let j = me::Jacobian {
+        unknowns: (unknowns, n_unknowns),
+        knowns: (knowns, n_knowns),
+        seed: (dv_known, n_knowns),
+        sensitivity: (dv_unknown, n_unknowns),
+    };
+    let f = Function::GetDirectionalDerivative;
+    let names = ["vUnknown_ref", "vKnown_ref", "dvKnown", "dvUnknown"];
+    unsafe { me::get_partial_derivative::<M>(f, c, &FMI2, Directional, j, names) }
 }

@@ -22,10 +22,6 @@ use fmu_plant::Plant;
 
 const NX: usize = 10;
 
-/// The event update's out-arguments: (need update, terminate, nominals changed, values changed,
-/// next event time if defined).
-type Update = (bool, bool, bool, bool, Option<f64>);
-
 /// An instance of `M` made for Model Exchange and initialized at t = 0, in Event Mode.
 fn model_exchange<M: Model>() -> Inst<M> {
     let inst = Inst::<M>::model_exchange();
@@ -33,28 +29,6 @@ fn model_exchange<M: Model>() -> Inst<M> {
     inst.init(0.0, None);
     assert_eq!(inst.state(), State::EventMode);
     inst
-}
-
-fn update<M: Model>(inst: &Inst<M>) -> (Status, Update) {
-    let mut flags: [Boolean; 5] = [7; 5];
-    let mut next = f64::NAN;
-    let [need, terminate, nominals, values, defined] = &mut flags;
-    // SAFETY: a live instance and valid out-pointers.
-    let s = unsafe {
-        api::update_discrete_states::<M>(
-            inst.c(),
-            api::DiscreteStatesOut {
-                need_update: need,
-                terminate,
-                nominals_changed: nominals,
-                values_changed: values,
-                next_defined: defined,
-                next_time: &mut next,
-            },
-        )
-    };
-    let [need, terminate, nominals, values, defined] = flags.map(|b| b != 0);
-    (s, (need, terminate, nominals, values, defined.then_some(next)))
 }
 
 fn ok(s: Status, inst: &Inst<impl Model>) {
@@ -97,7 +71,7 @@ fn derivatives(inst: &Inst<Plant>) -> [f64; NX] {
 #[test]
 fn an_event_loop_integrates_the_plant_between_its_time_events() {
     let inst = model_exchange::<Plant>();
-    let (s, (need, terminate, _, _, next)) = update(&inst);
+    let (s, (need, terminate, _, _, next)) = update_discrete_states(&inst);
     ok(s, &inst);
     assert!(!need && !terminate);
     // The first disturbance boundary (noise.period = 1 ms) is the next time event.
@@ -128,7 +102,7 @@ fn an_event_loop_integrates_the_plant_between_its_time_events() {
     assert_eq!((s, theta1[0]), (Status::Ok, x[0]));
     ok(unsafe { api::enter_event_mode::<Plant>(inst.c()) }, &inst);
     assert_eq!(inst.state(), State::EventMode);
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     ok(inst.terminate(), &inst);
     assert_eq!(inst.state(), State::Terminated);
     // Terminated: the states and derivatives can still be read (3.0.2, 2.3.9).
@@ -140,9 +114,9 @@ fn an_event_loop_integrates_the_plant_between_its_time_events() {
 #[test]
 fn a_grasp_in_event_mode_changes_the_continuous_states() {
     let inst = model_exchange::<Plant>();
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     ok(inst.set_bool(&[vr::<Plant>("grasp")], &[true]), &inst);
-    let (s, (_, _, _, values_changed, _)) = update(&inst);
+    let (s, (_, _, _, values_changed, _)) = update_discrete_states(&inst);
     ok(s, &inst);
     assert!(values_changed);
     let mut z = [f64::NAN];
@@ -181,7 +155,7 @@ fn the_numbers_of_states_and_event_indicators() {
     controller.init(0.0, None);
     assert_eq!(numbers(&controller), (0, 0));
     // The controller's first sample is a time event at its sample period.
-    let (s, (_, _, _, _, next)) = update(&controller);
+    let (s, (_, _, _, _, next)) = update_discrete_states(&controller);
     ok(s, &controller);
     assert_eq!(next, Some(1e-4));
 }
@@ -236,7 +210,7 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         || unsafe { api::set_time::<Plant>(c, 0.5) },
         &["illegal call sequence", "Event Mode"],
     );
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
     // The counts are answered in Continuous-Time Mode too (fmi3/src/state.rs: COUNTS).
     let mut m = usize::MAX;
@@ -393,7 +367,7 @@ fn names(patterns: &[&str]) -> Vec<u32> {
 fn at_a_state_away_from_rest(grasped: bool) -> (Inst<Plant>, Vec<u32>, Vec<u32>, [f64; NX]) {
     let inst = model_exchange::<Plant>();
     ok(inst.set_bool(&[vr::<Plant>("grasp")], &[grasped]), &inst);
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
     let x: [f64; NX] = std::array::from_fn(|i| states(&inst)[i] + 0.1 * (i as f64 + 1.0).sin());
     set_states(&inst, &x);

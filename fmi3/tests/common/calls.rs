@@ -186,7 +186,7 @@ pub fn call_valid<S: Subject>(inst: &Inst<S>, f: F, ctx: &mut CallContext) -> Ca
                 wrote(s, out.last_successful_time.is_some())
             }
             F::EnterEventMode => plain(api::enter_event_mode::<S>(c)),
-            F::UpdateDiscreteStates => plain(super::update_discrete_states(inst)),
+            F::UpdateDiscreteStates => plain(super::update_discrete_states(inst).0),
             F::EnterContinuousTimeMode => plain(api::enter_continuous_time_mode::<S>(c)),
             F::CompletedIntegratorStep => {
                 let (mut enter, mut terminate) = (7, 7);

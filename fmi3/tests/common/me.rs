@@ -51,13 +51,18 @@ impl MeColumn {
     }
 }
 
-/// The event update with valid out-arguments.
-pub fn update_discrete_states<M: Model>(inst: &Inst<M>) -> Status {
-    let mut flags: [Boolean; 5] = [0; 5];
-    let mut next = 0.0;
+/// What the event update wrote to its out-arguments: (need update, terminate, nominals changed,
+/// values changed, next event time if defined).
+pub type Update = (bool, bool, bool, bool, Option<f64>);
+
+/// The event update with valid out-arguments, which hold values it never writes (7, NaN) until
+/// it writes them: its status and what it wrote.
+pub fn update_discrete_states<M: Model>(inst: &Inst<M>) -> (Status, Update) {
+    let mut flags: [Boolean; 5] = [7; 5];
+    let mut next = f64::NAN;
     let [need, terminate, nominals, values, defined] = &mut flags;
     // SAFETY: a live instance and valid out-pointers.
-    unsafe {
+    let s = unsafe {
         api::update_discrete_states::<M>(
             inst.c(),
             api::DiscreteStatesOut {
@@ -69,7 +74,9 @@ pub fn update_discrete_states<M: Model>(inst: &Inst<M>) -> Status {
                 next_time: &mut next,
             },
         )
-    }
+    };
+    let [need, terminate, nominals, values, defined] = flags.map(|b| b != 0);
+    (s, (need, terminate, nominals, values, defined.then_some(next)))
 }
 
 /// Drives a fresh Model Exchange instance into `target` through the API: Initialization Mode
@@ -83,7 +90,7 @@ pub fn drive_me<M: Model>(inst: &Inst<M>, target: MeColumn) {
     }
     if !matches!(target, MeColumn::Instantiated | MeColumn::InitializationMode) {
         ok(inst.exit());
-        ok(update_discrete_states(inst));
+        ok(update_discrete_states(inst).0);
     }
     match target {
         // SAFETY: a live instance.

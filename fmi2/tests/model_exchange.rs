@@ -1,7 +1,8 @@
 //! The plant as FMI 2.0 Model Exchange through the layer's functions: the event loop of a
 //! master (an explicit Euler of its own over fmi2GetDerivatives, checked against the plant's
 //! derivative function), and every bad argument refused with its reason logged and the
-//! instance unchanged: NaN states, wrong counts, NULL arrays, Model Exchange calls on a
+//! instance unchanged: NaN states, wrong counts, NULL arrays (the cases of
+//! `fmu_core::testing::me_refusals`, which FMI 3.0's test runs too), Model Exchange calls on a
 //! Co-Simulation instance and the other way round, FMU states across the two interfaces.
 
 // Test code: a failed unwrap or expect is a failed test.
@@ -14,10 +15,11 @@ use std::ptr::{null, null_mut};
 
 use common::*;
 use fmi2::api;
-use fmi2::ffi::{EventInfo, MODEL_EXCHANGE, TRUE};
+use fmi2::ffi::{Component, EventInfo, MODEL_EXCHANGE, TRUE};
 use fmi2::state::State;
 use fmi2::testing::vr;
 use fmi2::Status;
+use fmu_core::testing::me_refusals::{self, MeFunctions};
 use fmu_core::testing::white_box::encoded;
 use fmu_plant::Plant;
 
@@ -196,52 +198,51 @@ fn refused(inst: &Inst<Plant>, call: impl FnOnce() -> Status, words: &[&str]) {
     );
 }
 
+/// The FMI 2.0 functions under the table of bad arguments both versions refuse alike.
+const FUNCTIONS: MeFunctions = MeFunctions {
+    set_continuous_states: api::set_continuous_states::<Plant>,
+    get_continuous_states: api::get_continuous_states::<Plant>,
+    get_derivatives: api::get_derivatives::<Plant>,
+    get_event_indicators: api::get_event_indicators::<Plant>,
+    get_nominals_of_continuous_states: api::get_nominals_of_continuous_states::<Plant>,
+    set_time: api::set_time::<Plant>,
+    directional_derivative: directional_at,
+};
+
+/// fmi2GetDirectionalDerivative of one unknown with respect to one known, by table positions
+/// (FMI 2.0's value references), seed 1.
+unsafe fn directional_at(c: Component, unknown: usize, known: usize) -> Status {
+    let (u, k, seed, mut out) = ([unknown as u32], [known as u32], [1.0], [0.0]);
+    // SAFETY: the caller's instance; arrays of 1.
+    unsafe {
+        api::get_directional_derivative::<Plant>(
+            c,
+            u.as_ptr(),
+            1,
+            k.as_ptr(),
+            1,
+            seed.as_ptr(),
+            out.as_mut_ptr(),
+        )
+    }
+}
+
 #[test]
 fn bad_states_and_counts_are_refused_and_change_nothing() {
     let inst = model_exchange();
     assert_eq!(new_discrete_states(&inst).0, Status::Ok);
-    let c = inst.c();
-    // SAFETY (all calls): a live instance; arrays at least as long as the counts given.
-    unsafe { api::enter_continuous_time_mode::<Plant>(c) };
-    let mut x = states(&inst);
-    x[5] = f64::NAN;
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, x.as_ptr(), NX) },
-        &["omega[2]", "NaN"],
-    );
-    let good = states(&inst);
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, good.as_ptr(), 9) },
-        &["9", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, null(), NX) },
-        &["x", "NULL"],
-    );
-    let mut out = [0.0; 11];
-    refused(
-        &inst,
-        || unsafe { api::get_derivatives::<Plant>(c, out.as_mut_ptr(), 11) },
-        &["11", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_event_indicators::<Plant>(c, out.as_mut_ptr(), 2) },
-        &["event indicators", "2", "1"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_nominals_of_continuous_states::<Plant>(c, out.as_mut_ptr(), 3) },
-        &["3"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_time::<Plant>(c, f64::INFINITY) },
-        &["time", "inf"],
-    );
+    // SAFETY: a live instance in Event Mode.
+    unsafe { api::enter_continuous_time_mode::<Plant>(inst.c()) };
+    // fmi2SetContinuousStates names its array `x`.
+    for case in me_refusals::cases::<Plant>("x") {
+        let words: Vec<&str> = case.words.iter().map(String::as_str).collect();
+        // SAFETY: a live instance of the plant, the plant's functions.
+        refused(
+            &inst,
+            || unsafe { case.bad.call::<Plant>(&FUNCTIONS, inst.c()) },
+            &words,
+        );
+    }
     // Discrete inputs change in Event Mode only.
     refused(
         &inst,
@@ -253,24 +254,6 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         &inst,
         || inst.step(0.0, 1e-3),
         &["fmi2DoStep", "illegal call sequence"],
-    );
-    let (u, seed) = ([vr::<Plant>("der(omega[1])")], [1.0]);
-    // A parameter is no known of a Jacobian.
-    let p = [vr::<Plant>("mu")];
-    refused(
-        &inst,
-        || unsafe {
-            api::get_directional_derivative::<Plant>(
-                c,
-                u.as_ptr(),
-                1,
-                p.as_ptr(),
-                1,
-                seed.as_ptr(),
-                out.as_mut_ptr(),
-            )
-        },
-        &["mu", "known"],
     );
 }
 

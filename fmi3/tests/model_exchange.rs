@@ -1,7 +1,8 @@
 //! The plant and the controller as FMI 3.0 Model Exchange through the layer's functions: the
 //! event loop of a master (an explicit Euler of its own over fmi3GetContinuousStateDerivatives),
 //! the numbers of states and event indicators, every bad argument refused with its reason logged
-//! and the instance unchanged, the directional derivatives against central differences of the
+//! and the instance unchanged (those FMI 2.0 refuses alike from the cases of
+//! `fmu_core::testing::me_refusals`), the directional derivatives against central differences of the
 //! derivatives, the adjoint against the transpose product, and the two interfaces refusing each
 //! other's calls and FMU states.
 
@@ -10,13 +11,16 @@
 
 mod common;
 
-use std::ptr::{null, null_mut};
+use std::ffi::c_void;
+use std::ptr::null_mut;
 
 use common::*;
 use fmi3::api;
+use fmi3::dialect::of_index;
 use fmi3::ffi::{Boolean, TRUE};
 use fmi3::state::State;
 use fmu_controller::Controller;
+use fmu_core::testing::me_refusals::{self, MeFunctions};
 use fmu_core::{Model, Status};
 use fmu_plant::Plant;
 
@@ -179,6 +183,31 @@ fn refused<M: Model>(inst: &Inst<M>, call: impl FnOnce() -> Status, words: &[&st
     );
 }
 
+/// The FMI 3.0 functions under the table of bad arguments both versions refuse alike.
+const FUNCTIONS: MeFunctions = MeFunctions {
+    set_continuous_states: api::set_continuous_states::<Plant>,
+    get_continuous_states: api::get_continuous_states::<Plant>,
+    get_derivatives: api::get_continuous_state_derivatives::<Plant>,
+    get_event_indicators: api::get_event_indicators::<Plant>,
+    get_nominals_of_continuous_states: api::get_nominals_of_continuous_states::<Plant>,
+    set_time: api::set_time::<Plant>,
+    directional_derivative: directional_at,
+};
+
+/// fmi3GetDirectionalDerivative of one unknown with respect to one known, by table positions,
+/// seed 1.
+unsafe fn directional_at(c: *mut c_void, unknown: usize, known: usize) -> Status {
+    let (u, k, seed, mut out) = ([of_index(unknown)], [of_index(known)], [1.0], [0.0]);
+    let j = api::Jacobian {
+        unknowns: (u.as_ptr(), 1),
+        knowns: (k.as_ptr(), 1),
+        seed: (seed.as_ptr(), 1),
+        sensitivity: (out.as_mut_ptr(), 1),
+    };
+    // SAFETY: the caller's instance; arrays of 1.
+    unsafe { api::get_directional_derivative::<Plant>(c, j) }
+}
+
 #[test]
 fn bad_states_and_counts_are_refused_and_change_nothing() {
     let inst = model_exchange::<Plant>();
@@ -220,45 +249,17 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         &inst,
     );
     assert_eq!(m, 1);
-    let mut x = states(&inst);
-    x[5] = f64::NAN;
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, x.as_ptr(), NX) },
-        &["omega[2]", "NaN"],
-    );
-    let good = states(&inst);
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, good.as_ptr(), 9) },
-        &["9", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, null(), NX) },
-        &["continuousStates", "NULL"],
-    );
-    let mut out = [0.0; 11];
-    refused(
-        &inst,
-        || unsafe { api::get_continuous_state_derivatives::<Plant>(c, out.as_mut_ptr(), 11) },
-        &["11", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_event_indicators::<Plant>(c, out.as_mut_ptr(), 2) },
-        &["event indicators", "2", "1"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_nominals_of_continuous_states::<Plant>(c, out.as_mut_ptr(), 3) },
-        &["3"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_time::<Plant>(c, f64::INFINITY) },
-        &["time", "inf"],
-    );
+    // fmi3SetContinuousStates names its array `continuousStates`.
+    for case in me_refusals::cases::<Plant>("continuousStates") {
+        let words: Vec<&str> = case.words.iter().map(String::as_str).collect();
+        // SAFETY: a live instance of the plant, the plant's functions.
+        refused(
+            &inst,
+            || unsafe { case.bad.call::<Plant>(&FUNCTIONS, inst.c()) },
+            &words,
+        );
+    }
+    let mut out = [0.0; 2];
     let (mut enter, mut terminate) = (0, 0);
     refused(
         &inst,
@@ -279,13 +280,6 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         &["fmi3DoStep", "illegal call sequence"],
     );
     let (u, seed) = ([vr::<Plant>("der(omega[1])")], [1.0]);
-    // A parameter is no known of a Jacobian.
-    let p = [vr::<Plant>("mu")];
-    refused(
-        &inst,
-        || jacobian_call(&inst, Side::Directional, &u, &p, &seed, &mut out[..1]),
-        &["mu", "known"],
-    );
     // nSeed is one per known, nSensitivity one per unknown.
     let k = [vr::<Plant>("theta[1]")];
     refused(

@@ -4,8 +4,9 @@
 //! what a recording host logger keeps ([`Records`], [`Record`], and [`Recorded`] for the loggers
 //! and instance handles that hold them), white-box reads of the instance
 //! behind a C handle ([`white_box`]), variables looked up by name in the table ([`vr`], [`var`],
-//! [`Setting`]), and the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]), and
-//! a per-thread counting allocator for the call-sequence tests ([`alloc`]).
+//! [`Setting`]), the drivers of the models' unit tests on [`crate::Instance`] ([`drivers`]),
+//! a per-thread counting allocator for the call-sequence tests ([`alloc`]), and the table of bad
+//! Model Exchange arguments both versions refuse alike ([`me_refusals`]).
 //! Each version's own test host (its logger callback, its library and instance handle) is in
 //! its crate's `testing`.
 //!
@@ -17,6 +18,7 @@
 pub mod alloc;
 pub mod drivers;
 mod lookup;
+pub mod me_refusals;
 mod records;
 pub mod white_box;
 

@@ -1,7 +1,8 @@
 //! The plant and the controller as FMI 3.0 Model Exchange through the layer's functions: the
 //! event loop of a master (an explicit Euler of its own over fmi3GetContinuousStateDerivatives),
 //! the numbers of states and event indicators, every bad argument refused with its reason logged
-//! and the instance unchanged, the directional derivatives against central differences of the
+//! and the instance unchanged (those FMI 2.0 refuses alike from the cases of
+//! `fmu_core::testing::me_refusals`), the directional derivatives against central differences of the
 //! derivatives, the adjoint against the transpose product, and the two interfaces refusing each
 //! other's calls and FMU states.
 
@@ -10,21 +11,20 @@
 
 mod common;
 
-use std::ptr::{null, null_mut};
+use std::ffi::c_void;
+use std::ptr::null_mut;
 
 use common::*;
 use fmi3::api;
+use fmi3::dialect::of_index;
 use fmi3::ffi::{Boolean, TRUE};
 use fmi3::state::State;
 use fmu_controller::Controller;
+use fmu_core::testing::me_refusals::{self, MeFunctions};
 use fmu_core::{Model, Status};
 use fmu_plant::Plant;
 
 const NX: usize = 10;
-
-/// The event update's out-arguments: (need update, terminate, nominals changed, values changed,
-/// next event time if defined).
-type Update = (bool, bool, bool, bool, Option<f64>);
 
 /// An instance of `M` made for Model Exchange and initialized at t = 0, in Event Mode.
 fn model_exchange<M: Model>() -> Inst<M> {
@@ -33,28 +33,6 @@ fn model_exchange<M: Model>() -> Inst<M> {
     inst.init(0.0, None);
     assert_eq!(inst.state(), State::EventMode);
     inst
-}
-
-fn update<M: Model>(inst: &Inst<M>) -> (Status, Update) {
-    let mut flags: [Boolean; 5] = [7; 5];
-    let mut next = f64::NAN;
-    let [need, terminate, nominals, values, defined] = &mut flags;
-    // SAFETY: a live instance and valid out-pointers.
-    let s = unsafe {
-        api::update_discrete_states::<M>(
-            inst.c(),
-            api::DiscreteStatesOut {
-                need_update: need,
-                terminate,
-                nominals_changed: nominals,
-                values_changed: values,
-                next_defined: defined,
-                next_time: &mut next,
-            },
-        )
-    };
-    let [need, terminate, nominals, values, defined] = flags.map(|b| b != 0);
-    (s, (need, terminate, nominals, values, defined.then_some(next)))
 }
 
 fn ok(s: Status, inst: &Inst<impl Model>) {
@@ -97,7 +75,7 @@ fn derivatives(inst: &Inst<Plant>) -> [f64; NX] {
 #[test]
 fn an_event_loop_integrates_the_plant_between_its_time_events() {
     let inst = model_exchange::<Plant>();
-    let (s, (need, terminate, _, _, next)) = update(&inst);
+    let (s, (need, terminate, _, _, next)) = update_discrete_states(&inst);
     ok(s, &inst);
     assert!(!need && !terminate);
     // The first disturbance boundary (noise.period = 1 ms) is the next time event.
@@ -128,7 +106,7 @@ fn an_event_loop_integrates_the_plant_between_its_time_events() {
     assert_eq!((s, theta1[0]), (Status::Ok, x[0]));
     ok(unsafe { api::enter_event_mode::<Plant>(inst.c()) }, &inst);
     assert_eq!(inst.state(), State::EventMode);
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     ok(inst.terminate(), &inst);
     assert_eq!(inst.state(), State::Terminated);
     // Terminated: the states and derivatives can still be read (3.0.2, 2.3.9).
@@ -140,9 +118,9 @@ fn an_event_loop_integrates_the_plant_between_its_time_events() {
 #[test]
 fn a_grasp_in_event_mode_changes_the_continuous_states() {
     let inst = model_exchange::<Plant>();
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     ok(inst.set_bool(&[vr::<Plant>("grasp")], &[true]), &inst);
-    let (s, (_, _, _, values_changed, _)) = update(&inst);
+    let (s, (_, _, _, values_changed, _)) = update_discrete_states(&inst);
     ok(s, &inst);
     assert!(values_changed);
     let mut z = [f64::NAN];
@@ -213,7 +191,7 @@ fn the_numbers_of_states_and_event_indicators() {
     controller.init(0.0, None);
     assert_eq!(numbers(&controller), (0, 0));
     // The controller's first sample is a time event at its sample period.
-    let (s, (_, _, _, _, next)) = update(&controller);
+    let (s, (_, _, _, _, next)) = update_discrete_states(&controller);
     ok(s, &controller);
     assert_eq!(next, Some(1e-4));
 }
@@ -235,6 +213,31 @@ fn refused<M: Model>(inst: &Inst<M>, call: impl FnOnce() -> Status, words: &[&st
             .any(|r| r.status == Status::Error && words.iter().all(|w| r.message.contains(w))),
         "expected {words:?} in {messages:?}"
     );
+}
+
+/// The FMI 3.0 functions under the table of bad arguments both versions refuse alike.
+const FUNCTIONS: MeFunctions = MeFunctions {
+    set_continuous_states: api::set_continuous_states::<Plant>,
+    get_continuous_states: api::get_continuous_states::<Plant>,
+    get_derivatives: api::get_continuous_state_derivatives::<Plant>,
+    get_event_indicators: api::get_event_indicators::<Plant>,
+    get_nominals_of_continuous_states: api::get_nominals_of_continuous_states::<Plant>,
+    set_time: api::set_time::<Plant>,
+    directional_derivative: directional_at,
+};
+
+/// fmi3GetDirectionalDerivative of one unknown with respect to one known, by table positions,
+/// seed 1.
+unsafe fn directional_at(c: *mut c_void, unknown: usize, known: usize) -> Status {
+    let (u, k, seed, mut out) = ([of_index(unknown)], [of_index(known)], [1.0], [0.0]);
+    let j = api::Jacobian {
+        unknowns: (u.as_ptr(), 1),
+        knowns: (k.as_ptr(), 1),
+        seed: (seed.as_ptr(), 1),
+        sensitivity: (out.as_mut_ptr(), 1),
+    };
+    // SAFETY: the caller's instance; arrays of 1.
+    unsafe { api::get_directional_derivative::<Plant>(c, j) }
 }
 
 #[test]
@@ -268,7 +271,7 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         || unsafe { api::set_time::<Plant>(c, 0.5) },
         &["illegal call sequence", "Event Mode"],
     );
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
     // The counts are answered in Continuous-Time Mode too (fmi3/src/state.rs: COUNTS).
     let mut m = usize::MAX;
@@ -278,45 +281,17 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         &inst,
     );
     assert_eq!(m, 1);
-    let mut x = states(&inst);
-    x[5] = f64::NAN;
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, x.as_ptr(), NX) },
-        &["omega[2]", "NaN"],
-    );
-    let good = states(&inst);
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, good.as_ptr(), 9) },
-        &["9", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_continuous_states::<Plant>(c, null(), NX) },
-        &["continuousStates", "NULL"],
-    );
-    let mut out = [0.0; 11];
-    refused(
-        &inst,
-        || unsafe { api::get_continuous_state_derivatives::<Plant>(c, out.as_mut_ptr(), 11) },
-        &["11", "10"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_event_indicators::<Plant>(c, out.as_mut_ptr(), 2) },
-        &["event indicators", "2", "1"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::get_nominals_of_continuous_states::<Plant>(c, out.as_mut_ptr(), 3) },
-        &["3"],
-    );
-    refused(
-        &inst,
-        || unsafe { api::set_time::<Plant>(c, f64::INFINITY) },
-        &["time", "inf"],
-    );
+    // fmi3SetContinuousStates names its array `continuousStates`.
+    for case in me_refusals::cases::<Plant>("continuousStates") {
+        let words: Vec<&str> = case.words.iter().map(String::as_str).collect();
+        // SAFETY: a live instance of the plant, the plant's functions.
+        refused(
+            &inst,
+            || unsafe { case.bad.call::<Plant>(&FUNCTIONS, inst.c()) },
+            &words,
+        );
+    }
+    let mut out = [0.0; 2];
     let (mut enter, mut terminate) = (0, 0);
     refused(
         &inst,
@@ -337,13 +312,6 @@ fn bad_states_and_counts_are_refused_and_change_nothing() {
         &["fmi3DoStep", "illegal call sequence"],
     );
     let (u, seed) = ([vr::<Plant>("der(omega[1])")], [1.0]);
-    // A parameter is no known of a Jacobian.
-    let p = [vr::<Plant>("mu")];
-    refused(
-        &inst,
-        || jacobian_call(&inst, Side::Directional, &u, &p, &seed, &mut out[..1]),
-        &["mu", "known"],
-    );
     // nSeed is one per known, nSensitivity one per unknown.
     let k = [vr::<Plant>("theta[1]")];
     refused(
@@ -425,7 +393,7 @@ fn names(patterns: &[&str]) -> Vec<u32> {
 fn at_a_state_away_from_rest(grasped: bool) -> (Inst<Plant>, Vec<u32>, Vec<u32>, [f64; NX]) {
     let inst = model_exchange::<Plant>();
     ok(inst.set_bool(&[vr::<Plant>("grasp")], &[grasped]), &inst);
-    ok(update(&inst).0, &inst);
+    ok(update_discrete_states(&inst).0, &inst);
     enter_continuous_time_mode(&inst);
     let x: [f64; NX] = std::array::from_fn(|i| states(&inst)[i] + 0.1 * (i as f64 + 1.0).sin());
     set_states(&inst, &x);

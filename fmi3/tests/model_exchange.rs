@@ -149,7 +149,7 @@ fn the_event_indicator_is_1_while_free_and_load_ax_while_grasped() {
     for grasped in [false, true] {
         let inst = model_exchange::<Plant>();
         ok(inst.set_bool(&[vr::<Plant>("grasp")], &[grasped]), &inst);
-        ok(update(&inst).0, &inst);
+        ok(update_discrete_states(&inst).0, &inst);
         enter_continuous_time_mode(&inst);
         let mut x = states(&inst);
         x[8] = -0.25;

@@ -119,7 +119,7 @@ def test_me_with_cvode_follows_the_cs_loop_and_gives_its_figures_of_merit(loops,
     for key in ("ise_e", "ise_u"):
         assert np.allclose(getattr(a, key), getattr(b, key), rtol=0.01), key
     assert me_loop.stats["steps"] > 0 and me_loop.stats["evaluations"] > me_loop.stats["steps"]
-    assert me_loop.stats["jacobians"] > 0  # the plant's exact Jacobian, the default
+    assert me_loop.stats["jacobians"] > 0
 
 
 @pytest.mark.parametrize("fmi", VERSIONS)

@@ -16,8 +16,8 @@ becomes that run's status. An interrupted sweep keeps every finished run; `--res
 dualarm_native, `cosim.native`) or fmpy (`cosim.master`), the same calls and the same results bit
 for bit; `sweep` defaults to native, `paper` and `run` to fmpy.
 `--interface me` (paper, run, sweep) runs them as Model Exchange: the plant integrated by CVODE
-(`--solver cvode`, `--rtol`; its Newton Jacobian from the plant's directional derivatives, or
-`--jacobian fd` for CVODE's finite differences) or fixed-step RK4 / Euler (`--solver rk4|euler`,
+(`--solver cvode`, `--rtol`; `--jacobian exact` gives its Newton iteration the plant's Jacobian
+from the FMU's directional derivatives instead of CVODE's finite differences) or fixed-step RK4 / Euler (`--solver rk4|euler`,
 `--solver-step`) between the sampled controller's events.
 The native master runs Co-Simulation only: `--interface me` runs on fmpy (`sweep --interface me`
 defaults to it; `--master native --interface me` is refused).
@@ -78,16 +78,17 @@ def interface_options(command):
                      help="--interface me, CVODE: relative tolerance (absolute: rtol x each state's nominal)"),
         click.option("--solver-step", type=float, default=1e-4, show_default=True,
                      help="--interface me, rk4 or euler: the largest step, s"),
-        click.option("--jacobian", type=click.Choice(list(solvers.JACOBIANS)), default="exact", show_default=True,
-                     help="--interface me, CVODE: the Newton Jacobian from the plant's directional derivatives "
-                          "(exact) or CVODE's finite differences (fd, as fmpy's CVODE)"),
+        click.option("--jacobian", type=click.Choice(list(solvers.JACOBIANS)), default=solvers.JACOBIAN,
+                     show_default=True,
+                     help="--interface me, CVODE: the Newton Jacobian by CVODE's finite differences (fd, as "
+                          "fmpy's CVODE) or from the plant's directional derivatives (exact)"),
     ]
     for option in reversed(options):
         command = option(command)
     return command
 
 
-def solver_options(solver, rtol, solver_step, jacobian="exact") -> dict:
+def solver_options(solver, rtol, solver_step, jacobian) -> dict:
     return {"solver": solver, "rtol": rtol, "solver_step": solver_step, "jacobian": jacobian}
 
 

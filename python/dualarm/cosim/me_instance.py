@@ -77,15 +77,18 @@ class ModelInstance:
             m.getEventIndicators(z, nz)
 
         ders = self.unpacked.md.derivatives
-        unknowns = [d.variable.valueReference for d in ders]
+        unknowns = (ctypes.c_uint * nx)(*(d.variable.valueReference for d in ders))
         states = [d.variable.derivative.valueReference for d in ders]
+        known, seed = (ctypes.c_uint * 1)(), (ctypes.c_double * 1)(1.0)
 
         def jacobian(t, x, J):
-            """df/dx, a column per state: the directional derivative of every derivative along it."""
+            """df/dx, a column per state: the directional derivative of every derivative along it,
+            written straight into J's column (J is column-major)."""
             m.setTime(t)
             m.setContinuousStates(x, nx)
             for j, k in enumerate(states):
-                J[:, j] = api.directional_derivative(m, unknowns, [k], [1.0])
+                known[0] = k
+                api.directional_derivative_into(m, unknowns, nx, known, 1, seed, J[:, j].ctypes.data_as(DOUBLES))
 
         exact = nx and provides_directional_derivatives(self.unpacked)
         return solvers.Ode(nx, nz, derivatives, indicators, self.nominals(), jacobian if exact else None)

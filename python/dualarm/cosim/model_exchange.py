@@ -39,7 +39,7 @@ class ModelExchangeLoop:
     the CS loop's arguments and gives its Result; the solver is chosen here."""
 
     def __init__(self, loop: ClosedLoop, solver: str = "cvode", rtol: float = 1e-10, solver_step: float = 1e-4,
-                 jacobian: str = "exact"):
+                 jacobian: str = solvers.JACOBIAN):
         if solver not in solvers.SOLVERS:
             raise ValueError(f"solver = {solver!r}: must be one of {', '.join(solvers.SOLVERS)}")
         if jacobian not in solvers.JACOBIANS:

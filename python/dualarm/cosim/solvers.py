@@ -12,8 +12,8 @@ state's nominal) with three differences: a stop time at each interval's end (`CV
 which fmpy does not bind: bound here from the same library), so that no derivative is evaluated
 beyond an event with the inputs of before it; the Jacobian of the Newton iteration from the
 Ode's exact `jacobian` where it has one (`CVodeSetJacFn`, as fmusim does with an FMU's
-directional derivatives; fmpy's CVODE always takes CVODE's finite differences, the choice
-``jacobian="fd"`` here); and the counts of steps, right-hand-side and Jacobian evaluations for the
+directional derivatives, ``jacobian="exact"``; fmpy's CVODE always takes CVODE's finite
+differences, the default here too); and the counts of steps, right-hand-side and Jacobian evaluations for the
 benchmarks. The fixed-step solvers find a state event
 only as a sign change of an indicator at the end of a step (not located): they are for checks.
 """
@@ -46,6 +46,13 @@ _set_jac_fn.argtypes, _set_jac_fn.restype = [ctypes.c_void_p, CVLsJacFn], ctypes
 _dense_data = sundials_sunmatrixdense.SUNDenseMatrix_Data
 _dense_data.argtypes, _dense_data.restype = [SUNMatrix], ctypes.POINTER(realtype)
 _counters = {}
+# CVODE's Newton Jacobian: CVODE's own finite differences of the derivatives, or the model's
+# exact one (the FMU's directional derivatives). Finite differences by default: with the plant
+# the two give the same steps and agree to 1e-9 rad, and the exact one, ten directional
+# derivatives through fmpy per Jacobian, takes longer than CVODE's ten derivative evaluations
+# (BENCHMARKS.md, "Model Exchange").
+JACOBIANS = ("fd", "exact")
+JACOBIAN = "fd"
 for _name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals"):
     _f = getattr(sundials_cvode, _name)
     _f.argtypes, _f.restype = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_long)], ctypes.c_int
@@ -79,7 +86,7 @@ class Cvode:
     name = "cvode"
 
     def __init__(self, ode: Ode, t0: float, x0: np.ndarray, rtol: float = 1e-10, max_step: float = np.inf,
-                 max_steps: int = 100_000, jacobian: str = "exact"):
+                 max_steps: int = 100_000, jacobian: str = JACOBIAN):
         if jacobian not in JACOBIANS:
             raise ValueError(f"jacobian = {jacobian!r}: must be one of {', '.join(JACOBIANS)}")
         if jacobian == "exact" and ode.nx and ode.jacobian is None:
@@ -251,13 +258,10 @@ class FixedStep:
 
 
 SOLVERS = ("cvode", "rk4", "euler")
-# CVODE's Newton Jacobian: the model's exact one (the FMU's directional derivatives) or CVODE's
-# own finite differences of the derivatives.
-JACOBIANS = ("exact", "fd")
 
 
 def make(name: str, ode: Ode, t0: float, x0: np.ndarray, *, rtol: float = 1e-10, step: float = 1e-4,
-         jacobian: str = "exact"):
+         jacobian: str = JACOBIAN):
     """The solver `name` (one of SOLVERS): CVODE at relative tolerance `rtol` with the Jacobian
     `jacobian` (one of JACOBIANS), or a fixed-step one at steps of at most `step`."""
     if name == "cvode":

@@ -85,6 +85,12 @@ class Fmi2:
     def directional_derivative(model: FMU2Model, unknowns, knowns, seed) -> list:
         return model.getDirectionalDerivative(list(unknowns), list(knowns), list(seed))
 
+    @staticmethod
+    def directional_derivative_into(model: FMU2Model, unknowns, nu: int, knowns, nk: int, seed, out) -> None:
+        """As directional_derivative, on C arrays: the product of the nu x nk Jacobian block with
+        seed written to out (no Python lists: CVODE asks for it a column at a time)."""
+        model.fmi2GetDirectionalDerivative(model.component, unknowns, nu, knowns, nk, seed, out)
+
 
 class Fmi3:
     """FMI 3.0 Co-Simulation through fmpy's FMU3Slave."""
@@ -145,6 +151,10 @@ class Fmi3:
     @staticmethod
     def directional_derivative(model: FMU3Model, unknowns, knowns, seed) -> list:
         return model.getDirectionalDerivative(list(unknowns), list(knowns), list(seed))
+
+    @staticmethod
+    def directional_derivative_into(model: FMU3Model, unknowns, nu: int, knowns, nk: int, seed, out) -> None:
+        model.fmi3GetDirectionalDerivative(model.component, unknowns, nu, knowns, nk, seed, nk, out, nu)
 
 
 VERSIONS = {api.version: api for api in (Fmi2, Fmi3)}

@@ -100,9 +100,13 @@ impl Known {
         }
     }
 
-    /// The known named `name` (as [`Known::name`] writes it).
+    /// The known named `name` (as [`Known::name`] writes it). Parsed without allocating: the
+    /// directional derivatives resolve every known and unknown by name on each call.
     pub fn from_name(name: &str) -> Option<Known> {
-        Known::all().find(|k| k.name() == name)
+        position(&STATE_NAMES, name)
+            .map(Known::State)
+            .or_else(|| element(name, "u").map(Known::U))
+            .or_else(|| element(name, "w_ext").map(Known::WExt))
     }
 }
 
@@ -159,9 +163,36 @@ impl Unknown {
         }
     }
 
-    /// The unknown named `name` (as [`Unknown::name`] writes it).
+    /// The unknown named `name` (as [`Unknown::name`] writes it), parsed as [`Known::from_name`].
     pub fn from_name(name: &str) -> Option<Unknown> {
-        Unknown::all().find(|u| u.name() == name)
+        if let Some(state) = name.strip_prefix("der(").and_then(|r| r.strip_suffix(')')) {
+            return position(&STATE_NAMES, state).map(Unknown::Derivative);
+        }
+        position(&STATE_NAMES, name)
+            .map(Unknown::State)
+            .or_else(|| position(&TIP_NAMES, name).map(Unknown::Tip))
+            .or_else(|| position(&["load.x", "load.y"], name).map(Unknown::Load))
+            .or_else(|| match name {
+                "F1" => Some(Unknown::F1),
+                "F2" => Some(Unknown::F2),
+                "Fs_y" => Some(Unknown::FsY),
+                _ => element(name, "w").map(Unknown::W),
+            })
+    }
+}
+
+/// The position of `name` in `names`.
+fn position(names: &[&str], name: &str) -> Option<usize> {
+    names.iter().position(|n| *n == name)
+}
+
+/// `i` (0-based) for the name `base[i + 1]` of an element of one of the four-element arrays,
+/// written exactly as the variable table writes it (`u[1]` .. `u[4]`; not `u[01]` or `u[+1]`).
+fn element(name: &str, base: &str) -> Option<usize> {
+    let digit = name.strip_prefix(base)?.strip_prefix('[')?.strip_suffix(']')?;
+    match digit.as_bytes() {
+        [d @ b'1'..=b'4'] => Some(usize::from(d - b'1')),
+        _ => None,
     }
 }
 

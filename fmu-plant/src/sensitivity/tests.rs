@@ -279,6 +279,33 @@ fn names_and_indices_are_the_fmus_variables_one_to_one() {
     assert_eq!(Unknown::W(4).index(), None);
     assert_eq!(Known::from_index(KNOWNS), None);
     assert_eq!(Unknown::from_index(UNKNOWNS), None);
+    // Only the names the table writes: no near miss resolves.
+    for name in [
+        "u[0]",
+        "u[5]",
+        "u[01]",
+        "u[+1]",
+        "u[1",
+        "u1]",
+        "w_ext[]",
+        "der(u[1])",
+        "der(theta[1]",
+    ] {
+        assert_eq!(Known::from_name(name), None, "{name}");
+    }
+    for name in [
+        "w[0]",
+        "w[5]",
+        "der()",
+        "der(F1)",
+        "der(der(theta[1]))",
+        "f1",
+        "load.z",
+        "tip3.x",
+    ] {
+        assert_eq!(Unknown::from_name(name), None, "{name}");
+    }
+    assert_eq!(Known::from_name("der(theta[1])"), None);
 }
 
 /// Eigenvalues sorted by real part, then imaginary part.

@@ -45,7 +45,7 @@ cargo "${toolchain[@]}" fuzz build "${target_dir[@]}"
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 failed=0
-for target in fmi2_call_sequence fmi2_me_call_sequence fmi2_deserialize fmi3_call_sequence fmi3_deserialize; do
+for target in fmi2_call_sequence fmi2_me_call_sequence fmi2_deserialize fmi3_call_sequence fmi3_me_call_sequence fmi3_deserialize; do
     # Inputs that once failed, kept in regressions/<target>: each is run once first, with a
     # minute for each (a hang is still one: the plant's refused step of a million internal steps
     # takes seconds under AddressSanitizer, over 10 s on a loaded machine).

@@ -51,6 +51,18 @@ pub fn fmi3_call_sequence(data: &[u8]) {
     }
 }
 
+/// The `fmi3_me_call_sequence` target: the FMI 3.0 call-sequence driver on Model Exchange
+/// instances.
+pub fn fmi3_me_call_sequence(data: &[u8]) {
+    let Some((&model, data)) = data.split_first() else {
+        return;
+    };
+    match model % 2 {
+        0 => crate::Fmi3Sequence::<Plant>::run_model_exchange::<Controller>(data),
+        _ => crate::Fmi3Sequence::<Controller>::run_model_exchange::<Plant>(data),
+    }
+}
+
 /// The `fmi3_deserialize` target.
 pub fn fmi3_deserialize(data: &[u8]) {
     let Some((&model, data)) = data.split_first() else {
@@ -66,11 +78,12 @@ pub fn fmi3_deserialize(data: &[u8]) {
 pub type Target = fn(&[u8]);
 
 /// Every target by name, as `fuzz_targets/` and `regressions/` name them.
-pub const ALL: [(&str, Target); 5] = [
+pub const ALL: [(&str, Target); 6] = [
     ("fmi2_call_sequence", fmi2_call_sequence),
     ("fmi2_me_call_sequence", fmi2_me_call_sequence),
     ("fmi2_deserialize", fmi2_deserialize),
     ("fmi3_call_sequence", fmi3_call_sequence),
+    ("fmi3_me_call_sequence", fmi3_me_call_sequence),
     ("fmi3_deserialize", fmi3_deserialize),
 ];
 

@@ -17,8 +17,8 @@ use std::ptr::{null, null_mut};
 
 use fmu_core::api as shared;
 use fmu_core::call::State as Core;
-use fmu_core::testing::white_box::{encoded, peek, state_of};
-use fmu_core::{Model, Status};
+use fmu_core::testing::white_box::{encoded, instance, peek, state_of};
+use fmu_core::{Interface, Model, Status};
 use fmi3::api;
 use fmi3::ffi::FmuState;
 use fmi3::state::{Function as F, Rule, State};
@@ -42,6 +42,9 @@ pub struct Fmi3Sequence<M: Model> {
     /// What each state holds, as the instance core it was taken from, serialized.
     pub(crate) expected: [Option<Vec<u8>>; 4],
     pub(crate) serialized: Vec<Vec<u8>>,
+    /// The Model Exchange target: its operation codes, its first instance and its warm start
+    /// (src/fmi3/me_call_sequence.rs).
+    pub(crate) me_target: bool,
     _model: std::marker::PhantomData<M>,
 }
 
@@ -57,7 +60,15 @@ impl<M: Model> Fmi3Sequence<M> {
     /// Runs calls until the input is used up (at most 200), then frees everything. `Foreign`
     /// is another model, whose token a wrong instantiation passes.
     pub fn run<Foreign: Model>(data: &[u8]) {
+        Self::run_as::<Foreign>(data, false)
+    }
+
+    /// As [`Fmi3Sequence::run`], for the Co-Simulation target or (`me_target`) the Model
+    /// Exchange one, whose first instance is made by fmi3InstantiateModelExchange and whose warm
+    /// start is an ME master's.
+    pub(crate) fn run_as<Foreign: Model>(data: &[u8], me_target: bool) {
         let mut s = Fmi3Sequence::<M> {
+            me_target,
             token: fmi3::testing::token::<M>(),
             foreign: fmi3::testing::token::<Foreign>(),
             slots: [None, None],
@@ -67,11 +78,19 @@ impl<M: Model> Fmi3Sequence<M> {
             _model: std::marker::PhantomData,
         };
         let mut input = Input::new(data);
-        s.instantiate(0, 0);
+        if me_target {
+            s.instantiate_model_exchange(0, 0);
+        } else {
+            s.instantiate(0, 0);
+        }
         assert!(s.slots[0].is_some(), "the first instance");
-        // The first byte: whether the first instance starts in Step Mode, as a master has it
-        // after initialization, so that the fuzzer spends its bytes on what follows.
-        if input.bool() {
+        // The first byte: whether the first instance starts in Step Mode (Continuous-Time Mode
+        // for Model Exchange), as a master has it after initialization, so that the fuzzer
+        // spends its bytes on what follows.
+        let warm = input.bool();
+        if warm && me_target {
+            assert!(s.master_start(0), "the warm start: not in Continuous-Time Mode");
+        } else if warm {
             let c = s.c(Some(0));
             // SAFETY: a live instance.
             unsafe {
@@ -93,7 +112,7 @@ impl<M: Model> Fmi3Sequence<M> {
         s.release();
     }
 
-    fn instantiate(&mut self, k: usize, how: u8) {
+    pub(crate) fn instantiate(&mut self, k: usize, how: u8) {
         if self.slots[k].is_some() {
             return;
         }
@@ -133,6 +152,9 @@ impl<M: Model> Fmi3Sequence<M> {
 
     /// One call chosen by the input, then the checks.
     fn call(&mut self, input: &mut Input) {
+        if self.me_target {
+            return self.model_exchange_call(input);
+        }
         let code = input.byte() as usize % (F::ALL.len() + 4);
         let which = match input.byte() % 8 {
             0..=5 => Some(0),
@@ -155,6 +177,12 @@ impl<M: Model> Fmi3Sequence<M> {
                 return;
             }
         };
+        self.checked(f, which, input)
+    }
+
+    /// `f` on the instance of slot `which` (NULL for `None`), its arguments from the input, then
+    /// the checks every call gets.
+    pub(crate) fn checked(&mut self, f: F, which: Option<usize>, input: &mut Input) {
         if f == F::FreeInstance {
             if let Some(slot) = which.and_then(|k| self.slots[k].take()) {
                 // SAFETY: a live instance, freed once; its states stay valid (freed later).
@@ -168,9 +196,21 @@ impl<M: Model> Fmi3Sequence<M> {
         // SAFETY (white-box reads): NULL (not read) or live instances, no call running.
         let before = (!c.is_null()).then(|| unsafe { (state_of::<M>(c), encoded::<M>(c), peek::<M>(c)) });
         let other_before = (!other.is_null()).then(|| unsafe { encoded::<M>(other) });
+        // SAFETY: as above.
+        let interface = if c.is_null() {
+            Interface::CoSimulation
+        } else {
+            unsafe { instance::<M>(c) }.interface()
+        };
         // SAFETY: `c` is NULL or live; every pointer passed is NULL or live memory of the size
         // passed with it.
-        let (status, effect) = unsafe { self.perform(f, c, input) };
+        let (status, effect) = unsafe {
+            if self.me_target && crate::fmi3::me_calls::is_model_exchange(f) {
+                self.perform_model_exchange(f, c, input)
+            } else {
+                self.perform(f, c, input)
+            }
+        };
         assert!(
             status != Status::Fatal,
             "{} returned fmi3Fatal: a panic inside the FMU",
@@ -188,9 +228,14 @@ impl<M: Model> Fmi3Sequence<M> {
             assert_eq!(status, Status::Error, "{} accepted a NULL instance", f.name());
             return;
         };
-        // Reading in Initialization Mode computes the initial outputs (3.0.2, 2.3.3).
+        // Reading in Initialization Mode computes the initial outputs (3.0.2, 2.3.3); in Event
+        // and Continuous-Time Mode it brings them up to the time, states and inputs set since.
         let reads = matches!(f, F::GetFloat64 | F::GetInt32 | F::GetInt64 | F::GetBoolean);
-        let effect = if reads && core == Core::InitializationMode {
+        let computes = matches!(
+            core,
+            Core::InitializationMode | Core::EventMode | Core::ContinuousTimeMode
+        );
+        let effect = if reads && computes {
             Effect::OnSuccess
         } else {
             effect
@@ -217,6 +262,13 @@ impl<M: Model> Fmi3Sequence<M> {
                 )
             }
             _ => {}
+        }
+        if f == F::DoStep && interface == Interface::ModelExchange {
+            assert_eq!(
+                status,
+                Status::Error,
+                "fmi3DoStep accepted a Model Exchange instance"
+            );
         }
         if f == F::DoStep {
             let now = unsafe { state_of::<M>(c) };

@@ -27,7 +27,7 @@ const BOOLEANS: [u8; 4] = [0, 1, 2, 255];
 
 impl<M: Model> Fmi3Sequence<M> {
     /// Value references: `time`, the table's, just past it, far off.
-    fn references(input: &mut Input) -> Vec<u32> {
+    pub(crate) fn references(input: &mut Input) -> Vec<u32> {
         let n = M::variables().len() as u32;
         (0..input.byte() % 4)
             .map(|_| match input.byte() % 8 {

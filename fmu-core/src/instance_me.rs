@@ -232,11 +232,16 @@ impl<M: Model> Instance<M> {
         if M::DIRECTIONAL_DERIVATIVES {
             self.initial_model()?;
         }
+        // Into an array of its own: a model that refuses may have written some values, and a
+        // refused call writes nothing into the host's.
         let t = self.core.time;
+        let mut values = vec![0.0; out.len()];
         self.core
             .model
-            .directional_derivative(t, unknowns, knowns, seed, out)
-            .map_err(Failure::refused)
+            .directional_derivative(t, unknowns, knowns, seed, &mut values)
+            .map_err(Failure::refused)?;
+        out.copy_from_slice(&values);
+        Ok(())
     }
 }
 
@@ -340,6 +345,15 @@ impl<M: Model> Instance<M> {
         for j in 0..k.len() {
             self.directional_derivative(&u, &k[j..=j], &[1.0], &mut column)?;
             out[j] = column.iter().zip(seed).map(|(a, b)| a * b).sum();
+        }
+        // As the directional derivative: a product that is not finite (a finite seed can make
+        // one) is refused.
+        if let Some(j) = out.iter().position(|v| !v.is_finite()) {
+            return Err(Failure::refused(format!(
+                "the adjoint derivative for {} is {}",
+                M::variables().get(k[j]).map_or("?", |v| v.name.as_str()),
+                out[j]
+            )));
         }
         sensitivity.copy_from_slice(&out);
         Ok(())

@@ -53,10 +53,10 @@ for fmu in "$FMI2_FMU_DIR"/DualArmPlant.fmu "$FMI2_FMU_DIR"/DualArmController.fm
     fi
 done
 
-# Five targets at 48 s: the four minutes of fuzzing CI had with four at 60 s.
-step "fuzzing (cargo-fuzz, strict, ${DUALARM_FUZZ_SECONDS:-48} s per target)"
+# Six targets at 40 s: the four minutes of fuzzing CI had with four at 60 s.
+step "fuzzing (cargo-fuzz, strict, ${DUALARM_FUZZ_SECONDS:-40} s per target)"
 # Strict: a model panic on a crafted FMU state fails CI too (fuzz/README.md).
-FUZZ_STRICT=1 bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-48}"
+FUZZ_STRICT=1 bash "$ROOT/fuzz/run.sh" "${DUALARM_FUZZ_SECONDS:-40}"
 step "the Windows host under Wine: its tests against the win64 libraries"
 ensure_wine
 export WINEPREFIX="$DUALARM_WINEPREFIX" WINEDEBUG=-all

@@ -1,11 +1,12 @@
 //! A directional or adjoint derivative that the model refuses writes nothing into the host's
-//! sensitivity array and changes nothing, in both interfaces.
+//! sensitivity array and changes nothing, in both interfaces, in Initialization Mode too.
 //!
 //! Found by the fuzz target fmi3_me_call_sequence (its input kept in
 //! fuzz/regressions/fmi3_me_call_sequence/): a seed of f64::MAX, finite and so accepted, gives
 //! a derivative that is not finite, which the plant refuses, but it had already written the
 //! sensitivities into the array it was given, which was the host's; and the adjoint, a sum of
-//! such products, returned them as fmi3OK.
+//! such products, returned them as fmi3OK. In Initialization Mode the refused call also kept the
+//! initial model it had computed first.
 
 // Test code: a failed unwrap or expect is a failed test.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -87,4 +88,16 @@ fn a_refused_derivative_writes_nothing_in_co_simulation() {
     let inst = Inst::<Plant>::new();
     inst.init(0.0, None);
     refused_untouched(&inst);
+}
+
+/// In Initialization Mode the derivatives are those of the model brought up to date, which a
+/// refused call must not keep.
+#[test]
+fn a_refused_derivative_in_initialization_mode_changes_nothing() {
+    let me = Inst::<Plant>::model_exchange();
+    drive_me(&me, MeColumn::InitializationMode);
+    refused_untouched(&me);
+    let cs = Inst::<Plant>::new();
+    assert_eq!(cs.enter(0.0, None), Status::Ok);
+    refused_untouched(&cs);
 }

@@ -183,12 +183,14 @@ impl<M: Model> Instance<M> {
     pub fn derivatives(&mut self, dx: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(dx.len(), number_of_states::<M>(), "state derivatives")?;
-        self.initial_model()?;
-        let t = self.core.time;
-        self.core
-            .model
-            .derivatives(t, dx)
-            .map_err(|e| Failure::refused(format!("derivatives at t = {t} not computed: {e}")))
+        self.unchanged_unless_ok(|inst| {
+            inst.initial_model()?;
+            let t = inst.core.time;
+            inst.core
+                .model
+                .derivatives(t, dx)
+                .map_err(|e| Failure::refused(format!("derivatives at t = {t} not computed: {e}")))
+        })
     }
 
     /// fmi2GetEventIndicators, fmi3GetEventIndicators (in Initialization Mode, as
@@ -196,12 +198,27 @@ impl<M: Model> Instance<M> {
     pub fn event_indicators(&mut self, z: &mut [f64]) -> Outcome {
         self.check_model_exchange()?;
         Self::check_count(z.len(), M::EVENT_INDICATORS, "event indicators")?;
-        self.initial_model()?;
-        let t = self.core.time;
-        self.core
-            .model
-            .event_indicators(t, z)
-            .map_err(|e| Failure::refused(format!("event indicators at t = {t} not computed: {e}")))
+        self.unchanged_unless_ok(|inst| {
+            inst.initial_model()?;
+            let t = inst.core.time;
+            inst.core
+                .model
+                .event_indicators(t, z)
+                .map_err(|e| Failure::refused(format!("event indicators at t = {t} not computed: {e}")))
+        })
+    }
+
+    /// `read` of the model brought up to date in Initialization Mode ([`Self::initial_model`],
+    /// which keeps the initialization it computes): if `read` fails after that, the core is put
+    /// back as it was, so that a refused read changes nothing. Outside Initialization Mode the
+    /// reads change nothing themselves.
+    fn unchanged_unless_ok<R>(&mut self, read: impl FnOnce(&mut Self) -> Outcome<R>) -> Outcome<R> {
+        let saved = (self.core.state == State::InitializationMode).then(|| self.core.clone());
+        let result = read(self);
+        if let (Err(_), Some(core)) = (&result, saved) {
+            self.core = core;
+        }
+        result
     }
 
     /// fmi2GetDirectionalDerivative, fmi3GetDirectionalDerivative: `out = J seed` for the
@@ -227,21 +244,23 @@ impl<M: Model> Instance<M> {
                 seed[k]
             )));
         }
-        // In Initialization Mode, of the model brought up to date, as the other reads there (a
-        // model without them refuses, unchanged).
-        if M::DIRECTIONAL_DERIVATIVES {
-            self.initial_model()?;
-        }
-        // Into an array of its own: a model that refuses may have written some values, and a
-        // refused call writes nothing into the host's.
-        let t = self.core.time;
-        let mut values = vec![0.0; out.len()];
-        self.core
-            .model
-            .directional_derivative(t, unknowns, knowns, seed, &mut values)
-            .map_err(Failure::refused)?;
-        out.copy_from_slice(&values);
-        Ok(())
+        self.unchanged_unless_ok(|inst| {
+            // In Initialization Mode, of the model brought up to date, as the other reads there
+            // (a model without them refuses, unchanged).
+            if M::DIRECTIONAL_DERIVATIVES {
+                inst.initial_model()?;
+            }
+            // Into an array of its own: a model that refuses may have written some values, and
+            // a refused call writes nothing into the host's.
+            let t = inst.core.time;
+            let mut values = vec![0.0; out.len()];
+            inst.core
+                .model
+                .directional_derivative(t, unknowns, knowns, seed, &mut values)
+                .map_err(Failure::refused)?;
+            out.copy_from_slice(&values);
+            Ok(())
+        })
     }
 }
 
@@ -340,21 +359,26 @@ impl<M: Model> Instance<M> {
                 seed[j]
             )));
         }
-        let mut column = vec![0.0; u.len()];
-        let mut out = vec![0.0; k.len()];
-        for j in 0..k.len() {
-            self.directional_derivative(&u, &k[j..=j], &[1.0], &mut column)?;
-            out[j] = column.iter().zip(seed).map(|(a, b)| a * b).sum();
-        }
-        // As the directional derivative: a product that is not finite (a finite seed can make
-        // one) is refused.
-        if let Some(j) = out.iter().position(|v| !v.is_finite()) {
-            return Err(Failure::refused(format!(
-                "the adjoint derivative for {} is {}",
-                M::variables().get(k[j]).map_or("?", |v| v.name.as_str()),
-                out[j]
-            )));
-        }
+        // The columns one by one, the whole unchanged if one fails (in Initialization Mode the
+        // first computes the initial model).
+        let out = self.unchanged_unless_ok(|inst| {
+            let mut column = vec![0.0; u.len()];
+            let mut out = vec![0.0; k.len()];
+            for j in 0..k.len() {
+                inst.directional_derivative(&u, &k[j..=j], &[1.0], &mut column)?;
+                out[j] = column.iter().zip(seed).map(|(a, b)| a * b).sum();
+            }
+            // As the directional derivative: a product that is not finite (a finite seed can
+            // make one) is refused.
+            if let Some(j) = out.iter().position(|v| !v.is_finite()) {
+                return Err(Failure::refused(format!(
+                    "the adjoint derivative for {} is {}",
+                    M::variables().get(k[j]).map_or("?", |v| v.name.as_str()),
+                    out[j]
+                )));
+            }
+            Ok(out)
+        })?;
         sensitivity.copy_from_slice(&out);
         Ok(())
     }

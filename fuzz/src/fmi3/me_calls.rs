@@ -116,7 +116,7 @@ impl MeArgs {
             null_array: input.one_in(10),
             null_out: {
                 let b = input.byte();
-                (b % 10 == 0).then_some(usize::from(b / 10))
+                b.is_multiple_of(10).then_some(usize::from(b / 10))
             },
             time: match input.byte() % 4 {
                 0 => Time::Step(input.pick(&STEPS)),

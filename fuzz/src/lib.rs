@@ -17,7 +17,8 @@
 //! arguments; the programs it runs on purpose are written with the same operations in
 //! [`fmi2::regressions`].
 //!
-//! The FMI 3.0 targets (`fmi3_call_sequence`, [`fmi3::call_sequence`]; `fmi3_deserialize`,
+//! The FMI 3.0 targets (`fmi3_call_sequence`, [`fmi3::call_sequence`]; `fmi3_me_call_sequence`,
+//! the same driver on Model Exchange instances, [`fmi3::me_call_sequence`]; `fmi3_deserialize`,
 //! [`fmi3::deserialize`]) go through `fmi3::api` and the fmi2 functions the FMI 3.0 macro
 //! calls, with the recording host of `fmi3::testing`.
 

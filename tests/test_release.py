@@ -3,11 +3,14 @@
 the crates `cargo tree` shows for that library, every FMU names the commit it was built from, every
 reference result inside an FMU (fmi-ls-ref) re-simulates through fmpy within its `_ref.opt`'s
 tolerance for every interface the FMU declares, and the compatibility tree has every case with a
-passing validator log. A missing release fails the tests, never skips them."""
+passing validator log. A missing release fails the tests, never skips them. No file of any FMU or
+SSP, of the release or of the FMU root (every platform's libraries), holds a folder of the build
+machine."""
 
 from __future__ import annotations
 
 import datetime
+import io
 import json
 import os
 import re
@@ -222,3 +225,62 @@ def test_the_shipped_verify_script_passes(release, check):
     assert proc.returncode == 0, proc.stdout + proc.stderr
     if check == "references":
         assert proc.stdout.count("passed") == len(cases())
+
+
+def build_folders() -> set:
+    """The absolute folders of this build that must not reach an FMU: the checkout, cargo's home,
+    rustup's home and the target directory, each as given and as resolved ("/" alone says nothing)."""
+    home = Path.home()
+    folders = {REPO, Path(os.environ.get("CARGO_HOME", home / ".cargo")),
+               Path(os.environ.get("RUSTUP_HOME", home / ".rustup")), facts.target_dir()}
+    return {str(f) for folder in folders for f in (folder.absolute(), folder.resolve())} - {"/"}
+
+
+def folders_in(data: bytes, folders: set) -> set:
+    """The folders of `folders` that `data` holds, as UTF-8 or as UTF-16 (Windows' wide strings)."""
+    return {f for f in folders if f.encode() in data or f.encode("utf-16-le") in data}
+
+
+def archive_files(name: str, archive):
+    """(name, bytes) of every file of the FMU or SSP `archive` (a path or a file object), the FMUs
+    inside an SSP opened too."""
+    with zipfile.ZipFile(archive) as z:
+        for member in z.namelist():
+            content = z.read(member)
+            yield f"{name}!{member}", content
+            if member.endswith(".fmu"):
+                yield from archive_files(f"{name}!{member}", io.BytesIO(content))
+
+
+def built_archives() -> list:
+    """Every FMU and SSP of the FMU root (each FMI version's folder) and of the release."""
+    roots = [facts.fmu_dir(2), facts.fmu_dir(3), RELEASE / "fmi2", RELEASE / "fmi3"]
+    return sorted(p for root in roots for pattern in ("*.fmu", "*.ssp") for p in root.glob(pattern))
+
+
+@pytest.mark.parametrize("archive", built_archives() or [Path("no FMU built")], ids=str)
+def test_no_fmu_holds_a_folder_of_the_build_machine(archive):
+    # rustc's --remap-path-prefix (packaging/src/compile.rs) writes these folders under fixed
+    # names; a path that escaped it would make a clone at another path build other bytes.
+    assert archive.is_file(), f"{archive}: no FMU or SSP built (cargo run --release -p packaging)"
+    folders = build_folders()
+    libraries = 0
+    for name, content in archive_files(str(archive), archive):
+        libraries += name.rsplit("!", 1)[1].startswith("binaries/")
+        found = folders_in(content, folders)
+        assert not found, f"{name} holds the build folder(s) {sorted(found)}"
+    assert libraries > 0 or archive.suffix == ".ssp", f"{archive} holds no library"
+
+
+def test_a_folder_of_the_build_machine_is_found():
+    # The search above can fail: a library with the checkout's path appended, as UTF-8 or as
+    # UTF-16, is caught; the remapped name alone is not.
+    archive = next(iter(built_archives()), None)
+    assert archive is not None, "no FMU built"
+    library = next(c for n, c in archive_files(str(archive), archive) if "!binaries/" in n)
+    folders = build_folders()
+    assert folders_in(library, folders) == set()
+    for encoding in ("utf-8", "utf-16-le"):
+        planted = library + str(REPO / "fmu-core" / "src" / "lib.rs").encode(encoding)
+        assert str(REPO.absolute()) in folders_in(planted, folders)
+    assert folders_in(library + b"/dual-arm/fmu-core/src/lib.rs", folders) == set()

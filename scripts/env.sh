@@ -64,6 +64,20 @@ ensure_libclang() {
         || $sudo apt-get install -y -qq libclang-dev >/dev/null
 }
 
+# diffoscope (requirements.txt), which packaging/reproducible.sh runs on two builds that differ,
+# opens archives through libarchive (Python's libarchive-c loads the C library): without it every
+# comparison stops with an error instead of showing what differs. Debian's libarchive13, through apt.
+ensure_libarchive() {
+    if "$PY" -c 'import libarchive' 2>/dev/null; then
+        return
+    fi
+    step "installing libarchive (apt: libarchive13) for diffoscope"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq libarchive13 >/dev/null
+}
+
 # cargo-about writes the licence notices of the FMUs (scripts/licenses.sh; packaging/src/licenses.rs
 # names the same version). Installing it compiles it, once: 7.9 min of CPU time, 18 min on a
 # 2-core machine busy with other builds.

@@ -13,7 +13,12 @@
 //!   [`crate::darwin`]. zig's own Mach-O linker ignores `-exported_symbols_list` (all of std's
 //!   symbols would be exported) and writes the build folder as the library's install name;
 //!   ld64 keeps exactly the listed exports, takes `-install_name`, and signs arm64 code ad hoc
-//!   as macOS requires.
+//!   as macOS requires. It links with `-S` (no debug map): rustc strips the debug information
+//!   only after the link (`rust-objcopy --strip-debug`), but ld64 computes the library's
+//!   `LC_UUID` from what it wrote, which held the debug map's stabs naming the LTO object by
+//!   its absolute path in the target directory (N_OSO) and std's sources; the UUID, and with it
+//!   the arm64 code signature, then differed between two clones although every other byte was
+//!   the same. Without the stabs the UUID is a hash of the library as it ships.
 
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
@@ -102,7 +107,7 @@ fn zig_cc(triple: &str, args: &[OsString]) -> Result<Command, String> {
 
 /// `rust-lld -flavor darwin` (rustc's arguments start with `-flavor darwin`, and name the stub
 /// SDK as `-syslibroot`, from `SDKROOT`), with the install name `@rpath/<modelIdentifier>.dylib`,
-/// no dependency on a system library it does not use,
+/// no dependency on a system library it does not use, no debug map (`-S`),
 /// and facts.toml's minimum macOS version for `triple` in `-platform_version macos MIN SDK`.
 fn ld64(triple: &str, args: &[OsString]) -> Result<Command, String> {
     let minimum = facts::target(triple)
@@ -130,6 +135,8 @@ fn ld64(triple: &str, args: &[OsString]) -> Result<Command, String> {
     cmd.args(&args);
     // Only the system libraries the library uses: not the libiconv that std names.
     cmd.arg("-dead_strip_dylibs");
+    // No debug map, so that LC_UUID hashes no path of the build machine (see above).
+    cmd.arg("-S");
     cmd.arg("-install_name").arg(format!("@rpath/{identifier}.dylib"));
     Ok(cmd)
 }

@@ -22,6 +22,7 @@ if [ -n "$(git status --porcelain)" ]; then
     exit 1
 fi
 setup_python
+ensure_libarchive
 ensure_cargo_cyclonedx
 rm -rf "$WORK"
 mkdir -p "$WORK"

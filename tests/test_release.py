@@ -258,7 +258,8 @@ def built_archives() -> list:
     return sorted(p for root in roots for pattern in ("*.fmu", "*.ssp") for p in root.glob(pattern))
 
 
-@pytest.mark.parametrize("archive", built_archives() or [Path("no FMU built")], ids=str)
+@pytest.mark.parametrize("archive", built_archives() or [Path("no FMU built")],
+                         ids=lambda p: "/".join(p.parts[-3:]))
 def test_no_fmu_holds_a_folder_of_the_build_machine(archive):
     # rustc's --remap-path-prefix (packaging/src/compile.rs) writes these folders under fixed
     # names; a path that escaped it would make a clone at another path build other bytes.

@@ -13,9 +13,9 @@ which fmpy does not bind: bound here from the same library), so that no derivati
 beyond an event with the inputs of before it; the Jacobian of the Newton iteration from the
 Ode's exact `jacobian` where it has one (`CVodeSetJacFn`, as fmusim does with an FMU's
 directional derivatives, ``jacobian="exact"``; fmpy's CVODE always takes CVODE's finite
-differences, the default here too); and the counts of steps, right-hand-side and Jacobian evaluations for the
-benchmarks. The fixed-step solvers find a state event
-only as a sign change of an indicator at the end of a step (not located): they are for checks.
+differences, the default here too); and the counts of steps, right-hand-side and Jacobian
+evaluations for the benchmarks. The fixed-step solvers find a state event only as a sign change
+of an indicator at the end of a step (not located): they are for checks.
 """
 
 from __future__ import annotations

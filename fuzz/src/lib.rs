@@ -26,6 +26,7 @@ pub mod fmi2;
 pub mod fmi3;
 mod input;
 mod inspect;
+mod me_choice;
 mod model_panic;
 mod pools;
 mod release;

@@ -23,7 +23,8 @@ use super::call_sequence::CallSequence;
 use super::op::{slot_code, Op};
 use super::ops::{vrs, Callbacks, Checked, Effect, Guid, Instantiation, Name, On, Setup};
 use crate::input::{Encoder, Input};
-use crate::pools::{BOOLEANS, REALS, RESOURCES, STEPS};
+use crate::me_choice::{Len, Time};
+use crate::pools::{BOOLEANS, REALS, RESOURCES};
 
 /// The operation of each byte value, modulo the length: the common functions once, the ME
 /// functions that move a master along in time twice, the Co-Simulation ones (refused on an ME
@@ -133,27 +134,6 @@ pub fn master_start(on: Option<usize>) -> Vec<Vec<u8>> {
     ]
 }
 
-/// The length passed with an array, by its relation to the right one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Len {
-    Right,
-    Zero,
-    OneMore,
-    OneLess,
-    Many,
-}
-
-/// fmi2SetTime's time, by its relation to the FMU's.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Time {
-    /// 1e-3 s on.
-    Ahead,
-    /// A step of [`STEPS`] on (back, zero and non-finite among them).
-    Step(f64),
-    /// A value of [`REALS`], whatever the FMU's time.
-    Real(f64),
-}
-
 /// The arguments of an ME call as the fuzzer chooses them, in the order they are read (the
 /// states fmi2SetContinuousStates passes follow, one choice each).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -168,19 +148,9 @@ struct MeCall {
 impl MeCall {
     fn decode(input: &mut Input) -> Self {
         MeCall {
-            len: match input.byte() % 12 {
-                0 => Len::Zero,
-                1 => Len::OneMore,
-                2 => Len::OneLess,
-                3 => Len::Many,
-                _ => Len::Right,
-            },
+            len: Len::decode(input),
             null_array: input.one_in(10),
-            time: match input.byte() % 4 {
-                0 => Time::Step(input.pick(&STEPS)),
-                1 => Time::Real(input.pick(&REALS)),
-                _ => Time::Ahead,
-            },
+            time: Time::decode(input),
             null_out: input.one_in(10),
             no_set_fmu_state_prior: input.pick(&BOOLEANS),
         }
@@ -189,19 +159,9 @@ impl MeCall {
 
 impl crate::input::Encode for MeCall {
     fn encode(&self, e: &mut Encoder) {
-        e.byte(match self.len {
-            Len::Zero => 0,
-            Len::OneMore => 1,
-            Len::OneLess => 2,
-            Len::Many => 3,
-            Len::Right => 4,
-        })
-        .byte(if self.null_array { 0 } else { 1 });
-        match self.time {
-            Time::Step(h) => e.byte(0).pick(&STEPS, h),
-            Time::Real(t) => e.byte(1).pick(&REALS, t),
-            Time::Ahead => e.byte(2),
-        };
+        self.len.encode(e);
+        e.byte(if self.null_array { 0 } else { 1 });
+        self.time.encode(e);
         e.byte(if self.null_out { 0 } else { 1 })
             .pick(&BOOLEANS, self.no_set_fmu_state_prior);
     }
@@ -237,21 +197,11 @@ impl<M: Model> CallSequence<M> {
             (vec![0.0; states_of::<M>()], 0.0)
         };
         let mut args = MeArgs::valid::<M>(function, &x, t);
-        args.len = match choice.len {
-            Len::Right => args.len,
-            Len::Zero => 0,
-            Len::OneMore => args.len + 1,
-            Len::OneLess => args.len.saturating_sub(1),
-            Len::Many => 1000,
-        };
+        args.len = choice.len.of(args.len);
         args.null_array = choice.null_array;
         args.null_out = choice.null_out;
         args.no_set_fmu_state_prior = choice.no_set_fmu_state_prior;
-        args.time = match choice.time {
-            Time::Ahead => t + 1e-3,
-            Time::Step(h) => t + h,
-            Time::Real(r) => r,
-        };
+        args.time = choice.time.at(t);
         // The states set: mostly the instance's own, moved a little; sometimes any real.
         args.values = (0..args.len)
             .map(|i| {

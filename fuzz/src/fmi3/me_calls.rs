@@ -24,7 +24,8 @@ use model_description::Causality;
 
 use crate::fmi3::call_sequence::{Effect, Fmi3Sequence};
 use crate::input::Input;
-use crate::pools::{REALS, STEPS};
+use crate::me_choice::{Len, Time};
+use crate::pools::REALS;
 
 /// Whether `f` is one of the functions this file calls.
 pub(crate) fn is_model_exchange(f: F) -> bool {
@@ -57,39 +58,6 @@ const BOOLEANS: [Boolean; 4] = [0, 1, 2, 255];
 /// The marker an out-argument holds until the layer writes it.
 const MARK: Boolean = 7;
 
-/// A count passed with an array, by its relation to the right one.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Len {
-    Right,
-    Zero,
-    OneMore,
-    OneLess,
-    Many,
-}
-
-impl Len {
-    fn of(self, right: usize) -> usize {
-        match self {
-            Len::Right => right,
-            Len::Zero => 0,
-            Len::OneMore => right + 1,
-            Len::OneLess => right.saturating_sub(1),
-            Len::Many => 1000,
-        }
-    }
-}
-
-/// fmi3SetTime's time, by its relation to the FMU's.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Time {
-    /// 1e-3 s on.
-    Ahead,
-    /// A step of [`STEPS`] on (back, zero and non-finite among them).
-    Step(f64),
-    /// A value of [`REALS`], whatever the FMU's time.
-    Real(f64),
-}
-
 /// The arguments of an ME call as the fuzzer chooses them, in the order they are read.
 struct MeArgs {
     len: Len,
@@ -106,23 +74,13 @@ struct MeArgs {
 impl MeArgs {
     fn decode(input: &mut Input) -> Self {
         MeArgs {
-            len: match input.byte() % 12 {
-                0 => Len::Zero,
-                1 => Len::OneMore,
-                2 => Len::OneLess,
-                3 => Len::Many,
-                _ => Len::Right,
-            },
+            len: Len::decode(input),
             null_array: input.one_in(10),
             null_out: {
                 let b = input.byte();
                 b.is_multiple_of(10).then_some(usize::from(b / 10))
             },
-            time: match input.byte() % 4 {
-                0 => Time::Step(input.pick(&STEPS)),
-                1 => Time::Real(input.pick(&REALS)),
-                _ => Time::Ahead,
-            },
+            time: Time::decode(input),
             flag: input.pick(&BOOLEANS),
             jacobian: input.byte(),
         }
@@ -258,11 +216,7 @@ impl<M: Model> Fmi3Sequence<M> {
                     (status, Effect::OnSuccess)
                 }
                 F::SetTime => {
-                    let time = match a.time {
-                        Time::Ahead => t + 1e-3,
-                        Time::Step(h) => t + h,
-                        Time::Real(r) => r,
-                    };
+                    let time = a.time.at(t);
                     let status = api::set_time::<M>(c, time);
                     if status == Status::Ok {
                         assert_eq!(now(c).map(|b| b.1.to_bits()), Some(time.to_bits()), "fmi3SetTime");

@@ -48,9 +48,9 @@ _dense_data.argtypes, _dense_data.restype = [SUNMatrix], ctypes.POINTER(realtype
 _counters = {}
 # CVODE's Newton Jacobian: CVODE's own finite differences of the derivatives, or the model's
 # exact one (the FMU's directional derivatives). Finite differences by default: with the plant
-# the two give the same steps and agree to 1e-9 rad, and the exact one, ten directional
-# derivatives through fmpy per Jacobian, takes longer than CVODE's ten derivative evaluations
-# (BENCHMARKS.md, "Model Exchange").
+# the two give the same steps and agree to 1e-11 rad, and the exact one, ten directional
+# derivatives through fmpy per Jacobian, costs about what CVODE's ten derivative evaluations do
+# (BENCHMARKS.md, "CVODE's Newton Jacobian").
 JACOBIANS = ("fd", "exact")
 JACOBIAN = "fd"
 for _name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals", "CVodeGetNumJacEvals"):

@@ -336,7 +336,7 @@ impl<M: Model> CallSequence<M> {
                 "fmi2GetDirectionalDerivative succeeded with {out:?}"
             );
         }
-        Checked::new(Function::GetDirectionalDerivative, status, Effect::None)
+        Checked::new(Function::GetDirectionalDerivative, status, on.derivative_effect())
     }
 }
 

@@ -33,6 +33,17 @@ impl On {
     pub(crate) fn state_before(&self) -> State {
         self.before.as_ref().map_or(State::Fatal, |b| b.0)
     }
+
+    /// What fmi2GetDirectionalDerivative may do: in Initialization Mode it first computes the
+    /// initial model, as the getters there do, and keeps it if the call succeeds; elsewhere it
+    /// changes nothing.
+    pub(crate) fn derivative_effect(&self) -> Effect {
+        if self.state_before() == State::InitializationMode {
+            Effect::OnSuccess
+        } else {
+            Effect::None
+        }
+    }
 }
 
 /// What a call may do to its instance's core.

@@ -87,7 +87,12 @@ impl<M: Model> CallSequence<M> {
         if !(function == Function::GetDirectionalDerivative && M::DIRECTIONAL_DERIVATIVES) {
             assert_eq!(status, Status::Error);
         }
-        Checked::new(function, status, Effect::None)
+        let effect = if function == Function::GetDirectionalDerivative {
+            on.derivative_effect()
+        } else {
+            Effect::None
+        };
+        Checked::new(function, status, effect)
     }
 
     pub(crate) unsafe fn do_step(input: &mut Input, on: &On) -> Checked {
